@@ -1,0 +1,49 @@
+"""Grid geometry shared by the maps and the planners.
+
+A grid covers the ground plane with square cells of side ``res`` m. Arrays over
+the grid are indexed ``[iy, ix]`` with shape ``(ny, nx)``; ``origin`` is the
+world position (m) of the lower-left corner of cell ``[0, 0]``, so cell
+``[iy, ix]`` spans ``[x0 + ix * res, x0 + (ix + 1) * res)`` along x and likewise
+along y.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+
+@dataclasses.dataclass(frozen=True)
+class GridSpec:
+    """Placement and size of a 2-D grid.
+
+    origin: (x0, y0), m, lower-left corner of cell [0, 0].
+    res: cell side, m.
+    shape: (ny, nx), cells.
+    """
+
+    origin: tuple[float, float]
+    res: float
+    shape: tuple[int, int]
+
+    def __post_init__(self) -> None:
+        if not self.res > 0.0:
+            raise ValueError(f"res must be positive, got {self.res}")
+        if len(self.shape) != 2 or min(self.shape) < 1:
+            raise ValueError(f"shape must be (ny, nx) with both >= 1, got {self.shape}")
+
+    def world_to_cell(self, xy: np.ndarray) -> np.ndarray:
+        """Cells (..., 2) int ``[iy, ix]`` holding the world points (..., 2) ``[x, y]`` m.
+
+        Not clipped: points off the grid give indices outside ``[0, shape)``.
+        """
+        xy = np.asarray(xy, dtype=float)
+        ixy = np.floor((xy - np.asarray(self.origin)) / self.res).astype(np.intp)
+        return ixy[..., ::-1]
+
+    def cell_to_world(self, cells: np.ndarray) -> np.ndarray:
+        """World centres (..., 2) ``[x, y]`` m of the cells (..., 2) ``[iy, ix]``."""
+        cells = np.asarray(cells)
+        ixy = cells[..., ::-1].astype(float)
+        return np.asarray(self.origin) + (ixy + 0.5) * self.res
