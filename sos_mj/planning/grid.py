@@ -47,3 +47,17 @@ class GridSpec:
         cells = np.asarray(cells)
         ixy = cells[..., ::-1].astype(float)
         return np.asarray(self.origin) + (ixy + 0.5) * self.res
+
+    def in_bounds(self, cells: np.ndarray) -> np.ndarray:
+        """Boolean mask (...) of the cells (..., 2) ``[iy, ix]`` that lie on the grid."""
+        cells = np.asarray(cells)
+        ny, nx = self.shape
+        iy, ix = cells[..., 0], cells[..., 1]
+        return (iy >= 0) & (iy < ny) & (ix >= 0) & (ix < nx)
+
+    @property
+    def bounds(self) -> tuple[float, float, float, float]:
+        """World extent ``(x_min, x_max, y_min, y_max)`` of the grid, m."""
+        x0, y0 = self.origin
+        ny, nx = self.shape
+        return x0, x0 + nx * self.res, y0, y0 + ny * self.res
