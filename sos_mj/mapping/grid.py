@@ -1,0 +1,327 @@
+"""Occupancy and terrain map built from what the robots' sensors see.
+
+One :class:`OccupancyMap` holds four layers over a :class:`GridSpec`, each an
+array of shape ``(ny, nx)`` indexed ``[iy, ix]``:
+
+``occupancy`` int8
+    ``UNKNOWN`` (-1), ``FREE`` (0) or ``OCCUPIED`` (1).
+``ct`` float
+    Terrain efficiency C_t in (0, 1]; 1.0 on unknown cells and on plain floor.
+``water`` bool
+    Cells the camera classified as water. Water is *free* for occupancy: the
+    UGV's LiDAR cannot see it and drives into it, so only the water layer marks
+    it. Planners that must keep the UGV safe treat it as impassable
+    (:meth:`OccupancyMap.cost_map`).
+``observed`` bool
+    Cells any sensor has seen.
+
+The LiDAR (:meth:`OccupancyMap.integrate_scan`) updates occupancy only; the
+downward camera (:meth:`OccupancyMap.integrate_classes`) writes all layers.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import enum
+import logging
+
+import numpy as np
+from scipy import ndimage
+
+from sos_mj.planning.grid import GridSpec
+
+log = logging.getLogger(__name__)
+
+UNKNOWN = -1
+FREE = 0
+OCCUPIED = 1
+
+# Segments shorter than this (in cells) are floating-point artefacts of a beam
+# passing through a grid corner, not a real crossing of the cell between.
+_MIN_CHORD = 1e-9
+# Hit points lie on an obstacle's surface, often exactly on a cell edge; nudging
+# them this far (in cells) along the beam puts them in the cell behind the surface.
+_HIT_NUDGE = 1e-6
+
+
+class Terrain(enum.IntEnum):
+    """Ground classes the UAV's camera reports, and the classes of a map cell."""
+
+    FREE = 0
+    OBSTACLE = 1
+    MUD = 2
+    WATER = 3
+
+
+# Majority-vote ties go to the more dangerous class, so a cell split evenly
+# between water and floor is kept out of the UGV's way.
+_TIE_ORDER = np.array([Terrain.WATER, Terrain.OBSTACLE, Terrain.MUD, Terrain.FREE])
+
+
+@dataclasses.dataclass(frozen=True)
+class ScanModel:
+    """Hit/miss counter that turns LiDAR evidence into occupancy.
+
+    Every cell keeps an integer score, 0 before any scan. A scan that ends a
+    beam in the cell adds ``hit_gain``; a scan whose beams only pass through it
+    subtracts ``miss_loss``. The score is clamped to ``[score_min, score_max]``
+    and the cell is OCCUPIED while the score is positive, FREE otherwise. With
+    the defaults a wall seen once needs three clear scans to be erased and one
+    seen many times needs six, while a new obstacle shows up on its first hit
+    (the floor of -2 is always beaten by one hit).
+    """
+
+    hit_gain: int = 3
+    miss_loss: int = 1
+    score_min: int = -2
+    score_max: int = 6
+
+    def __post_init__(self) -> None:
+        if self.hit_gain <= -self.score_min:
+            raise ValueError("one hit must make any cell occupied: need hit_gain > -score_min")
+        if min(self.hit_gain, self.miss_loss, self.score_max, -self.score_min) <= 0:
+            raise ValueError("gains and score bounds must be positive (score_min negative)")
+
+
+def spec_for_bounds(bounds: tuple[float, float, float, float], res: float = 0.1) -> GridSpec:
+    """Smallest grid on the ``res`` lattice that covers ``(x_min, x_max, y_min, y_max)`` m.
+
+    Cell edges fall on multiples of ``res`` (the bounds are snapped outward), so
+    maps built for the same arena at the same resolution line up cell for cell.
+    """
+    x0, x1, y0, y1 = bounds
+    # The tolerance keeps bounds that are multiples of res, up to rounding, unsnapped.
+    lo = np.floor(np.array([x0, y0]) / res + 1e-9)
+    hi = np.ceil(np.array([x1, y1]) / res - 1e-9)
+    nx, ny = (int(v) for v in np.maximum(hi - lo, 1))
+    return GridSpec(origin=(float(lo[0] * res), float(lo[1] * res)), res=res, shape=(ny, nx))
+
+
+class OccupancyMap:
+    """Occupancy, C_t, water and observed layers over ``spec`` (see module docstring)."""
+
+    def __init__(self, spec: GridSpec, scan_model: ScanModel | None = None) -> None:
+        self.spec = spec
+        self.scan_model = scan_model or ScanModel()
+        self.occupancy = np.full(spec.shape, UNKNOWN, dtype=np.int8)
+        self.ct = np.ones(spec.shape)
+        self.water = np.zeros(spec.shape, dtype=bool)
+        self.observed = np.zeros(spec.shape, dtype=bool)
+        self._score = np.zeros(spec.shape, dtype=np.int16)
+
+    def copy(self) -> OccupancyMap:
+        other = OccupancyMap(self.spec, self.scan_model)
+        for name in ("occupancy", "ct", "water", "observed", "_score"):
+            setattr(other, name, getattr(self, name).copy())
+        return other
+
+    # ------------------------------------------------------------------ updates
+
+    def integrate_scan(
+        self,
+        origin_xy: np.ndarray,
+        angles: np.ndarray,
+        ranges: np.ndarray,
+        hit: np.ndarray,
+        max_range: float,
+    ) -> np.ndarray:
+        """Fold one planar LiDAR scan into the occupancy layer.
+
+        origin_xy: (2,) m, sensor position. angles: (n,) rad, world-frame beam
+        directions. ranges: (n,) m. hit: (n,) bool, whether the beam ended on an
+        obstacle at ``ranges``. max_range: m. Beams without a hit, or with a hit
+        beyond ``max_range``, clear every cell up to ``max_range``; a hit beam
+        clears the cells it crosses before the hit cell and scores a hit there.
+        A cell hit by any beam of the scan is never also counted as a miss.
+
+        Returns the cells (k, 2) ``[iy, ix]`` that this scan turned OCCUPIED.
+        """
+        origin_xy = np.asarray(origin_xy, dtype=float)
+        angles = np.asarray(angles, dtype=float)
+        dirs = np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+        ranges = np.asarray(ranges, dtype=float)
+        hit = np.asarray(hit, dtype=bool) & (ranges <= max_range)
+        lengths = np.where(hit, ranges, max_range)
+
+        crossed = self._flat(beam_cells(self.spec, origin_xy, dirs, lengths)[1])
+        tips = origin_xy + dirs[hit] * (ranges[hit] + _HIT_NUDGE * self.spec.res)[:, None]
+        hits = self._flat(self.spec.world_to_cell(tips))
+        # Beams cross the cell another beam ends in; the hit is the stronger evidence.
+        misses = np.setdiff1d(crossed, hits)
+
+        before = self.occupancy.ravel()[hits] == OCCUPIED
+        m = self.scan_model
+        score = self._score.reshape(-1)
+        score[hits] = np.minimum(score[hits] + m.hit_gain, m.score_max)
+        score[misses] = np.maximum(score[misses] - m.miss_loss, m.score_min)
+        self._refresh(np.concatenate([hits, misses]))
+        new = hits[~before & (self.occupancy.ravel()[hits] == OCCUPIED)]
+        return np.stack(np.unravel_index(new, self.spec.shape), axis=-1)
+
+    def integrate_classes(
+        self,
+        cells_or_xy: np.ndarray,
+        classes: np.ndarray,
+        ct: np.ndarray | float | None = None,
+    ) -> None:
+        """Fold camera classifications of ground samples into every layer.
+
+        cells_or_xy: (m, 2) samples, read as cells ``[iy, ix]`` if the array has
+        an integer dtype, else as world points ``[x, y]`` m. classes: (m,)
+        :class:`Terrain` codes. ct: (m,) or scalar C_t of the samples, read only
+        for MUD samples (default 1.0). Samples off the grid are dropped.
+
+        Each cell touched takes the majority class of its samples (ties go to
+        the more dangerous class); a MUD cell takes the mean C_t of its MUD
+        samples. The camera's top-down view is taken as decisive for the cell:
+        OBSTACLE makes it occupied at once, any other class makes it free at
+        once, and it replaces the cell's C_t and water flag.
+        """
+        samples = np.asarray(cells_or_xy)
+        cells = samples if samples.dtype.kind in "iu" else self.spec.world_to_cell(samples)
+        classes = np.asarray(classes, dtype=np.intp).reshape(-1)
+        ct_s = np.broadcast_to(np.asarray(1.0 if ct is None else ct, dtype=float), classes.shape)
+        keep = self._on_grid(cells)
+        if not keep.all():
+            log.debug("dropping %d camera samples off the grid", int((~keep).sum()))
+        cells = cells[keep]
+        flat, inverse = np.unique(self._ravel(cells), return_inverse=True)
+        classes, ct_s = classes[keep], ct_s[keep]
+
+        votes = np.zeros((flat.size, len(Terrain)), dtype=np.intp)
+        np.add.at(votes, (inverse, classes), 1)
+        winner = _TIE_ORDER[np.argmax(votes[:, _TIE_ORDER], axis=1)]
+        is_mud = classes == Terrain.MUD
+        mud_ct = np.bincount(inverse[is_mud], weights=ct_s[is_mud], minlength=flat.size)
+        mud_ct = mud_ct / np.maximum(votes[:, Terrain.MUD], 1)
+
+        m = self.scan_model
+        obstacle = winner == Terrain.OBSTACLE
+        self._score.reshape(-1)[flat] = np.where(obstacle, m.score_max, m.score_min)
+        self.ct.reshape(-1)[flat] = np.where(winner == Terrain.MUD, mud_ct, 1.0)
+        self.water.reshape(-1)[flat] = winner == Terrain.WATER
+        self._refresh(flat)
+
+    # ------------------------------------------------------------------ queries
+
+    def terrain(self) -> np.ndarray:
+        """Class of every cell (ny, nx) int8: a :class:`Terrain` code, -1 where unobserved."""
+        out = np.full(self.spec.shape, -1, dtype=np.int8)
+        free = self.occupancy == FREE
+        out[free] = Terrain.FREE
+        out[free & (self.ct < 1.0)] = Terrain.MUD
+        out[free & self.water] = Terrain.WATER
+        out[self.occupancy == OCCUPIED] = Terrain.OBSTACLE
+        return out
+
+    def obstacle_mask(self, inflate: float = 0.0) -> np.ndarray:
+        """Cells (ny, nx) bool with centres within ``inflate`` m of an occupied cell's centre."""
+        return _inflate(self.occupancy == OCCUPIED, inflate, self.spec.res)
+
+    def hazard_mask(self, inflate: float = 0.0) -> np.ndarray:
+        """Cells (ny, nx) bool whose centre lies within ``inflate`` m of a water cell's centre."""
+        return _inflate(self.water, inflate, self.spec.res)
+
+    def cost_map(
+        self,
+        inflate: float = 0.0,
+        unknown_cost: float = 1.0,
+        water_impassable: bool = True,
+        water_inflate: float = 0.0,
+    ) -> np.ndarray:
+        """Cost per metre travelled (ny, nx) float, in metres of plain floor per metre.
+
+        1 / C_t on known ground (1 on plain floor, more on mud); ``unknown_cost``
+        on unknown cells (1.0: plan optimistically through the unknown); inf on
+        obstacles grown by ``inflate`` m and, if ``water_impassable``, on water
+        grown by ``water_inflate`` m. Travel time over a cell is its cost times
+        the distance over the UGV's top speed.
+        """
+        cost = np.where(self.occupancy == UNKNOWN, unknown_cost, 1.0 / self.ct)
+        cost[self.obstacle_mask(inflate)] = np.inf
+        if water_impassable:
+            cost[self.hazard_mask(water_inflate)] = np.inf
+        return cost
+
+    def frontier_cells(self) -> np.ndarray:
+        """FREE cells with an UNKNOWN 4-neighbour, (k, 2) int ``[iy, ix]`` in row-major order."""
+        cross = ndimage.generate_binary_structure(2, 1)
+        near_unknown = ndimage.binary_dilation(self.occupancy == UNKNOWN, structure=cross)
+        return np.argwhere((self.occupancy == FREE) & near_unknown)
+
+    def known_fraction(self) -> float:
+        """Fraction of the grid's cells that some sensor has observed."""
+        return float(self.observed.mean())
+
+    # ------------------------------------------------------------------ helpers
+
+    def _on_grid(self, cells: np.ndarray) -> np.ndarray:
+        ny, nx = self.spec.shape
+        return (
+            (cells[..., 0] >= 0)
+            & (cells[..., 0] < ny)
+            & (cells[..., 1] >= 0)
+            & (cells[..., 1] < nx)
+        )
+
+    def _ravel(self, cells: np.ndarray) -> np.ndarray:
+        """Flat indices (m,) of on-grid cells (m, 2)."""
+        return np.ravel_multi_index((cells[:, 0], cells[:, 1]), self.spec.shape)
+
+    def _flat(self, cells: np.ndarray) -> np.ndarray:
+        """Unique flat indices (k,) of the cells (m, 2) that lie on the grid."""
+        return np.unique(self._ravel(cells[self._on_grid(cells)]))
+
+    def _refresh(self, flat: np.ndarray) -> None:
+        """Re-derive occupancy from the score at the flat indices just updated."""
+        self.observed.reshape(-1)[flat] = True
+        score = self._score.reshape(-1)[flat]
+        self.occupancy.reshape(-1)[flat] = np.where(score > 0, OCCUPIED, FREE)
+
+
+def beam_cells(
+    spec: GridSpec, origin_xy: np.ndarray, dirs: np.ndarray, lengths: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Every cell a set of beams crosses, exactly, for all beams at once.
+
+    origin_xy: (2,) m. dirs: (n, 2) unit vectors. lengths: (n,) m. Beam i is
+    the segment ``origin + t * dirs[i]``, ``0 <= t < lengths[i]``. The segment is
+    cut where it crosses grid lines; the midpoint of each piece names one cell,
+    so a cell is reported iff the beam passes through its interior (a beam along
+    a grid line is given the cells above or to the right of it).
+
+    Returns (beam (m,) int, cells (m, 2) int ``[iy, ix]``), cells possibly off
+    the grid and repeated across beams, in order along each beam.
+    """
+    res = spec.res
+    o = (np.asarray(origin_xy, dtype=float) - np.asarray(spec.origin)) / res  # cells
+    dirs = np.asarray(dirs, dtype=float)
+    span = np.asarray(lengths, dtype=float) / res  # cells
+    n = span.size
+    if n == 0:
+        return np.zeros(0, dtype=np.intp), np.zeros((0, 2), dtype=np.intp)
+    k = np.arange(1, int(np.ceil(span.max())) + 2)
+    ts = [np.zeros((n, 1)), span[:, None]]
+    for axis in (0, 1):
+        d = dirs[:, axis, None]
+        lines = np.where(d > 0, np.floor(o[axis]) + k, np.ceil(o[axis]) - k)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (lines - o[axis]) / d
+        # Parallel beams never cross these lines; crossings past the end are cut off.
+        ts.append(np.where(d != 0, np.minimum(t, span[:, None]), span[:, None]))
+    t = np.sort(np.concatenate(ts, axis=1), axis=1)
+    keep = np.diff(t, axis=1) > _MIN_CHORD
+    mid = 0.5 * (t[:, 1:] + t[:, :-1])
+    beam = np.broadcast_to(np.arange(n)[:, None], mid.shape)[keep]
+    pts = o + mid[keep][:, None] * dirs[beam]
+    cells = np.floor(pts).astype(np.intp)[:, ::-1]
+    return beam, cells
+
+
+def _inflate(mask: np.ndarray, radius: float, res: float) -> np.ndarray:
+    """Cells whose centre lies within ``radius`` m of a centre in ``mask``."""
+    if radius <= 0.0 or not mask.any():
+        return mask.copy()
+    dist = ndimage.distance_transform_edt(~mask, sampling=res)
+    # The slack keeps cells at exactly ``radius`` in despite rounding in the transform.
+    return dist <= radius + 1e-9 * res

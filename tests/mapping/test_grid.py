@@ -1,0 +1,246 @@
+"""Facts about OccupancyMap: LiDAR traversal, camera votes and planner queries."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from sos_mj.mapping.grid import (
+    FREE,
+    OCCUPIED,
+    UNKNOWN,
+    OccupancyMap,
+    ScanModel,
+    Terrain,
+    spec_for_bounds,
+)
+from sos_mj.planning.grid import GridSpec
+
+RES = 0.1
+
+
+def _spec(half: float = 3.0) -> GridSpec:
+    return spec_for_bounds((-half, half, -half, half), RES)
+
+
+def _cells(mask: np.ndarray) -> set[tuple[int, int]]:
+    return {tuple(c) for c in np.argwhere(mask)}
+
+
+def _chord(spec: GridSpec, p: np.ndarray, d: np.ndarray, length: float, cell) -> float:
+    """Length (m) of the segment p + t d, 0 <= t < length, inside a cell (slab clipping)."""
+    lo = np.asarray(spec.origin) + np.asarray(cell)[::-1] * spec.res
+    t0, t1 = 0.0, length
+    for a in (0, 1):
+        if d[a] == 0.0:
+            if not lo[a] <= p[a] < lo[a] + spec.res:
+                return 0.0
+            continue
+        ta, tb = sorted(((lo[a] - p[a]) / d[a], (lo[a] + spec.res - p[a]) / d[a]))
+        t0, t1 = max(t0, ta), min(t1, tb)
+    return max(t1 - t0, 0.0)
+
+
+@pytest.mark.parametrize(
+    ("origin", "angle", "wall_x"),
+    [
+        ((0.37, 0.41), 0.3, 1.23),
+        ((-0.52, 0.08), -0.7, 1.5),  # wall on a grid line
+        ((0.05, -0.95), 1.2, 0.87),
+        ((1.21, 0.33), 2.6, -1.94),
+        ((0.0, 0.0), 0.0, 2.0),  # beam along a grid line, wall on a grid line
+    ],
+)
+def test_single_beam_marks_crossed_cells_free_and_hit_cell_occupied(origin, angle, wall_x):
+    spec = _spec()
+    p = np.array(origin)
+    d = np.array([np.cos(angle), np.sin(angle)])
+    r = (wall_x - p[0]) / d[0]
+    m = OccupancyMap(spec)
+    m.integrate_scan(p, np.array([angle]), np.array([r]), np.array([True]), max_range=5.0)
+
+    # Slow reference: step along the beam at res / 100.
+    t = np.arange(0.0, r, RES / 100)
+    ref = {tuple(c) for c in spec.world_to_cell(p + t[:, None] * d)}
+    # The hit lies on the wall's surface; its cell is the one behind the surface.
+    hit = tuple(spec.world_to_cell(np.array([wall_x + 1e-9 * np.sign(d[0]), p[1] + r * d[1]])))
+    assert _cells(m.occupancy == OCCUPIED) == {hit}
+    free = _cells(m.occupancy == FREE)
+    assert hit not in free
+    # Equal to the reference up to cells the beam clips by less than one reference step.
+    for cell in free ^ (ref - {hit}):
+        assert _chord(spec, p, d, r, cell) < RES / 100
+    assert all(_chord(spec, p, d, r, c) > 0.0 for c in free)
+    assert _cells(m.observed) == free | {hit}
+
+
+def test_box_room_scan_finds_walls_and_nothing_outside():
+    spec = _spec()
+    xl, xh, yl, yh = -1.55, 1.45, -1.25, 1.35
+    centre = np.array([(xl + xh) / 2, (yl + yh) / 2])
+    angles = np.linspace(-np.pi, np.pi, 360, endpoint=False)
+    d = np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+    with np.errstate(divide="ignore"):
+        tx = np.where(d[:, 0] > 0, xh - centre[0], xl - centre[0]) / d[:, 0]
+        ty = np.where(d[:, 1] > 0, yh - centre[1], yl - centre[1]) / d[:, 1]
+    ranges = np.minimum(np.abs(tx), np.abs(ty))
+    m = OccupancyMap(spec)
+    m.integrate_scan(centre, angles, ranges, np.ones(360, bool), max_range=5.0)
+
+    lo = spec.cell_to_world(np.argwhere(m.occupancy != UNKNOWN)) - RES / 2
+    kinds = m.occupancy[m.occupancy != UNKNOWN]
+    inside = (lo[:, 0] >= xl) & (lo[:, 0] + RES <= xh) & (lo[:, 1] >= yl) & (lo[:, 1] + RES <= yh)
+    overlaps = (lo[:, 0] < xh) & (lo[:, 0] + RES > xl) & (lo[:, 1] < yh) & (lo[:, 1] + RES > yl)
+    # Occupied cells touch a wall surface: they are not wholly inside the room ...
+    assert not inside[kinds == OCCUPIED].any()
+    # ... and lie within one cell of it.
+    occ_c = lo[kinds == OCCUPIED] + RES / 2
+    gap = np.maximum(
+        np.maximum(xl - occ_c[:, 0], occ_c[:, 0] - xh),
+        np.maximum(yl - occ_c[:, 1], occ_c[:, 1] - yh),
+    )
+    assert (gap <= RES).all()
+    assert overlaps[kinds == FREE].all()
+    # Every wall was hit.
+    occ_lo = lo[kinds == OCCUPIED]
+    assert (occ_lo[:, 0] < xl).any() and (occ_lo[:, 0] + RES > xh).any()
+    assert (occ_lo[:, 1] < yl).any() and (occ_lo[:, 1] + RES > yh).any()
+
+
+def test_no_hit_beams_clear_to_max_range_and_mark_nothing_occupied():
+    spec = _spec()
+    p = np.array([0.05, 0.13])
+    angles = np.linspace(0, 2 * np.pi, 90, endpoint=False)
+    max_range = 1.2
+    # Hits beyond max_range count as no hit too.
+    ranges = np.where(np.arange(90) % 2 == 0, np.inf, 2.0)
+    hit = np.arange(90) % 2 == 1
+    m = OccupancyMap(spec)
+    new = m.integrate_scan(p, angles, ranges, hit, max_range)
+
+    assert new.shape == (0, 2)
+    assert not (m.occupancy == OCCUPIED).any()
+    d = np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+    just_short = spec.world_to_cell(p + (max_range - 1e-3) * d)
+    assert (m.occupancy[just_short[:, 0], just_short[:, 1]] == FREE).all()
+    centres = spec.cell_to_world(np.argwhere(m.occupancy == FREE))
+    assert (np.linalg.norm(centres - p, axis=1) <= max_range + RES / np.sqrt(2)).all()
+
+
+def test_scan_never_frees_a_cell_it_hits():
+    spec = _spec()
+    p = np.array([0.05, 0.05])
+    # The second beam runs just beside the first and passes through its hit cell.
+    angles = np.array([0.0, 0.02])
+    m = OccupancyMap(spec)
+    m.integrate_scan(p, angles, np.array([1.0, 2.0]), np.array([True, True]), 5.0)
+    hit_cell = tuple(spec.world_to_cell(p + [1.0 + 1e-6, 0.0]))
+    assert m.occupancy[hit_cell] == OCCUPIED
+
+
+def test_walls_survive_clear_scans_until_counter_runs_out():
+    spec = _spec()
+    model = ScanModel()
+    p = np.array([0.05, 0.05])
+    a, far = np.array([0.0]), np.array([np.inf])
+    m = OccupancyMap(spec, model)
+    new = m.integrate_scan(p, a, np.array([1.0]), np.array([True]), 3.0)
+    wall = tuple(new[0])
+    assert m.occupancy[wall] == OCCUPIED
+    clear_scans = model.hit_gain // model.miss_loss
+    for _ in range(clear_scans - 1):
+        m.integrate_scan(p, a, far, np.array([False]), 3.0)
+        assert m.occupancy[wall] == OCCUPIED
+    m.integrate_scan(p, a, far, np.array([False]), 3.0)
+    assert m.occupancy[wall] == FREE
+    # Free ground that is hit again turns occupied on the first hit.
+    for _ in range(5):
+        m.integrate_scan(p, a, far, np.array([False]), 3.0)
+    new = m.integrate_scan(p, a, np.array([1.0]), np.array([True]), 3.0)
+    assert m.occupancy[wall] == OCCUPIED and [tuple(c) for c in new] == [wall]
+
+
+@pytest.mark.parametrize("radius", [0.0, 0.1, 0.15, 0.25, 0.37])
+def test_inflation_covers_exactly_cells_within_radius(radius):
+    spec = GridSpec(origin=(0.0, 0.0), res=RES, shape=(25, 30))
+    rng = np.random.default_rng(7)
+    occupied = np.argwhere(rng.random(spec.shape) < 0.03)
+    m = OccupancyMap(spec)
+    m.integrate_classes(occupied, np.full(len(occupied), Terrain.OBSTACLE))
+
+    all_cells = np.argwhere(np.ones(spec.shape, bool))
+    c_all, c_occ = spec.cell_to_world(all_cells), spec.cell_to_world(occupied)
+    dist = np.linalg.norm(c_all[:, None] - c_occ[None], axis=-1).min(axis=1)
+    expected = (dist <= radius + 1e-9).reshape(spec.shape)
+    np.testing.assert_array_equal(m.obstacle_mask(inflate=radius), expected)
+
+
+def test_cost_map_is_inverse_ct_on_mud_and_inf_on_water_and_obstacles():
+    spec = GridSpec(origin=(0.0, 0.0), res=RES, shape=(5, 9))
+    m = OccupancyMap(spec)
+    cells = np.array([[2, 1], [2, 3], [2, 5], [2, 7]])
+    classes = [Terrain.FREE, Terrain.MUD, Terrain.WATER, Terrain.OBSTACLE]
+    m.integrate_classes(cells, classes, ct=[1.0, 0.4, 1.0, 1.0])
+
+    cost = m.cost_map(unknown_cost=1.5)
+    assert cost[2, 1] == 1.0
+    assert cost[2, 3] == pytest.approx(1 / 0.4)
+    assert cost[2, 5] == np.inf and cost[2, 7] == np.inf
+    assert cost[0, 0] == 1.5
+    assert m.cost_map(water_impassable=False)[2, 5] == 1.0
+    inflated = m.cost_map(inflate=RES, water_inflate=RES)
+    assert inflated[2, 6] == np.inf and inflated[1, 7] == np.inf and inflated[1, 5] == np.inf
+    assert inflated[1, 6] == 1.0  # diagonal neighbours are sqrt(2) res away
+    assert m.hazard_mask().sum() == 1 and m.hazard_mask()[2, 5]
+
+
+def test_camera_samples_take_majority_vote_per_cell():
+    spec = GridSpec(origin=(0.0, 0.0), res=RES, shape=(4, 4))
+    m = OccupancyMap(spec)
+    xy = np.array([[0.11, 0.12], [0.15, 0.18], [0.19, 0.11], [0.25, 0.05], [0.21, 0.02]])
+    classes = [Terrain.MUD, Terrain.MUD, Terrain.FREE, Terrain.WATER, Terrain.FREE]
+    m.integrate_classes(xy, classes, ct=[0.4, 0.6, 1.0, 1.0, 1.0])
+
+    terrain = m.terrain()
+    assert terrain[1, 1] == Terrain.MUD and m.ct[1, 1] == pytest.approx(0.5)
+    assert terrain[0, 2] == Terrain.WATER  # a tie goes to the more dangerous class
+    assert m.occupancy[0, 2] == FREE  # water is not an obstacle to the LiDAR
+    assert _cells(m.observed) == {(1, 1), (0, 2)}
+    # A later look that sees floor replaces the mud and its C_t.
+    m.integrate_classes(np.array([[1, 1]]), [Terrain.FREE])
+    assert m.terrain()[1, 1] == Terrain.FREE and m.ct[1, 1] == 1.0
+    # Samples off the grid are ignored.
+    m.integrate_classes(np.array([[-1.0, 0.05], [0.05, 9.0]]), [Terrain.OBSTACLE] * 2)
+    assert not (m.occupancy == OCCUPIED).any()
+
+
+def test_frontier_cells_are_free_and_touch_unknown():
+    spec = _spec(2.0)
+    m = OccupancyMap(spec)
+    angles = np.linspace(-np.pi, np.pi, 120, endpoint=False)
+    ranges = np.where(np.cos(angles) > 0.5, 0.8, np.inf)
+    m.integrate_scan(np.array([0.03, -0.02]), angles, ranges, np.isfinite(ranges), 1.5)
+
+    frontier = {tuple(c) for c in m.frontier_cells()}
+    occ = np.pad(m.occupancy, 1, constant_values=FREE)  # off-grid is not unknown
+    expected = set()
+    for iy, ix in np.argwhere(m.occupancy == FREE):
+        nbrs = occ[[iy, iy + 2, iy + 1, iy + 1], [ix + 1, ix + 1, ix, ix + 2]]
+        if (nbrs == UNKNOWN).any():
+            expected.add((iy, ix))
+    assert frontier == expected and len(frontier) > 0
+
+
+def test_known_fraction_counts_observed_cells():
+    spec = GridSpec(origin=(0.0, 0.0), res=RES, shape=(10, 10))
+    m = OccupancyMap(spec)
+    assert m.known_fraction() == 0.0
+    m.integrate_classes(np.argwhere(np.ones((5, 10), bool)), np.zeros(50, int))
+    assert m.known_fraction() == 0.5
+
+
+def test_spec_for_bounds_snaps_outward_to_the_lattice():
+    spec = spec_for_bounds((-1.03, 2.0, 0.25, 1.0), 0.1)
+    assert spec.origin == pytest.approx((-1.1, 0.2))
+    assert spec.shape == (8, 31)
+    assert spec_for_bounds((0.0, 0.3, 0.0, 0.7), 0.1).shape == (7, 3)  # 0.3 / 0.1 rounds off
