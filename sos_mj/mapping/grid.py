@@ -149,14 +149,15 @@ class OccupancyMap:
         # Beams cross the cell another beam ends in; the hit is the stronger evidence.
         misses = np.setdiff1d(crossed, hits)
 
-        before = self.occupancy.ravel()[hits] == OCCUPIED
+        h, s = self._index(hits), self._index(misses)
+        before = self.occupancy[h] == OCCUPIED
         m = self.scan_model
-        score = self._score.reshape(-1)
-        score[hits] = np.minimum(score[hits] + m.hit_gain, m.score_max)
-        score[misses] = np.maximum(score[misses] - m.miss_loss, m.score_min)
-        self._refresh(np.concatenate([hits, misses]))
-        new = hits[~before & (self.occupancy.ravel()[hits] == OCCUPIED)]
-        return np.stack(np.unravel_index(new, self.spec.shape), axis=-1)
+        self._score[h] = np.minimum(self._score[h] + m.hit_gain, m.score_max)
+        self._score[s] = np.maximum(self._score[s] - m.miss_loss, m.score_min)
+        self._refresh(h)
+        self._refresh(s)
+        new = ~before & (self.occupancy[h] == OCCUPIED)
+        return np.stack([h[0][new], h[1][new]], axis=-1)
 
     def integrate_classes(
         self,
@@ -181,7 +182,7 @@ class OccupancyMap:
         cells = samples if samples.dtype.kind in "iu" else self.spec.world_to_cell(samples)
         classes = np.asarray(classes, dtype=np.intp).reshape(-1)
         ct_s = np.broadcast_to(np.asarray(1.0 if ct is None else ct, dtype=float), classes.shape)
-        keep = self._on_grid(cells)
+        keep = self.spec.in_bounds(cells)
         if not keep.all():
             log.debug("dropping %d camera samples off the grid", int((~keep).sum()))
         cells = cells[keep]
@@ -195,12 +196,12 @@ class OccupancyMap:
         mud_ct = np.bincount(inverse[is_mud], weights=ct_s[is_mud], minlength=flat.size)
         mud_ct = mud_ct / np.maximum(votes[:, Terrain.MUD], 1)
 
-        m = self.scan_model
+        m, idx = self.scan_model, self._index(flat)
         obstacle = winner == Terrain.OBSTACLE
-        self._score.reshape(-1)[flat] = np.where(obstacle, m.score_max, m.score_min)
-        self.ct.reshape(-1)[flat] = np.where(winner == Terrain.MUD, mud_ct, 1.0)
-        self.water.reshape(-1)[flat] = winner == Terrain.WATER
-        self._refresh(flat)
+        self._score[idx] = np.where(obstacle, m.score_max, m.score_min)
+        self.ct[idx] = np.where(winner == Terrain.MUD, mud_ct, 1.0)
+        self.water[idx] = winner == Terrain.WATER
+        self._refresh(idx)
 
     # ------------------------------------------------------------------ queries
 
@@ -255,28 +256,22 @@ class OccupancyMap:
 
     # ------------------------------------------------------------------ helpers
 
-    def _on_grid(self, cells: np.ndarray) -> np.ndarray:
-        ny, nx = self.spec.shape
-        return (
-            (cells[..., 0] >= 0)
-            & (cells[..., 0] < ny)
-            & (cells[..., 1] >= 0)
-            & (cells[..., 1] < nx)
-        )
-
     def _ravel(self, cells: np.ndarray) -> np.ndarray:
         """Flat indices (m,) of on-grid cells (m, 2)."""
         return np.ravel_multi_index((cells[:, 0], cells[:, 1]), self.spec.shape)
 
     def _flat(self, cells: np.ndarray) -> np.ndarray:
         """Unique flat indices (k,) of the cells (m, 2) that lie on the grid."""
-        return np.unique(self._ravel(cells[self._on_grid(cells)]))
+        return np.unique(self._ravel(cells[self.spec.in_bounds(cells)]))
 
-    def _refresh(self, flat: np.ndarray) -> None:
-        """Re-derive occupancy from the score at the flat indices just updated."""
-        self.observed.reshape(-1)[flat] = True
-        score = self._score.reshape(-1)[flat]
-        self.occupancy.reshape(-1)[flat] = np.where(score > 0, OCCUPIED, FREE)
+    def _index(self, flat: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(iy, ix)`` index arrays of flat indices (k,), for any layer's memory layout."""
+        return np.unravel_index(flat, self.spec.shape)
+
+    def _refresh(self, idx: tuple[np.ndarray, np.ndarray]) -> None:
+        """Re-derive occupancy from the score at the cells ``(iy, ix)`` just updated."""
+        self.observed[idx] = True
+        self.occupancy[idx] = np.where(self._score[idx] > 0, OCCUPIED, FREE)
 
 
 def beam_cells(
