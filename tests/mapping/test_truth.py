@@ -1,0 +1,76 @@
+"""Facts about the ground-truth raster of a ScenarioInfo."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from sos_mj.mapping.grid import FREE, OCCUPIED, Terrain
+from sos_mj.mapping.truth import arena_mask, grid_spec_for, rasterise
+from sos_mj.sim.semantics import Footprint, MudPatch, ScenarioInfo
+
+
+def _info() -> ScenarioInfo:
+    box = Footprint("rock", "box", (1.0, 0.5), np.pi / 6, (0.4, 0.2), height=0.5)
+    pool = Footprint("pool", "ellipse", (-1.0, 1.0), 0.0, (0.5, 0.5))
+    mud = MudPatch(Footprint("bog", "box", (-1.0, -1.0), 0.0, (0.6, 0.3)), ct=0.4)
+    return ScenarioInfo(
+        name="sample",
+        bounds=(-2.03, 2.0, -1.5, 1.96),
+        start=(0.0, 0.0, 0.0),
+        goal=(1.8, 1.8),
+        obstacles=(box,),
+        mud=(mud,),
+        water=(pool,),
+    )
+
+
+def test_grid_spec_covers_the_arena_snapped_outward():
+    info = _info()
+    spec = grid_spec_for(info, res=0.1)
+    x0, x1, y0, y1 = spec.bounds
+    assert (x0, y0) == pytest.approx((-2.1, -1.5))
+    assert (x1, y1) == pytest.approx((2.0, 2.0))
+    assert spec.shape == (35, 41)
+
+
+@pytest.mark.parametrize(
+    ("xy", "terrain"),
+    [
+        ((1.0, 0.5), Terrain.OBSTACLE),  # box centre
+        ((1.0 + 0.35 * np.cos(np.pi / 6), 0.5 + 0.35 * np.sin(np.pi / 6)), Terrain.OBSTACLE),
+        ((1.0 - 0.3 * np.sin(np.pi / 6), 0.5 + 0.3 * np.cos(np.pi / 6)), Terrain.FREE),  # beside
+        ((-1.0, 1.0), Terrain.WATER),
+        ((-1.35, 1.25), Terrain.WATER),
+        ((-1.45, 1.45), Terrain.FREE),  # inside the pool's bounding square, outside the circle
+        ((-1.0, -1.0), Terrain.MUD),
+        ((-0.45, -0.75), Terrain.MUD),
+        ((-1.0, -0.65), Terrain.FREE),
+        ((0.0, 0.0), Terrain.FREE),
+        ((-2.07, 0.0), Terrain.OBSTACLE),  # cell centre outside the arena bounds
+        ((1.95, 1.95), Terrain.FREE),
+    ],
+)
+def test_truth_raster_classes_at_sample_points(xy, terrain):
+    info = _info()
+    spec = grid_spec_for(info)
+    truth = rasterise(info, spec)
+    cell = tuple(spec.world_to_cell(np.array(xy)))
+    assert truth.terrain()[cell] == terrain
+    assert truth.occupancy[cell] == (OCCUPIED if terrain == Terrain.OBSTACLE else FREE)
+    assert truth.water[cell] == (terrain == Terrain.WATER)
+    assert truth.ct[cell] == pytest.approx(0.4 if terrain == Terrain.MUD else 1.0)
+
+
+def test_truth_raster_is_fully_observed_and_matches_cell_centre_tests():
+    info = _info()
+    spec = grid_spec_for(info)
+    truth = rasterise(info, spec)
+    assert truth.observed.all() and truth.known_fraction() == 1.0
+    iy, ix = np.indices(spec.shape)
+    centres = spec.cell_to_world(np.stack([iy, ix], axis=-1))
+    np.testing.assert_array_equal(truth.water, info.water_at(centres))
+    blocked = info.obstacle_at(centres) | ~info.in_bounds(centres)
+    np.testing.assert_array_equal(truth.occupancy == OCCUPIED, blocked)
+    np.testing.assert_array_equal(arena_mask(info, spec), info.in_bounds(centres))
+    assert not arena_mask(info, spec)[:, 0].any()  # the snapped-out column
