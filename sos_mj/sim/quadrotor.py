@@ -1,0 +1,127 @@
+"""Cascaded flight controller of the Crazyflie: position → velocity → attitude → moments.
+
+The outer loops turn an xy position or velocity setpoint at a fixed height into a
+desired acceleration; the thrust vector m(a + g) fixes the desired body z axis
+and collective thrust; a geometric attitude controller on SO(3) (Lee, Leok and
+McClamroch, CDC 2010) turns the attitude error into body moments. It runs every
+physics step, as the Crazyflie's own attitude loop runs at 500 Hz.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+MASS = 0.027  # kg
+INERTIA = (2.3951e-5, 2.3951e-5, 3.2347e-5)  # kg·m²
+GRAVITY = 9.81  # m/s²
+THRUST_MAX = 0.58  # N, actuator range
+MOMENT_MAX = (0.006, 0.006, 0.0015)  # N·m, actuator ranges
+
+
+@dataclasses.dataclass(frozen=True)
+class FlightGains:
+    """Loop gains; defaults give a 3 m step in < 3 s with < 10 % overshoot."""
+
+    kp_xy: float = 3.0  # 1/s, position → velocity
+    kp_z: float = 4.0  # 1/s
+    kv_xy: float = 6.0  # 1/s, velocity → acceleration
+    kv_z: float = 8.0  # 1/s
+    a_max: float = 4.0  # m/s², horizontal acceleration limit (about 22° tilt)
+    v_max: float = 1.5  # m/s, horizontal speed limit (3 × the UGV's cruise, paper Sec. VI)
+    vz_max: float = 1.0  # m/s
+    k_att: float = 0.015  # N·m/rad: ω_n ≈ 25 rad/s on the Crazyflie's inertia
+    k_rate: float = 0.0011  # N·m·s/rad: damping ratio ≈ 0.9
+
+
+@dataclasses.dataclass(frozen=True)
+class Setpoint:
+    """Either a position (xy) or a velocity (xy) target, at height z (m)."""
+
+    z: float
+    xy: tuple[float, float] | None = None  # m
+    vxy: tuple[float, float] | None = None  # m/s
+    yaw: float = 0.0  # rad
+
+
+def desired_velocity(pos, setpoint: Setpoint, gains: FlightGains) -> tuple[float, float, float]:
+    """Velocity command (m/s) from the position (3,) m and the setpoint."""
+    if setpoint.xy is not None:
+        vx = gains.kp_xy * (setpoint.xy[0] - pos[0])
+        vy = gains.kp_xy * (setpoint.xy[1] - pos[1])
+    elif setpoint.vxy is not None:
+        vx, vy = float(setpoint.vxy[0]), float(setpoint.vxy[1])
+    else:
+        vx = vy = 0.0
+    speed = math.hypot(vx, vy)
+    if speed > gains.v_max:
+        vx, vy = vx * gains.v_max / speed, vy * gains.v_max / speed
+    vz = _clip(gains.kp_z * (setpoint.z - pos[2]), gains.vz_max)
+    return vx, vy, vz
+
+
+def control(pos, vel, quat, gyro, setpoint: Setpoint, gains: FlightGains = FlightGains()) -> list[float]:
+    """Actuator controls [thrust N, roll, pitch, yaw moments N·m].
+
+    pos, vel: world position (3,) m and velocity (3,) m/s; quat: body orientation
+    [w, x, y, z]; gyro: body angular velocity (3,) rad/s. Scalar arithmetic on
+    purpose: it runs every physics step, where numpy's per-call cost dominates.
+    """
+    vx, vy, vz = desired_velocity(pos, setpoint, gains)
+    ax, ay = gains.kv_xy * (vx - vel[0]), gains.kv_xy * (vy - vel[1])
+    a_norm = math.hypot(ax, ay)
+    if a_norm > gains.a_max:
+        ax, ay = ax * gains.a_max / a_norm, ay * gains.a_max / a_norm
+    az = gains.kv_z * (vz - vel[2])
+    force = (MASS * ax, MASS * ay, MASS * (az + GRAVITY))
+    rot = _quat_to_mat(quat)
+    body_z = (rot[0][2], rot[1][2], rot[2][2])
+    thrust = min(max(_dot(force, body_z), 0.0), THRUST_MAX)
+    rot_des = _desired_rotation(force, setpoint.yaw)
+    err = _attitude_error(rot_des, rot)
+    jw = (INERTIA[0] * gyro[0], INERTIA[1] * gyro[1], INERTIA[2] * gyro[2])
+    gyro_term = _cross(gyro, jw)
+    moments = [
+        _clip(-gains.k_att * err[i] - gains.k_rate * gyro[i] + gyro_term[i], MOMENT_MAX[i])
+        for i in range(3)
+    ]
+    return [thrust, *moments]
+
+
+def _attitude_error(rd, r) -> tuple[float, float, float]:
+    """vee(R_dᵀR − RᵀR_d) / 2 for row-major 3×3 nested sequences."""
+    # e = R_dᵀR − (R_dᵀR)ᵀ, so only m = R_dᵀR is needed
+    m = [[sum(rd[k][i] * r[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
+    return (0.5 * (m[2][1] - m[1][2]), 0.5 * (m[0][2] - m[2][0]), 0.5 * (m[1][0] - m[0][1]))
+
+
+def _desired_rotation(force, yaw: float):
+    """Rows of R_d: body z along the force, body x as close to the heading as possible."""
+    fn = max(math.sqrt(_dot(force, force)), 1e-9)
+    z = (force[0] / fn, force[1] / fn, force[2] / fn)
+    y = _cross(z, (math.cos(yaw), math.sin(yaw), 0.0))
+    yn = math.sqrt(_dot(y, y))
+    y = (y[0] / yn, y[1] / yn, y[2] / yn)
+    x = _cross(y, z)
+    return ((x[0], y[0], z[0]), (x[1], y[1], z[1]), (x[2], y[2], z[2]))
+
+
+def _quat_to_mat(q):
+    w, x, y, z = float(q[0]), float(q[1]), float(q[2]), float(q[3])
+    return (
+        (1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)),
+        (2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)),
+        (2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)),
+    )
+
+
+def _dot(a, b) -> float:
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def _cross(a, b) -> tuple[float, float, float]:
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _clip(value: float, bound: float) -> float:
+    return min(max(value, -bound), bound)

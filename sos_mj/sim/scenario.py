@@ -1,0 +1,363 @@
+"""Scenario files: MJCF arenas that users author, loaded into a full sos_mj world.
+
+A scenario is plain MJCF (see README, "Scenario format"). :func:`load_scenario`
+reads it, checks it, extracts its :class:`~sos_mj.sim.semantics.ScenarioInfo`,
+and :func:`build_world` composes the simulated world: both robots attached at
+``start``, mud and water physics and looks, arena walls, lights, cameras and
+the solver settings below.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from sos_mj.sim import groups, mud, paths, rosbot
+from sos_mj.sim.semantics import Footprint, MudPatch, ScenarioInfo
+
+# Solver settings of every sos_mj world (documented in README, "Physics").
+TIMESTEP = 0.002  # s; divides the 0.1 s control period
+INTEGRATOR = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+AIR_DENSITY = 1.225  # kg/m³, sea level
+AIR_VISCOSITY = 1.8e-5  # Pa·s
+
+DEFAULT_CT = 0.5  # C_t of a mud geom without a ct_<name> numeric
+SLAB = 0.0005  # m, half thickness of the mud and water slabs laid on the floor
+WALL_HEIGHT = 0.3  # m, arena boundary walls
+WALL_THICKNESS = 0.05  # m
+UAV_PERCH = 0.0425 + 0.068 + 0.04 + 0.0105  # m, Crazyflie body resting on the ROSbot's LiDAR
+
+# Collision bits: bit 0 the world and the UGV, bit 1 the UAV (contype 2, conaffinity 1).
+WORLD_CONTYPE, WORLD_CONAFFINITY = 1, 3
+
+
+class ScenarioError(ValueError):
+    """A scenario file that cannot be used; the message is one line for the user."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Scenario:
+    """A loaded scenario: its source spec (unmodified) and its semantics."""
+
+    path: Path
+    info: ScenarioInfo
+    xml: str
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Read and check a scenario file; raise ScenarioError with a one-line reason."""
+    path = Path(path)
+    if not path.is_file():
+        raise ScenarioError(f"{path}: no such file")
+    text = path.read_text()
+    try:
+        ET.fromstring(text)
+    except ET.ParseError as err:
+        line, col = err.position
+        raise ScenarioError(f"{path}: malformed XML at line {line}, column {col}") from None
+    try:
+        spec = mujoco.MjSpec.from_string(text)
+        model = spec.compile()
+    except Exception as err:  # MuJoCo raises ValueError with the parser's reason
+        reason = " ".join(str(err).split())
+        raise ScenarioError(f"{path}: invalid MJCF: {reason}") from None
+    info = _extract_info(model, path.stem)
+    _check_info(info)
+    return Scenario(path=path, info=info, xml=text)
+
+
+def _extract_info(model: mujoco.MjModel, default_name: str) -> ScenarioInfo:
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    name = model.names[: model.names.index(b"\0")].decode() or default_name
+    bounds = _arena_bounds(model, data)
+    start, goal = _site_xy(model, data, "start"), _site_xy(model, data, "goal")
+    start_yaw = _yaw_of_xmat(data.site("start").xmat)
+    cts = _ct_numerics(model)
+    obstacles, muds, waters = [], [], []
+    for gid in range(model.ngeom):
+        gname = model.geom(gid).name
+        if gname == "floor":
+            continue
+        if gname.startswith("mud"):
+            ct = cts.pop(gname, DEFAULT_CT)
+            muds.append(MudPatch(_footprint(model, data, gid), ct))
+        elif gname.startswith("water"):
+            waters.append(_footprint(model, data, gid))
+        elif gname.startswith("obstacle") or _collides(model, gid):
+            obstacles.append(_footprint(model, data, gid))
+    if cts:
+        raise ScenarioError(f"numeric ct_{next(iter(cts))} names no mud geom")
+    return ScenarioInfo(
+        name=name,
+        bounds=bounds,
+        start=(start[0], start[1], start_yaw),
+        goal=goal,
+        obstacles=tuple(obstacles),
+        mud=tuple(muds),
+        water=tuple(waters),
+    )
+
+
+def _arena_bounds(model, data) -> tuple[float, float, float, float]:
+    if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "floor") < 0:
+        raise ScenarioError("missing geom 'floor'")
+    floor = data.geom("floor")
+    gtype = model.geom("floor").type[0]
+    if gtype == mujoco.mjtGeom.mjGEOM_PLANE:
+        hx, hy = model.geom("floor").size[:2]
+    elif gtype == mujoco.mjtGeom.mjGEOM_HFIELD:
+        hx, hy = model.hfield_size[model.geom("floor").dataid[0]][:2]
+    else:
+        raise ScenarioError("geom 'floor' must be a plane or an hfield")
+    if hx <= 0 or hy <= 0:
+        raise ScenarioError("geom 'floor' needs positive x and y half-sizes (an infinite plane has none)")
+    cx, cy = floor.xpos[:2]
+    return (float(cx - hx), float(cx + hx), float(cy - hy), float(cy + hy))
+
+
+def _site_xy(model, data, name: str) -> tuple[float, float]:
+    if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, name) < 0:
+        raise ScenarioError(f"missing site '{name}'")
+    x, y = data.site(name).xpos[:2]
+    return float(x), float(y)
+
+
+def _yaw_of_xmat(xmat) -> float:
+    r = np.asarray(xmat).reshape(3, 3)
+    return float(math.atan2(r[1, 0], r[0, 0]))
+
+
+def _ct_numerics(model) -> dict[str, float]:
+    cts = {}
+    for nid in range(model.nnumeric):
+        num = model.numeric(nid)
+        if not num.name.startswith("ct_"):
+            continue
+        if len(num.data) != 1:
+            raise ScenarioError(f"numeric {num.name} must hold one value")
+        ct = float(num.data[0])
+        if not 0.0 < ct <= 1.0:
+            raise ScenarioError(f"numeric {num.name}: C_t = {ct:g} is outside (0, 1]")
+        cts[num.name[3:]] = ct
+    return cts
+
+
+def _collides(model, gid: int) -> bool:
+    return bool(model.geom_contype[gid] or model.geom_conaffinity[gid])
+
+
+def _footprint(model, data, gid: int) -> Footprint:
+    """Ground footprint of geom gid; only rotations about z (or lying capsules)."""
+    name = model.geom(gid).name or f"geom{gid}"
+    G = mujoco.mjtGeom
+    gtype = G(int(model.geom_type[gid]))
+    size = model.geom_size[gid]
+    rot = data.geom_xmat[gid].reshape(3, 3)
+    pos = data.geom_xpos[gid]
+    center = (float(pos[0]), float(pos[1]))
+    axis_z = rot[:, 2]
+    upright = abs(abs(axis_z[2]) - 1.0) < 1e-6
+    yaw = _yaw_of_xmat(rot) if upright else 0.0
+    if gtype == G.mjGEOM_CAPSULE and abs(axis_z[2]) < 1e-6:
+        yaw = math.atan2(axis_z[1], axis_z[0])
+        top = pos[2] + size[0]
+        return Footprint(name, "capsule", center, yaw, (float(size[1]), float(size[0])), float(top))
+    if not upright:
+        raise ScenarioError(f"geom '{name}': only rotations about the z axis are supported")
+    if gtype == G.mjGEOM_BOX:
+        return Footprint(name, "box", center, yaw, (float(size[0]), float(size[1])), float(pos[2] + size[2]))
+    if gtype in (G.mjGEOM_CYLINDER, G.mjGEOM_CAPSULE):
+        top = pos[2] + size[1] + (size[0] if gtype == G.mjGEOM_CAPSULE else 0.0)
+        return Footprint(name, "ellipse", center, 0.0, (float(size[0]),) * 2, float(top))
+    if gtype == G.mjGEOM_SPHERE:
+        return Footprint(name, "ellipse", center, 0.0, (float(size[0]),) * 2, float(pos[2] + size[0]))
+    if gtype == G.mjGEOM_ELLIPSOID:
+        return Footprint(name, "ellipse", center, yaw, (float(size[0]), float(size[1])), float(pos[2] + size[2]))
+    raise ScenarioError(f"geom '{name}': type {gtype.name[7:].lower()} is not supported in scenarios")
+
+
+def _check_info(info: ScenarioInfo) -> None:
+    for label, xy in (("start", info.start[:2]), ("goal", info.goal)):
+        point = np.asarray(xy)
+        if not info.in_bounds(point):
+            raise ScenarioError(f"{label} ({xy[0]:g}, {xy[1]:g}) is outside the arena")
+        for shape in info.obstacles:
+            if shape.contains(point, pad=rosbot.RADIUS):
+                raise ScenarioError(f"{label} ({xy[0]:g}, {xy[1]:g}) is inside obstacle '{shape.name}'")
+        for shape in info.water:
+            if shape.contains(point, pad=rosbot.RADIUS):
+                raise ScenarioError(f"{label} ({xy[0]:g}, {xy[1]:g}) is inside water '{shape.name}'")
+
+
+# ---------------------------------------------------------------------------------------------
+# World composition
+
+
+@dataclasses.dataclass(frozen=True)
+class WorldOptions:
+    """Choices for composing a world from a scenario."""
+
+    with_uav: bool = True  # attach the Crazyflie (particle worlds leave it out)
+    walls: bool = True  # add the arena's boundary walls
+
+
+def build_world(scenario: Scenario, options: WorldOptions = WorldOptions()) -> mujoco.MjSpec:
+    """The full simulated world of a scenario, as an uncompiled MjSpec."""
+    spec = mujoco.MjSpec.from_string(scenario.xml)
+    info = scenario.info
+    _set_options(spec)
+    _add_assets(spec)
+    _style_scenario_geoms(spec, info)
+    if options.walls:
+        _add_walls(spec, info)
+    _add_lights_and_cameras(spec, info)
+    _attach_rosbot(spec, info)
+    if options.with_uav:
+        _attach_crazyflie(spec, info)
+    return spec
+
+
+def compile_world(scenario: Scenario, options: WorldOptions = WorldOptions()) -> mujoco.MjModel:
+    return build_world(scenario, options).compile()
+
+
+def _set_options(spec: mujoco.MjSpec) -> None:
+    opt = spec.option
+    opt.timestep = TIMESTEP
+    opt.integrator = INTEGRATOR
+    opt.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    opt.solver = mujoco.mjtSolver.mjSOL_NEWTON
+    opt.iterations = 50
+    opt.tolerance = 1e-10
+    opt.density = AIR_DENSITY
+    opt.viscosity = AIR_VISCOSITY
+    spec.visual.global_.offwidth = 1920
+    spec.visual.global_.offheight = 1080
+    spec.visual.quality.shadowsize = 2048
+    spec.visual.headlight.ambient = [0.35, 0.35, 0.35]
+    spec.visual.headlight.diffuse = [0.5, 0.5, 0.5]
+    spec.visual.headlight.specular = [0.0, 0.0, 0.0]
+
+
+def _add_assets(spec: mujoco.MjSpec) -> None:
+    spec.add_texture(
+        name="sos_floor_tex",
+        type=mujoco.mjtTexture.mjTEXTURE_2D,
+        builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER,
+        rgb1=[0.78, 0.76, 0.70],
+        rgb2=[0.72, 0.70, 0.64],
+        width=256,
+        height=256,
+    )
+    floor = spec.add_material(name="sos_floor", texrepeat=[1, 1], texuniform=True)
+    floor.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = "sos_floor_tex"
+    spec.add_material(name="sos_obstacle", rgba=[0.30, 0.30, 0.32, 1])
+    spec.add_material(name="sos_mud", rgba=[0.85, 0.45, 0.65, 1])
+    spec.add_material(name="sos_water", rgba=[0.15, 0.40, 0.90, 0.85])
+    spec.add_material(name="sos_goal", rgba=[0.10, 0.80, 0.20, 0.6])
+
+
+def _style_scenario_geoms(spec: mujoco.MjSpec, info: ScenarioInfo) -> None:
+    mud_ct = {p.footprint.name: p.ct for p in info.mud}
+    water = {w.name for w in info.water}
+    obstacles = {o.name for o in info.obstacles}
+    for geom in spec.geoms:
+        if geom.name == "floor":
+            geom.group, geom.contype, geom.conaffinity = groups.FLOOR, WORLD_CONTYPE, WORLD_CONAFFINITY
+            geom.material = "sos_floor"
+        elif geom.name in mud_ct:
+            _flatten(geom)
+            geom.group, geom.contype, geom.conaffinity = groups.TERRAIN, WORLD_CONTYPE, WORLD_CONAFFINITY
+            geom.priority, geom.condim = mud.MUD_PRIORITY, mud.MUD_CONDIM
+            geom.friction = [mud.MUD_SLIDING, mud.MUD_TORSION, mud.rolling_friction_for(mud_ct[geom.name])]
+            geom.material = "sos_mud"
+            # paler for milder mud, so a video shows C_t at a glance
+            shade = mud_ct[geom.name]
+            geom.rgba = [0.85 - 0.25 * (1 - shade), 0.45 + 0.3 * shade, 0.65, 1]
+        elif geom.name in water:
+            _flatten(geom)
+            geom.group, geom.contype, geom.conaffinity = groups.TERRAIN, 0, 0
+            geom.material = "sos_water"
+        elif geom.name in obstacles:
+            geom.group, geom.contype, geom.conaffinity = groups.OBSTACLE, WORLD_CONTYPE, WORLD_CONAFFINITY
+            geom.material = geom.material or "sos_obstacle"
+
+
+def _flatten(geom) -> None:
+    """Lay a mud or water geom on the floor as a thin slab the wheels roll onto."""
+    geom.pos = [geom.pos[0], geom.pos[1], SLAB]
+    if geom.type == mujoco.mjtGeom.mjGEOM_BOX:
+        geom.size = [geom.size[0], geom.size[1], SLAB]
+    elif geom.type == mujoco.mjtGeom.mjGEOM_CYLINDER:
+        geom.size = [geom.size[0], SLAB, 0]
+    elif geom.type in (mujoco.mjtGeom.mjGEOM_SPHERE, mujoco.mjtGeom.mjGEOM_ELLIPSOID):
+        rx = geom.size[0]
+        ry = geom.size[1] if geom.type == mujoco.mjtGeom.mjGEOM_ELLIPSOID else rx
+        geom.type = mujoco.mjtGeom.mjGEOM_ELLIPSOID
+        geom.size = [rx, ry, SLAB]
+
+
+def _add_walls(spec: mujoco.MjSpec, info: ScenarioInfo) -> None:
+    x0, x1, y0, y1 = info.bounds
+    t, h = WALL_THICKNESS, WALL_HEIGHT
+    cx, cy = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
+    hx, hy = 0.5 * (x1 - x0) + 2 * t, 0.5 * (y1 - y0)
+    walls = {
+        "boundary_north": ([cx, y1 + t, h], [hx, t, h]),
+        "boundary_south": ([cx, y0 - t, h], [hx, t, h]),
+        "boundary_east": ([x1 + t, cy, h], [t, hy, h]),
+        "boundary_west": ([x0 - t, cy, h], [t, hy, h]),
+    }
+    for name, (pos, size) in walls.items():
+        spec.worldbody.add_geom(
+            name=name, type=mujoco.mjtGeom.mjGEOM_BOX, pos=pos, size=size,
+            group=groups.OBSTACLE, contype=WORLD_CONTYPE, conaffinity=WORLD_CONAFFINITY,
+            material="sos_obstacle", rgba=[0.45, 0.45, 0.48, 1],
+        )
+
+
+def _add_lights_and_cameras(spec: mujoco.MjSpec, info: ScenarioInfo) -> None:
+    x0, x1, y0, y1 = info.bounds
+    cx, cy = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
+    spec.worldbody.add_light(
+        name="sun", pos=[cx, cy, 10], dir=[0.2, 0.3, -1], type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL,
+        diffuse=[0.6, 0.6, 0.6], castshadow=False,
+    )
+    # top-down: fit the arena (with walls) in a 4:3 frame
+    fovy = 45.0
+    aspect = 4.0 / 3.0
+    half_w, half_d = 0.5 * (x1 - x0) + 0.2, 0.5 * (y1 - y0) + 0.2
+    tan = math.tan(math.radians(fovy / 2))
+    height = max(half_d / tan, half_w / (aspect * tan))
+    spec.worldbody.add_camera(name="overview", pos=[cx, cy, height], quat=[1, 0, 0, 0], fovy=fovy)
+    spec.worldbody.add_site(
+        name="goal_marker", type=mujoco.mjtGeom.mjGEOM_CYLINDER, pos=[*info.goal, 0.002],
+        size=[0.2, 0.002, 0], material="sos_goal", group=groups.ROBOT_VISUAL,
+    )
+
+
+def _attach_rosbot(spec: mujoco.MjSpec, info: ScenarioInfo) -> None:
+    robot = mujoco.MjSpec.from_file(str(paths.ROSBOT_XML))
+    x, y, yaw = info.start
+    lift = 2 * SLAB if info.ct_at(np.array([x, y])) < 1.0 else 0.0
+    frame = spec.worldbody.add_frame(pos=[x, y, lift], quat=_yaw_quat(yaw))
+    body = frame.attach_body(robot.body("base"), "rosbot/", "")
+    # chase camera: behind and above, looking along the robot's heading
+    body.add_camera(name="chase", pos=[-1.1, 0, 0.75], xyaxes=[0, -1, 0, 0.55, 0, 0.83], fovy=60)
+
+
+def _attach_crazyflie(spec: mujoco.MjSpec, info: ScenarioInfo) -> None:
+    quad = mujoco.MjSpec.from_file(str(paths.CRAZYFLIE_XML))
+    x, y, yaw = info.start
+    frame = spec.worldbody.add_frame(pos=[x, y, UAV_PERCH - 0.1], quat=_yaw_quat(yaw))
+    frame.attach_body(quad.body("body"), "crazyflie/", "")
+
+
+def _yaw_quat(yaw: float) -> list[float]:
+    return [math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)]
