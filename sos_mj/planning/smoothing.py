@@ -1,0 +1,204 @@
+"""Line-of-sight smoothing of a grid path into few waypoints (paper Sec. V-E.2).
+
+The A* path is a chain of cell centres; the UGV gets only a handful of
+waypoints (limited bandwidth, Sec. III), so the chain is shortened greedily:
+from each kept point, jump to the farthest later point whose straight segment
+is *visible* and no costlier than the stretch of path it replaces.
+
+Segments are integrated exactly against the piecewise-constant cost map: the
+segment is split where it crosses grid lines and each piece is charged its
+length times its cell's cost (m of free-floor travel, as in :mod:`astar`).
+A segment that touches an impassable or off-grid cell, even only at a corner,
+costs ``inf``; this matches A*'s ban on cutting corners, so an A* path
+integrates to its A* cost (up to rounding) and smoothing can never raise the cost or
+cross water or obstacles.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from sos_mj.planning.grid import GridSpec
+
+# Candidate shortcuts evaluated in one vectorised batch; bounds the memory of
+# the padded crossing arrays (batch × crossings × 4 × 2 ints).
+SHORTCUT_BATCH = 128
+
+# Breakpoints closer than this (fraction of the segment) are one crossing: a
+# segment through a grid vertex must not leave a sliver piece in a corner cell.
+T_MERGE = 1e-9
+# Offset (cells) used to find every cell whose closed square holds a point.
+TOUCH_EPS = 1e-9
+# Relative slack when comparing a shortcut's cost with the piece it replaces,
+# so a collinear shortcut is not refused over float rounding.
+COST_RTOL = 1e-9
+
+
+def segment_costs(
+    cost: np.ndarray, spec: GridSpec, starts: np.ndarray, ends: np.ndarray
+) -> np.ndarray:
+    """Integral of ``cost`` (ny, nx, per metre) along each segment, (n,).
+
+    starts, ends: (n, 2) or broadcastable to it, world m. A segment that
+    touches an impassable or off-grid cell costs ``inf``.
+    """
+    starts, ends = np.broadcast_arrays(np.atleast_2d(starts), np.atleast_2d(ends))
+    trav = _Traversal(spec, starts.astype(float), ends.astype(float))
+    padded = _padded_cost(cost)
+    blocked = np.zeros(len(starts), dtype=bool)
+    checks = ((trav.touch_cells, trav.touch_valid), (trav.piece_cells, trav.piece_valid))
+    for cells, valid in checks:
+        impassable = ~np.isfinite(_lookup(padded, cells)) & valid
+        blocked |= impassable.reshape(len(starts), -1).any(axis=1)
+    # Zero the padding and blocked rows before multiplying: 0 · inf would be NaN.
+    charge = trav.piece_valid & ~blocked[:, None]
+    piece_cost = np.where(charge, _lookup(padded, trav.piece_cells), 0.0)
+    total = (trav.piece_lengths * piece_cost).sum(axis=1)
+    return np.where(blocked, np.inf, total)
+
+
+def segment_cost(cost: np.ndarray, spec: GridSpec, a: np.ndarray, b: np.ndarray) -> float:
+    """Integral of ``cost`` along one segment ``a``→``b`` (2,) m; see :func:`segment_costs`."""
+    return float(segment_costs(cost, spec, a, b)[0])
+
+
+def segment_pieces(spec: GridSpec, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Split the segment ``a``→``b`` (2,) m at grid lines.
+
+    Returns the cell (p, 2) int ``[iy, ix]`` under each piece and the piece
+    lengths (p,) m, in order from ``a``; lengths sum to ‖b − a‖.
+    """
+    trav = _Traversal(spec, np.atleast_2d(a).astype(float), np.atleast_2d(b).astype(float))
+    valid = trav.piece_valid[0]
+    return trav.piece_cells[0][valid], trav.piece_lengths[0][valid]
+
+
+def touched_cells(spec: GridSpec, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Cells (q, 2) ``[iy, ix]`` whose closed square the segment ``a``→``b`` meets.
+
+    This is the supercover: the cells the segment runs through plus those it
+    only grazes at a grid vertex.
+    """
+    trav = _Traversal(spec, np.atleast_2d(a).astype(float), np.atleast_2d(b).astype(float))
+    cells = np.concatenate(
+        [trav.piece_cells[0][trav.piece_valid[0]], trav.touch_cells[0][trav.touch_valid[0]]]
+    )
+    return np.unique(cells, axis=0)
+
+
+def path_cost_world(cost: np.ndarray, spec: GridSpec, waypoints_xy: np.ndarray) -> float:
+    """Integral of ``cost`` along the polyline ``waypoints_xy`` (k, 2) m.
+
+    Returns m of equivalent free-floor travel; ``inf`` if any segment touches
+    an impassable or off-grid cell; 0 for a single point on a passable cell.
+    """
+    points = np.asarray(waypoints_xy, dtype=float)
+    if len(points) == 1:
+        points = np.concatenate([points, points])
+    return float(segment_costs(cost, spec, points[:-1], points[1:]).sum())
+
+
+def smooth_path(cost: np.ndarray, spec: GridSpec, path_xy: np.ndarray) -> np.ndarray:
+    """Greedy farthest-visible shortening of ``path_xy`` (k, 2) m to (m, 2), m ≤ k.
+
+    The result is a subsequence of ``path_xy`` keeping both ends. Each kept
+    segment touches no impassable cell and costs no more (up to float
+    rounding) than the stretch of path it replaces, so the smoothed cost never
+    exceeds :func:`path_cost_world` of the input.
+    """
+    points = np.asarray(path_xy, dtype=float)
+    if len(points) <= 2:
+        return points.copy()
+    step_costs = segment_costs(cost, spec, points[:-1], points[1:])
+    cumulative = np.concatenate([[0.0], np.cumsum(step_costs)])
+    kept = [0]
+    while kept[-1] < len(points) - 1:
+        kept.append(_farthest_acceptable(cost, spec, points, cumulative, kept[-1]))
+    return points[kept]
+
+
+def _farthest_acceptable(
+    cost: np.ndarray, spec: GridSpec, points: np.ndarray, cumulative: np.ndarray, i: int
+) -> int:
+    """Largest j > i whose shortcut i→j is visible and no costlier than the path i..j."""
+    for hi in range(len(points) - 1, i + 1, -SHORTCUT_BATCH):
+        js = np.arange(hi, max(hi - SHORTCUT_BATCH, i + 1), -1)
+        shortcut = segment_costs(cost, spec, points[i], points[js])
+        replaced = cumulative[js] - cumulative[i]
+        ok = np.isfinite(shortcut) & (shortcut <= replaced + COST_RTOL * np.maximum(1.0, replaced))
+        if ok.any():
+            return int(js[np.argmax(ok)])
+    # The next point is always kept: the input path itself is the fallback.
+    return i + 1
+
+
+class _Traversal:
+    """Exact grid traversal of n segments at once, padded to the longest one.
+
+    Attributes (P = most breakpoints of any segment):
+    piece_cells (n, P-1, 2) ``[iy, ix]``, piece_lengths (n, P-1) m and
+    piece_valid (n, P-1) for the pieces between consecutive breakpoints;
+    touch_cells (n, 4P, 2) and touch_valid (n, 4P) for the cells around each
+    breakpoint, which catch vertex grazes.
+    """
+
+    def __init__(self, spec: GridSpec, starts: np.ndarray, ends: np.ndarray) -> None:
+        origin = np.asarray(spec.origin, dtype=float)
+        ua = (starts - origin) / spec.res
+        d = (ends - origin) / spec.res - ua
+        ts = _breakpoints(ua, d)
+        t_valid = np.isfinite(ts)
+        t_safe = np.where(t_valid, ts, 1.0)
+
+        self.piece_valid = t_valid[:, 1:]
+        t_mid = 0.5 * (t_safe[:, :-1] + t_safe[:, 1:])
+        self.piece_cells = _cells_at(ua[:, None, :] + d[:, None, :] * t_mid[..., None])
+        seg_len = spec.res * np.hypot(d[:, 0], d[:, 1])
+        self.piece_lengths = np.diff(t_safe, axis=1) * seg_len[:, None]
+
+        points = ua[:, None, :] + d[:, None, :] * t_safe[..., None]
+        offsets = TOUCH_EPS * np.array([[-1.0, -1.0], [-1.0, 1.0], [1.0, -1.0], [1.0, 1.0]])
+        near = points[:, :, None, :] + offsets
+        self.touch_cells = _cells_at(near).reshape(len(ua), -1, 2)
+        self.touch_valid = np.repeat(t_valid, 4, axis=1)
+
+
+def _breakpoints(ua: np.ndarray, d: np.ndarray) -> np.ndarray:
+    """Sorted parameters (n, P) in [0, 1] where segments ua + t·d cross grid lines.
+
+    Each row starts at 0 and ends at 1, then ``inf`` padding. Crossings within
+    ``T_MERGE`` of each other (a segment through a grid vertex) are merged.
+    """
+    lo, hi = np.minimum(ua, ua + d), np.maximum(ua, ua + d)
+    first_line = np.floor(lo) + 1.0
+    n_lines = np.maximum(np.ceil(hi) - first_line, 0).astype(np.int64)
+    crossings = [np.zeros((len(ua), 1))]
+    for axis in range(2):
+        k = np.arange(n_lines[:, axis].max(initial=0))
+        lines = first_line[:, axis, None] + k
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (lines - ua[:, axis, None]) / d[:, axis, None]
+        crossings.append(np.where(k < n_lines[:, axis, None], t, np.inf))
+    crossings.append(np.ones((len(ua), 1)))
+    ts = np.sort(np.concatenate(crossings, axis=1), axis=1)
+    with np.errstate(invalid="ignore"):  # inf - inf in the padding
+        merged = np.diff(ts, axis=1) <= T_MERGE
+    ts[:, 1:][merged] = np.inf
+    return np.sort(ts, axis=1)
+
+
+def _cells_at(grid_xy: np.ndarray) -> np.ndarray:
+    """Cells (..., 2) ``[iy, ix]`` under points (..., 2) in grid units, x then y."""
+    return np.floor(grid_xy).astype(np.int64)[..., ::-1]
+
+
+def _padded_cost(cost: np.ndarray) -> np.ndarray:
+    """``cost`` with a one-cell ``inf`` border standing for everything off the grid."""
+    return np.pad(np.asarray(cost, dtype=float), 1, constant_values=np.inf)
+
+
+def _lookup(padded: np.ndarray, cells: np.ndarray) -> np.ndarray:
+    """Values of the padded map at cells (..., 2); off-grid cells read the inf border."""
+    iy = np.clip(cells[..., 0] + 1, 0, padded.shape[0] - 1)
+    ix = np.clip(cells[..., 1] + 1, 0, padded.shape[1] - 1)
+    return padded[iy, ix]

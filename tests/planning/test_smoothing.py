@@ -1,0 +1,130 @@
+import numpy as np
+import pytest
+from scipy import ndimage
+
+from sos_mj.planning.astar import plan
+from sos_mj.planning.grid import GridSpec
+from sos_mj.planning.smoothing import (
+    path_cost_world,
+    segment_cost,
+    segment_costs,
+    segment_pieces,
+    smooth_path,
+    touched_cells,
+)
+
+
+def blob_map(rng: np.random.Generator, shape=(40, 60)) -> np.ndarray:
+    """Obstacle and water blobs (grown seeds) and mud patches on free floor."""
+    cost = np.ones(shape)
+    mud = ndimage.binary_dilation(rng.random(shape) < 0.01, iterations=3)
+    cost[mud] = 1.0 / 0.4
+    blocked = ndimage.binary_dilation(rng.random(shape) < 0.008, iterations=3)
+    cost[blocked] = np.inf
+    return cost
+
+
+def densely_sampled_cells(spec: GridSpec, polyline: np.ndarray) -> np.ndarray:
+    """Cells under points every res/50 along the polyline (an independent check)."""
+    samples = []
+    for a, b in zip(polyline[:-1], polyline[1:], strict=True):
+        n = int(np.ceil(np.linalg.norm(b - a) / (spec.res / 50))) + 1
+        samples.append(a + np.linspace(0.0, 1.0, n)[:, None] * (b - a))
+    return spec.world_to_cell(np.concatenate(samples))
+
+
+def plan_on_blob_map(seed: int):
+    rng = np.random.default_rng(seed)
+    spec = GridSpec(origin=(-3.0, -2.0), res=0.1, shape=(40, 60))
+    cost = blob_map(rng)
+    free = np.argwhere(np.isfinite(cost))
+    while True:
+        start, goal = spec.cell_to_world(free[rng.choice(len(free), 2, replace=False)])
+        path = plan(cost, spec, start, goal)
+        if path is not None and len(path.cells) > 10:
+            return cost, spec, path
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_smoothed_path_never_crosses_impassable_and_never_costs_more(seed):
+    cost, spec, path = plan_on_blob_map(seed)
+    smoothed = smooth_path(cost, spec, path.xy)
+    cells = densely_sampled_cells(spec, smoothed)
+    assert spec.in_bounds(cells).all()
+    assert np.isfinite(cost[cells[:, 0], cells[:, 1]]).all()
+    assert path_cost_world(cost, spec, smoothed) <= path.cost * (1 + 1e-9)
+    assert len(smoothed) <= len(path.xy)
+    np.testing.assert_array_equal(smoothed[[0, -1]], path.xy[[0, -1]])
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_astar_polyline_integrates_to_its_astar_cost(seed):
+    cost, spec, path = plan_on_blob_map(seed)
+    assert path_cost_world(cost, spec, path.xy) == pytest.approx(path.cost, rel=1e-12)
+
+
+def test_empty_map_smooths_to_start_and_goal():
+    spec = GridSpec(origin=(0.0, 0.0), res=0.2, shape=(30, 50))
+    cost = np.ones(spec.shape)
+    path = plan(cost, spec, np.array([0.3, 0.5]), np.array([9.1, 4.7]))
+    smoothed = smooth_path(cost, spec, path.xy)
+    np.testing.assert_array_equal(smoothed, path.xy[[0, -1]])
+    # The straight line is shorter than the 8-connected staircase.
+    assert path_cost_world(cost, spec, smoothed) < path.cost
+
+
+def test_shortcut_through_costly_mud_is_refused():
+    spec = GridSpec(origin=(0.0, 0.0), res=1.0, shape=(7, 7))
+    cost = np.ones(spec.shape)
+    cost[1:6, 1:6] = 10.0
+    around = [(0, ix) for ix in range(7)] + [(iy, 6) for iy in range(1, 7)]
+    path_xy = spec.cell_to_world(np.array(around))
+    smoothed = smooth_path(cost, spec, path_xy)
+    np.testing.assert_array_equal(smoothed, spec.cell_to_world(np.array([[0, 0], [0, 6], [6, 6]])))
+
+
+def test_segment_between_diagonal_obstacles_is_blocked():
+    spec = GridSpec(origin=(0.0, 0.0), res=1.0, shape=(2, 2))
+    cost = np.ones(spec.shape)
+    cost[0, 1] = cost[1, 0] = np.inf
+    # The segment only grazes the blocked cells at the shared vertex (1, 1).
+    assert segment_cost(cost, spec, np.array([0.5, 0.5]), np.array([1.5, 1.5])) == np.inf
+    touched = {tuple(c) for c in touched_cells(spec, np.array([0.5, 0.5]), np.array([1.5, 1.5]))}
+    assert touched == {(0, 0), (0, 1), (1, 0), (1, 1)}
+
+
+def test_segment_integral_matches_dense_midpoint_rule():
+    rng = np.random.default_rng(3)
+    spec = GridSpec(origin=(1.0, -1.0), res=0.3, shape=(20, 20))
+    cost = rng.uniform(1.0, 3.0, spec.shape)
+    for _ in range(20):
+        a, b = rng.uniform([1.0, -1.0], [7.0, 5.0], size=(2, 2))
+        cells, lengths = segment_pieces(spec, a, b)
+        assert lengths.sum() == pytest.approx(np.linalg.norm(b - a))
+        n = 20000
+        mids = a + ((np.arange(n) + 0.5) / n)[:, None] * (b - a)
+        mc = spec.world_to_cell(mids)
+        dense = cost[mc[:, 0], mc[:, 1]].mean() * np.linalg.norm(b - a)
+        assert segment_cost(cost, spec, a, b) == pytest.approx(dense, rel=2e-3)
+
+
+def test_path_leaving_the_grid_costs_inf():
+    spec = GridSpec(origin=(0.0, 0.0), res=1.0, shape=(3, 3))
+    cost = np.ones(spec.shape)
+    assert path_cost_world(cost, spec, np.array([[0.5, 0.5], [4.5, 0.5]])) == np.inf
+    assert path_cost_world(cost, spec, np.array([[0.5, 0.5]])) == 0.0
+
+
+def test_batched_segment_costs_equal_one_at_a_time():
+    # Segments of very different lengths share one padded batch.
+    rng = np.random.default_rng(11)
+    spec = GridSpec(origin=(0.0, 0.0), res=0.25, shape=(24, 32))
+    cost = rng.uniform(1.0, 2.0, spec.shape)
+    cost[rng.random(spec.shape) < 0.03] = np.inf
+    starts = rng.uniform([0.0, 0.0], [8.0, 6.0], size=(40, 2))
+    ends = starts + rng.normal(0.0, 2.0, size=(40, 2)) * rng.random((40, 1))
+    ends[0] = starts[0]
+    batched = segment_costs(cost, spec, starts, ends)
+    single = [segment_cost(cost, spec, a, b) for a, b in zip(starts, ends, strict=True)]
+    np.testing.assert_allclose(batched, single, rtol=1e-12)
+    assert np.isinf(batched).any() and np.isfinite(batched).any()
