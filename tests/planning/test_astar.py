@@ -32,8 +32,10 @@ def dijkstra_reference(cost: np.ndarray, res: float, start, goal) -> float:
                         continue
                     if not np.isfinite(cost[jy, jx]):
                         continue
-                    if diy and dix and not (
-                        np.isfinite(cost[iy, jx]) and np.isfinite(cost[jy, ix])
+                    if (
+                        diy
+                        and dix
+                        and not (np.isfinite(cost[iy, jx]) and np.isfinite(cost[jy, ix]))
                     ):
                         continue
                     length = res * np.hypot(diy, dix)
