@@ -247,6 +247,10 @@ def _set_options(spec: mujoco.MjSpec) -> None:
 
 def _add_assets(spec: mujoco.MjSpec) -> None:
     spec.add_texture(
+        name="sos_sky", type=mujoco.mjtTexture.mjTEXTURE_SKYBOX, builtin=mujoco.mjtBuiltin.mjBUILTIN_GRADIENT,
+        rgb1=[0.55, 0.70, 0.90], rgb2=[0.15, 0.20, 0.30], width=256, height=1536,
+    )
+    spec.add_texture(
         name="sos_floor_tex",
         type=mujoco.mjtTexture.mjTEXTURE_2D,
         builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER,
@@ -349,7 +353,7 @@ def _attach_rosbot(spec: mujoco.MjSpec, info: ScenarioInfo) -> None:
     frame = spec.worldbody.add_frame(pos=[x, y, lift], quat=_yaw_quat(yaw))
     body = frame.attach_body(robot.body("base"), "rosbot/", "")
     # chase camera: behind and above, looking along the robot's heading
-    body.add_camera(name="chase", pos=[-1.1, 0, 0.75], xyaxes=[0, -1, 0, 0.55, 0, 0.83], fovy=60)
+    body.add_camera(name="chase", pos=[-1.8, 0, 1.0], xyaxes=[0, -1, 0, 0.252, 0, 0.968], fovy=60)
 
 
 def _attach_crazyflie(spec: mujoco.MjSpec, info: ScenarioInfo) -> None:

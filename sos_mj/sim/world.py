@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import logging
+from collections.abc import Callable
 from pathlib import Path
 
 import mujoco
@@ -105,16 +106,24 @@ class World:
 
     # --- stepping -------------------------------------------------------------------------
 
-    def step(self) -> None:
-        """Advance one control period; record water entries; raise on divergence."""
-        if self._uav is None or self.uav_setpoint is None:
-            if self._uav is not None:
-                self.data.ctrl[self._uav.act] = 0.0
+    def step(self, observer: Callable[[World], None] | None = None) -> None:
+        """Advance one control period; record water entries; raise on divergence.
+
+        ``observer(world)`` runs after every physics substep (a video recorder
+        samples frames on simulated time this way); it must not change the state.
+        """
+        flying = self._uav is not None and self.uav_setpoint is not None
+        if self._uav is not None and not flying:
+            self.data.ctrl[self._uav.act] = 0.0
+        if not flying and observer is None:
             mujoco.mj_step(self.model, self.data, nstep=self.substeps)
         else:
             for _ in range(self.substeps):
-                self.data.ctrl[self._uav.act] = self._uav.control(self.data, self.uav_setpoint)
+                if flying:
+                    self.data.ctrl[self._uav.act] = self._uav.control(self.data, self.uav_setpoint)
                 mujoco.mj_step(self.model, self.data)
+                if observer is not None:
+                    observer(self)
         self._check_health()
         self._check_water()
 

@@ -1,0 +1,56 @@
+"""``sos-mj demo``: the UGV drives a fixed command while the UAV takes off and hovers.
+
+A first look at the world: both robots, the scenario, the top-down and chase
+cameras side by side, written to ``renders/demo.mp4``.
+"""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+
+import numpy as np
+
+from sos_mj.render import video
+from sos_mj.sim import paths
+from sos_mj.sim.quadrotor import Setpoint
+from sos_mj.sim.world import World
+
+log = logging.getLogger(__name__)
+
+DEMO_SCENARIO = paths.SCENARIOS / "fig1_blocked.xml"
+HOVER_HEIGHT = 1.5  # m, the UAV's working altitude
+
+
+def run_demo(
+    out: Path = paths.RENDERS / "demo.mp4",
+    duration: float = 8.0,
+    fps: int = 30,
+    size: tuple[int, int] = (640, 480),
+) -> Path:
+    """Simulate ``duration`` s and write the video; returns its path."""
+    world = World.from_file(DEMO_SCENARIO)
+    cameras = [video.Camera(world.model, name, size) for name in ("overview", "chase")]
+    frames: list[np.ndarray] = []
+    frame_times = iter(np.arange(0.0, duration, 1.0 / fps))
+    next_frame = [next(frame_times)]
+
+    def record(w: World) -> None:
+        while next_frame[0] is not None and w.time >= next_frame[0] - 1e-9:
+            frames.append(video.side_by_side(*[c.render(w.data) for c in cameras]))
+            next_frame[0] = next(frame_times, None)
+
+    takeoff_xy = tuple(world.ugv_pose()[:2])
+    record(world)
+    while world.time < duration - 1e-9:
+        # a fixed gentle arc for the UGV; the UAV takes off over the start, hovers, then
+        # holds station a metre ahead of the UGV so the chase camera shows both
+        world.command_ugv(0.5, 0.15)
+        x, y, yaw = world.ugv_pose()
+        ahead = (x + np.cos(yaw), y + np.sin(yaw))
+        world.command_uav(Setpoint(z=HOVER_HEIGHT, xy=takeoff_xy if world.time < 3.0 else ahead))
+        world.step(observer=record)
+    for cam in cameras:
+        cam.close()
+    log.info("demo: UGV at %s, UAV at %s", np.round(world.ugv_pose(), 2), np.round(world.uav_position(), 2))
+    return video.write_video(frames, out, fps)
