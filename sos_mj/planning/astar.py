@@ -65,8 +65,7 @@ def edge_costs(cost: np.ndarray, res: float) -> np.ndarray:
         if diy and dix:
             corners_free = np.isfinite(shifted(diy, 0)) & np.isfinite(shifted(0, dix))
             out[d] = np.where(corners_free, out[d], np.inf)
-    # inf + finite is inf already; this only guards cells that are themselves impassable.
-    out[:, ~np.isfinite(cost)] = np.inf
+    # Steps into or out of an impassable cell are inf already: inf + c = inf for c >= 0.
     return out
 
 

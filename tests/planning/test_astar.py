@@ -76,6 +76,17 @@ def test_astar_cost_equals_dijkstra_on_random_grids(seed):
     assert path_edge_sum(cost, res, cells) == pytest.approx(total, rel=1e-12)
 
 
+@pytest.mark.parametrize("seed", range(3))
+def test_astar_stays_optimal_when_some_cells_are_cheaper_than_free_floor(seed):
+    # A heuristic of 1 x distance would overestimate here; c_min x distance must not.
+    rng = np.random.default_rng(100 + seed)
+    cost = rng.uniform(0.05, 3.0, size=(20, 26))
+    cost[rng.random(cost.shape) < 0.15] = np.inf
+    cost[0, 0] = cost[-1, -1] = 1.0
+    _, total = astar(cost, (0, 0), (19, 25), res=0.5)
+    assert total == pytest.approx(dijkstra_reference(cost, 0.5, (0, 0), (19, 25)), rel=1e-12)
+
+
 def test_several_seeds_include_reachable_pairs():
     # Guards the parametrised test above against comparing only "unreachable" cases.
     reachable = 0
