@@ -59,7 +59,8 @@ def load_scenario(path: str | Path) -> Scenario:
         ET.fromstring(text)
     except ET.ParseError as err:
         line, col = err.position
-        raise ScenarioError(f"{path}: malformed XML at line {line}, column {col}") from None
+        what = str(err).split(":")[0]
+        raise ScenarioError(f"{path}: malformed XML at line {line}, column {col}: {what}") from None
     try:
         spec = mujoco.MjSpec.from_string(text)
         model = spec.compile()

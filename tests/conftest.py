@@ -1,0 +1,25 @@
+"""Shared fixtures: EGL for rendering tests, and small scenario files."""
+
+import os
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import pytest  # noqa: E402
+
+from sos_mj.sim import scenario  # noqa: E402
+
+
+@pytest.fixture
+def make_scenario(tmp_path):
+    """Write an inline scenario (the <worldbody> body text) and load it."""
+
+    def make(worldbody: str, custom: str = "", name: str = "fixture"):
+        path = tmp_path / f"{name}.xml"
+        path.write_text(
+            f'<mujoco model="{name}"><custom>{custom}</custom><worldbody>{worldbody}</worldbody></mujoco>'
+            if custom
+            else f'<mujoco model="{name}"><worldbody>{worldbody}</worldbody></mujoco>'
+        )
+        return scenario.load_scenario(path)
+
+    return make

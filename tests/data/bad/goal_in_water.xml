@@ -1,0 +1,6 @@
+<mujoco model="bad"><worldbody>
+  <geom name="floor" type="plane" size="8 5 0.1"/>
+  <site name="start" pos="-6 0 0"/>
+  <site name="goal" pos="6 0 0"/>
+  <geom name="water_pond" type="cylinder" pos="6 0.2 0.003" size="0.8 0.003"/>
+</worldbody></mujoco>

@@ -1,0 +1,4 @@
+<mujoco model="bad"><worldbody>
+  <geom name="floor" type="plane" size="8 5 0.1"/>
+  <site name="start" pos="-6 0 0"/>
+</worldbody></mujoco>

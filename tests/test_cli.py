@@ -1,0 +1,63 @@
+"""`sos-mj validate`: one summary line, or one `error:` line and exit 2."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from sos_mj import cli
+from sos_mj.sim import paths
+
+BAD = Path(__file__).parent / "data" / "bad"
+
+EXPECTED = {
+    "malformed.xml": r"malformed XML at line 5, column 4: mismatched tag",
+    "bad_mjcf.xml": r"invalid MJCF: .*'boxx'.*line 5",
+    "missing_start.xml": r"missing site 'start'",
+    "missing_goal.xml": r"missing site 'goal'",
+    "missing_floor.xml": r"missing geom 'floor'",
+    "start_outside.xml": r"start \(-9, 0\) is outside the arena",
+    "goal_outside.xml": r"goal \(6, 7\) is outside the arena",
+    "start_in_obstacle.xml": r"start \(-6, 0\) is inside obstacle 'obstacle_block'",
+    "goal_in_water.xml": r"goal \(6, 0\) is inside water 'water_pond'",
+    "ct_zero.xml": r"C_t = 0 is outside \(0, 1\]",
+    "ct_above_one.xml": r"C_t = 1.5 is outside \(0, 1\]",
+}
+
+
+def test_every_bad_file_is_covered():
+    assert {p.name for p in BAD.glob("*.xml")} == set(EXPECTED)
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED))
+def test_validate_rejects_bad_files_with_one_error_line(name, capsys):
+    path = BAD / name
+    assert cli.main(["validate", str(path)]) == 2
+    out, err = capsys.readouterr()
+    assert out == ""
+    lines = err.strip().splitlines()
+    assert len(lines) == 1
+    assert lines[0].startswith(f"error: {path}: ")
+    assert __import__("re").search(EXPECTED[name], lines[0])
+
+
+def test_missing_file(capsys, tmp_path):
+    missing = tmp_path / "nope.xml"
+    assert cli.main(["validate", str(missing)]) == 2
+    assert capsys.readouterr().err.strip() == f"error: {missing}: no such file"
+
+
+def test_validate_accepts_a_shipped_scenario(capsys):
+    assert cli.main(["validate", str(paths.SCENARIOS / "fig1_blocked.xml")]) == 0
+    out = capsys.readouterr().out.strip()
+    assert out == "fig1_blocked: arena 16 x 10 m, 5 obstacles, 0 mud, 0 water"
+
+
+def test_console_script_exits_2_without_traceback(tmp_path):
+    proc = subprocess.run(
+        [sys.executable, "-m", "sos_mj.cli", "validate", str(BAD / "malformed.xml")],
+        capture_output=True, text=True, check=False,
+    )
+    assert proc.returncode == 2
+    assert "Traceback" not in proc.stderr and proc.stderr.startswith("error: ")
