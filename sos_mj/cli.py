@@ -23,7 +23,9 @@ def _cmd_validate(args: argparse.Namespace) -> int:
     try:
         scen = load_scenario(args.path)
     except ScenarioError as err:
-        raise UsageError(str(err) if str(err).startswith(str(args.path)) else f"{args.path}: {err}") from None
+        raise UsageError(
+            str(err) if str(err).startswith(str(args.path)) else f"{args.path}: {err}"
+        ) from None
     print(scen.info.summary())
     return 0
 
@@ -48,8 +50,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_validate)
 
     p = sub.add_parser("demo", help="render the demo video")
-    p.add_argument("--out", default=paths.RENDERS / "demo.mp4", help="video path (default renders/demo.mp4)")
-    p.add_argument("--duration", type=_positive_float, default=8.0, help="simulated seconds (default 8)")
+    p.add_argument(
+        "--out", default=paths.RENDERS / "demo.mp4", help="video path (default renders/demo.mp4)"
+    )
+    p.add_argument(
+        "--duration", type=_positive_float, default=8.0, help="simulated seconds (default 8)"
+    )
     p.set_defaults(func=_cmd_demo)
     return parser
 
@@ -64,14 +70,14 @@ def _positive_float(text: str) -> float:
     return value
 
 
-
-
 def main(argv: Sequence[str] | None = None) -> int:
     video.ensure_egl()
     parser = build_parser()
     # argparse's own usage errors already print one line and exit 2
     args = parser.parse_args(argv)
-    logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="%(message)s")
+    logging.basicConfig(
+        level=logging.INFO if args.verbose else logging.WARNING, format="%(message)s"
+    )
     try:
         return args.func(args)
     except UsageError as err:

@@ -15,10 +15,9 @@ def make_scenario(tmp_path):
 
     def make(worldbody: str, custom: str = "", name: str = "fixture"):
         path = tmp_path / f"{name}.xml"
+        custom_block = f"<custom>{custom}</custom>" if custom else ""
         path.write_text(
-            f'<mujoco model="{name}"><custom>{custom}</custom><worldbody>{worldbody}</worldbody></mujoco>'
-            if custom
-            else f'<mujoco model="{name}"><worldbody>{worldbody}</worldbody></mujoco>'
+            f'<mujoco model="{name}">{custom_block}<worldbody>{worldbody}</worldbody></mujoco>'
         )
         return scenario.load_scenario(path)
 

@@ -57,7 +57,9 @@ def test_validate_accepts_a_shipped_scenario(capsys):
 def test_console_script_exits_2_without_traceback(tmp_path):
     proc = subprocess.run(
         [sys.executable, "-m", "sos_mj.cli", "validate", str(BAD / "malformed.xml")],
-        capture_output=True, text=True, check=False,
+        capture_output=True,
+        text=True,
+        check=False,
     )
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr and proc.stderr.startswith("error: ")

@@ -52,5 +52,9 @@ def run_demo(
         world.step(observer=record)
     for cam in cameras:
         cam.close()
-    log.info("demo: UGV at %s, UAV at %s", np.round(world.ugv_pose(), 2), np.round(world.uav_position(), 2))
+    log.info(
+        "demo: UGV at %s, UAV at %s",
+        np.round(world.ugv_pose(), 2),
+        np.round(world.uav_position(), 2),
+    )
     return video.write_video(frames, out, fps)

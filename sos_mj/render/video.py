@@ -27,7 +27,9 @@ def ensure_egl() -> None:
 class Camera:
     """Renders one named camera of a model at a fixed size (RGB uint8 frames)."""
 
-    def __init__(self, model, camera: str, size: tuple[int, int] = (640, 480), shadows: bool = False):
+    def __init__(
+        self, model, camera: str, size: tuple[int, int] = (640, 480), shadows: bool = False
+    ):
         import mujoco
 
         width, height = size

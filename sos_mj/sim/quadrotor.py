@@ -60,7 +60,9 @@ def desired_velocity(pos, setpoint: Setpoint, gains: FlightGains) -> tuple[float
     return vx, vy, vz
 
 
-def control(pos, vel, quat, gyro, setpoint: Setpoint, gains: FlightGains = FlightGains()) -> list[float]:
+def control(
+    pos, vel, quat, gyro, setpoint: Setpoint, gains: FlightGains = FlightGains()
+) -> list[float]:
     """Actuator controls [thrust N, roll, pitch, yaw moments N·m].
 
     pos, vel: world position (3,) m and velocity (3,) m/s; quat: body orientation

@@ -117,7 +117,9 @@ def _arena_bounds(model, data) -> tuple[float, float, float, float]:
     else:
         raise ScenarioError("geom 'floor' must be a plane or an hfield")
     if hx <= 0 or hy <= 0:
-        raise ScenarioError("geom 'floor' needs positive x and y half-sizes (an infinite plane has none)")
+        raise ScenarioError(
+            "geom 'floor' needs positive x and y half-sizes (an infinite plane has none)"
+        )
     cx, cy = floor.xpos[:2]
     return (float(cx - hx), float(cx + hx), float(cy - hy), float(cy + hy))
 
@@ -172,15 +174,23 @@ def _footprint(model, data, gid: int) -> Footprint:
     if not upright:
         raise ScenarioError(f"geom '{name}': only rotations about the z axis are supported")
     if gtype == G.mjGEOM_BOX:
-        return Footprint(name, "box", center, yaw, (float(size[0]), float(size[1])), float(pos[2] + size[2]))
+        return Footprint(
+            name, "box", center, yaw, (float(size[0]), float(size[1])), float(pos[2] + size[2])
+        )
     if gtype in (G.mjGEOM_CYLINDER, G.mjGEOM_CAPSULE):
         top = pos[2] + size[1] + (size[0] if gtype == G.mjGEOM_CAPSULE else 0.0)
         return Footprint(name, "ellipse", center, 0.0, (float(size[0]),) * 2, float(top))
     if gtype == G.mjGEOM_SPHERE:
-        return Footprint(name, "ellipse", center, 0.0, (float(size[0]),) * 2, float(pos[2] + size[0]))
+        return Footprint(
+            name, "ellipse", center, 0.0, (float(size[0]),) * 2, float(pos[2] + size[0])
+        )
     if gtype == G.mjGEOM_ELLIPSOID:
-        return Footprint(name, "ellipse", center, yaw, (float(size[0]), float(size[1])), float(pos[2] + size[2]))
-    raise ScenarioError(f"geom '{name}': type {gtype.name[7:].lower()} is not supported in scenarios")
+        return Footprint(
+            name, "ellipse", center, yaw, (float(size[0]), float(size[1])), float(pos[2] + size[2])
+        )
+    raise ScenarioError(
+        f"geom '{name}': type {gtype.name[7:].lower()} is not supported in scenarios"
+    )
 
 
 def _check_info(info: ScenarioInfo) -> None:
@@ -190,10 +200,14 @@ def _check_info(info: ScenarioInfo) -> None:
             raise ScenarioError(f"{label} ({xy[0]:g}, {xy[1]:g}) is outside the arena")
         for shape in info.obstacles:
             if shape.contains(point, pad=rosbot.RADIUS):
-                raise ScenarioError(f"{label} ({xy[0]:g}, {xy[1]:g}) is inside obstacle '{shape.name}'")
+                raise ScenarioError(
+                    f"{label} ({xy[0]:g}, {xy[1]:g}) is inside obstacle '{shape.name}'"
+                )
         for shape in info.water:
             if shape.contains(point, pad=rosbot.RADIUS):
-                raise ScenarioError(f"{label} ({xy[0]:g}, {xy[1]:g}) is inside water '{shape.name}'")
+                raise ScenarioError(
+                    f"{label} ({xy[0]:g}, {xy[1]:g}) is inside water '{shape.name}'"
+                )
 
 
 # ---------------------------------------------------------------------------------------------
@@ -248,8 +262,13 @@ def _set_options(spec: mujoco.MjSpec) -> None:
 
 def _add_assets(spec: mujoco.MjSpec) -> None:
     spec.add_texture(
-        name="sos_sky", type=mujoco.mjtTexture.mjTEXTURE_SKYBOX, builtin=mujoco.mjtBuiltin.mjBUILTIN_GRADIENT,
-        rgb1=[0.55, 0.70, 0.90], rgb2=[0.15, 0.20, 0.30], width=256, height=1536,
+        name="sos_sky",
+        type=mujoco.mjtTexture.mjTEXTURE_SKYBOX,
+        builtin=mujoco.mjtBuiltin.mjBUILTIN_GRADIENT,
+        rgb1=[0.55, 0.70, 0.90],
+        rgb2=[0.15, 0.20, 0.30],
+        width=256,
+        height=1536,
     )
     spec.add_texture(
         name="sos_floor_tex",
@@ -274,13 +293,25 @@ def _style_scenario_geoms(spec: mujoco.MjSpec, info: ScenarioInfo) -> None:
     obstacles = {o.name for o in info.obstacles}
     for geom in spec.geoms:
         if geom.name == "floor":
-            geom.group, geom.contype, geom.conaffinity = groups.FLOOR, WORLD_CONTYPE, WORLD_CONAFFINITY
+            geom.group, geom.contype, geom.conaffinity = (
+                groups.FLOOR,
+                WORLD_CONTYPE,
+                WORLD_CONAFFINITY,
+            )
             geom.material = "sos_floor"
         elif geom.name in mud_ct:
             _flatten(geom)
-            geom.group, geom.contype, geom.conaffinity = groups.TERRAIN, WORLD_CONTYPE, WORLD_CONAFFINITY
+            geom.group, geom.contype, geom.conaffinity = (
+                groups.TERRAIN,
+                WORLD_CONTYPE,
+                WORLD_CONAFFINITY,
+            )
             geom.priority, geom.condim = mud.MUD_PRIORITY, mud.MUD_CONDIM
-            geom.friction = [mud.MUD_SLIDING, mud.MUD_TORSION, mud.rolling_friction_for(mud_ct[geom.name])]
+            geom.friction = [
+                mud.MUD_SLIDING,
+                mud.MUD_TORSION,
+                mud.rolling_friction_for(mud_ct[geom.name]),
+            ]
             geom.material = "sos_mud"
             # paler for milder mud, so a video shows C_t at a glance
             shade = mud_ct[geom.name]
@@ -290,7 +321,11 @@ def _style_scenario_geoms(spec: mujoco.MjSpec, info: ScenarioInfo) -> None:
             geom.group, geom.contype, geom.conaffinity = groups.TERRAIN, 0, 0
             geom.material = "sos_water"
         elif geom.name in obstacles:
-            geom.group, geom.contype, geom.conaffinity = groups.OBSTACLE, WORLD_CONTYPE, WORLD_CONAFFINITY
+            geom.group, geom.contype, geom.conaffinity = (
+                groups.OBSTACLE,
+                WORLD_CONTYPE,
+                WORLD_CONAFFINITY,
+            )
             geom.material = geom.material or "sos_obstacle"
 
 
@@ -321,9 +356,15 @@ def _add_walls(spec: mujoco.MjSpec, info: ScenarioInfo) -> None:
     }
     for name, (pos, size) in walls.items():
         spec.worldbody.add_geom(
-            name=name, type=mujoco.mjtGeom.mjGEOM_BOX, pos=pos, size=size,
-            group=groups.OBSTACLE, contype=WORLD_CONTYPE, conaffinity=WORLD_CONAFFINITY,
-            material="sos_obstacle", rgba=[0.45, 0.45, 0.48, 1],
+            name=name,
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            pos=pos,
+            size=size,
+            group=groups.OBSTACLE,
+            contype=WORLD_CONTYPE,
+            conaffinity=WORLD_CONAFFINITY,
+            material="sos_obstacle",
+            rgba=[0.45, 0.45, 0.48, 1],
         )
 
 
@@ -331,8 +372,12 @@ def _add_lights_and_cameras(spec: mujoco.MjSpec, info: ScenarioInfo) -> None:
     x0, x1, y0, y1 = info.bounds
     cx, cy = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
     spec.worldbody.add_light(
-        name="sun", pos=[cx, cy, 10], dir=[0.2, 0.3, -1], type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL,
-        diffuse=[0.6, 0.6, 0.6], castshadow=False,
+        name="sun",
+        pos=[cx, cy, 10],
+        dir=[0.2, 0.3, -1],
+        type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL,
+        diffuse=[0.6, 0.6, 0.6],
+        castshadow=False,
     )
     # top-down: fit the arena (with walls) in a 4:3 frame
     fovy = 45.0
@@ -342,8 +387,12 @@ def _add_lights_and_cameras(spec: mujoco.MjSpec, info: ScenarioInfo) -> None:
     height = max(half_d / tan, half_w / (aspect * tan))
     spec.worldbody.add_camera(name="overview", pos=[cx, cy, height], quat=[1, 0, 0, 0], fovy=fovy)
     spec.worldbody.add_site(
-        name="goal_marker", type=mujoco.mjtGeom.mjGEOM_CYLINDER, pos=[*info.goal, 0.002],
-        size=[0.2, 0.002, 0], material="sos_goal", group=groups.ROBOT_VISUAL,
+        name="goal_marker",
+        type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+        pos=[*info.goal, 0.002],
+        size=[0.2, 0.002, 0],
+        material="sos_goal",
+        group=groups.ROBOT_VISUAL,
     )
 
 

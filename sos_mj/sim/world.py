@@ -141,7 +141,9 @@ class World:
             return
         fromto = np.zeros(6)
         for wid in self._water_ids:
-            dist = mujoco.mj_geomDistance(self.model, self.data, self._ugv.footprint, wid, 0.05, fromto)
+            dist = mujoco.mj_geomDistance(
+                self.model, self.data, self._ugv.footprint, wid, 0.05, fromto
+            )
             if dist < 0.0:
                 name = self.model.geom(wid).name
                 if not self.hazards or self.hazards[-1].water != name:
@@ -163,7 +165,9 @@ class _Ugv:
     def __init__(self, model: mujoco.MjModel):
         root = model.joint("rosbot/root")
         self.qadr, self.vadr = int(root.qposadr[0]), int(root.dofadr[0])
-        self.act = np.array([model.actuator("rosbot/wheel_left").id, model.actuator("rosbot/wheel_right").id])
+        self.act = np.array(
+            [model.actuator("rosbot/wheel_left").id, model.actuator("rosbot/wheel_right").id]
+        )
         self.footprint = model.geom("rosbot/footprint").id
 
 
@@ -189,5 +193,7 @@ class _Uav:
 def _substeps(period: float, timestep: float) -> int:
     n = int(round(period / timestep))
     if n < 1 or abs(n * timestep - period) > 1e-9:
-        raise ValueError(f"the physics timestep {timestep} s must divide the control period {period} s")
+        raise ValueError(
+            f"the physics timestep {timestep} s must divide the control period {period} s"
+        )
     return n

@@ -35,7 +35,9 @@ def test_published_mass_and_inertia(quad):
     assert model.body_mass[body] == pytest.approx(0.027)
     assert model.body_inertia[body] == pytest.approx([2.3951e-5, 2.3951e-5, 3.2347e-5])
     assert model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4
-    assert model.opt.density == pytest.approx(1.225) and model.opt.viscosity == pytest.approx(1.8e-5)
+    assert model.opt.density == pytest.approx(1.225) and model.opt.viscosity == pytest.approx(
+        1.8e-5
+    )
 
 
 def test_hover_thrust_equals_weight_within_1_percent(quad):

@@ -19,7 +19,11 @@ OPEN_FIELD = """
 
 def readme_spec() -> dict[str, float]:
     """The numbers of the spec table in models/rosbot/README.md, by their key column."""
-    rows = re.findall(r"^\| `(\w+)` \| [^|]* \| ([-0-9.e]+) \|", (paths.MODELS / "rosbot" / "README.md").read_text(), re.M)
+    rows = re.findall(
+        r"^\| `(\w+)` \| [^|]* \| ([-0-9.e]+) \|",
+        (paths.MODELS / "rosbot" / "README.md").read_text(),
+        re.M,
+    )
     return {key: float(value) for key, value in rows}
 
 
@@ -35,7 +39,9 @@ def test_mass_and_dimensions_match_the_readme_spec_table():
     assert mujoco.mj_getTotalmass(model) == pytest.approx(spec["total_mass"], abs=1e-9)
     assert model.body_mass[base] == pytest.approx(spec["body_mass"], abs=1e-9)
     assert model.body_subtreemass[model.body("lidar_mount").id] == pytest.approx(spec["lidar_mass"])
-    wheel_mass = model.body_mass[model.body("wheel_left").id] + model.body_mass[model.body("wheel_right").id]
+    wheel_mass = (
+        model.body_mass[model.body("wheel_left").id] + model.body_mass[model.body("wheel_right").id]
+    )
     assert wheel_mass == pytest.approx(4 * spec["wheel_mass"])
     assert model.geom("wheel_left_collision").size[0] == pytest.approx(spec["wheel_radius"])
     left, right = model.body("wheel_left").pos, model.body("wheel_right").pos
@@ -78,7 +84,9 @@ def test_acceleration_respects_the_limit(field):
     assert np.max(np.diff(speeds)) / field.control_period <= rosbot.DriveLimits().a_max * 1.1
 
 
-def track_circle(world: World, radius: float = 1.0, speed: float = 0.5, laps: float = 1.0) -> np.ndarray:
+def track_circle(
+    world: World, radius: float = 1.0, speed: float = 0.5, laps: float = 1.0
+) -> np.ndarray:
     """Closed-loop circle tracking: feed-forward curvature plus radial and heading feedback."""
     cx, cy = world.ugv_pose()[0], world.ugv_pose()[1] + radius
     errors = []

@@ -18,7 +18,9 @@ def random_controls(model: mujoco.MjModel, rng: np.random.Generator) -> np.ndarr
     return rng.uniform(low, high)
 
 
-@pytest.mark.parametrize("path", [paths.ROSBOT_SCENE, paths.CRAZYFLIE_SCENE], ids=lambda p: p.parent.name)
+@pytest.mark.parametrize(
+    "path", [paths.ROSBOT_SCENE, paths.CRAZYFLIE_SCENE], ids=lambda p: p.parent.name
+)
 def test_model_steps_10_s_of_random_controls_without_warnings(path: Path):
     model = mujoco.MjModel.from_xml_path(str(path))
     data = mujoco.MjData(model)
@@ -38,7 +40,9 @@ def test_scenario_world_steps_10_s_of_random_controls_without_warnings(path: Pat
     for k in range(100):
         world.command_ugv(rng.uniform(-1, 1), rng.uniform(-3, 3))
         if k % 20 == 0:  # the UAV flies to random points of the arena
-            world.command_uav(Setpoint(z=rng.uniform(0.5, 2.0), xy=(rng.uniform(x0, x1), rng.uniform(y0, y1))))
+            world.command_uav(
+                Setpoint(z=rng.uniform(0.5, 2.0), xy=(rng.uniform(x0, x1), rng.uniform(y0, y1)))
+            )
         world.step()  # raises SimulationDiverged on any warning
     assert world.time == pytest.approx(10.0)
 
@@ -62,8 +66,10 @@ def test_same_seed_and_controls_give_bit_identical_state_after_10_s():
 
 def test_divergence_raises_a_clear_error(make_scenario):
     world = World(
-        make_scenario('<geom name="floor" type="plane" size="3 3 0.1"/><site name="start" pos="0 0 0"/>'
-                      '<site name="goal" pos="2 0 0"/>'),
+        make_scenario(
+            '<geom name="floor" type="plane" size="3 3 0.1"/><site name="start" pos="0 0 0"/>'
+            '<site name="goal" pos="2 0 0"/>'
+        ),
         with_uav=False,
     )
     world.data.qvel[:] = np.nan

@@ -9,12 +9,15 @@ from tests.physics.helpers import drive, speed_over
 
 
 def mud_field(ct: float) -> str:
-    return f"""
+    return (
+        """
     <geom name="floor" type="plane" size="8 3 0.1"/>
     <site name="start" pos="-7 0 0"/>
     <site name="goal" pos="7 0 0"/>
     <geom name="mud_strip" type="box" pos="1 0 0.004" size="6 2 0.004"/>
-    """, f'<numeric name="ct_mud_strip" data="{ct}"/>'
+    """,
+        f'<numeric name="ct_mud_strip" data="{ct}"/>',
+    )
 
 
 @pytest.mark.parametrize("ct", [0.3, 0.5, 0.8])

@@ -1,0 +1,83 @@
+"""The package's data flow points one way, and the code is lint-clean."""
+
+import ast
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+PACKAGE = Path(__file__).resolve().parents[1] / "sos_mj"
+
+# models → sim → sensing → mapping → planning → agents → mission → render/experiments → cli
+LAYERS = ["sim", "sensing", "mapping", "planning", "agents", "mission", "render", "experiments"]
+# what each layer must never import (everything downstream of it, and for the pure
+# layers the simulator itself)
+FORBIDDEN = {
+    "sim": {"sensing", "mapping", "planning", "agents", "mission", "render", "experiments", "cli"},
+    "sensing": {"mapping", "planning", "agents", "mission", "render", "experiments", "cli"},
+    "mapping": {"planning.astar", "agents", "mission", "render", "experiments", "cli", "sensing"},
+    "planning": {"sim", "sensing", "mapping", "agents", "mission", "render", "experiments", "cli"},
+    "agents": {"sim", "mission", "render", "experiments", "cli"},
+    "mission": {"render", "experiments", "cli"},
+}
+# the pure layers may not touch MuJoCo at all (sim.semantics is plain data)
+NO_MUJOCO = {"mapping", "planning", "agents"}
+
+
+def imports_of(path: Path) -> set[str]:
+    names = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            names.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.module:
+            names.add(node.module)
+            names.update(f"{node.module}.{alias.name}" for alias in node.names)
+    return names
+
+
+@pytest.mark.parametrize("layer", sorted(FORBIDDEN))
+def test_layer_imports_point_downstream_only(layer):
+    for path in (PACKAGE / layer).rglob("*.py"):
+        for name in imports_of(path):
+            if not name.startswith("sos_mj."):
+                continue
+            target = name.removeprefix("sos_mj.")
+            if target.startswith("sim.semantics"):
+                continue  # plain data shared by all layers
+            for banned in FORBIDDEN[layer]:
+                assert not (target == banned or target.startswith(banned + ".")), (
+                    f"{path}: imports {name}"
+                )
+
+
+@pytest.mark.parametrize("layer", sorted(NO_MUJOCO))
+def test_pure_layers_never_import_mujoco(layer):
+    for path in (PACKAGE / layer).rglob("*.py"):
+        assert not any(n == "mujoco" or n.startswith("mujoco.") for n in imports_of(path)), path
+
+
+def test_library_code_never_prints():
+    for path in PACKAGE.rglob("*.py"):
+        if path.name in {"cli.py", "__main__.py"}:
+            continue
+        tree = ast.parse(path.read_text())
+        main_guard = [
+            n for n in tree.body if isinstance(n, ast.If) and "__main__" in ast.unparse(n.test)
+        ]
+        guarded = {id(x) for g in main_guard for x in ast.walk(g)}
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Call) and getattr(node.func, "id", None) == "print":
+                assert id(node) in guarded, f"{path}:{node.lineno} prints"
+
+
+def test_ruff_is_clean():
+    ruff = shutil.which("ruff") or str(Path(sys.executable).with_name("ruff"))
+    if not Path(ruff).exists():
+        pytest.skip("ruff is not installed (it comes with the 'test' extra)")
+    root = PACKAGE.parent
+    proc = subprocess.run(
+        [ruff, "check", "sos_mj", "tests", "benchmarks"], cwd=root, capture_output=True, text=True
+    )
+    assert proc.returncode == 0, proc.stdout + proc.stderr
