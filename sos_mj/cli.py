@@ -9,6 +9,7 @@ import argparse
 import logging
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 
 from sos_mj.render import video
 
@@ -30,6 +31,27 @@ def _cmd_validate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_generate(args: argparse.Namespace) -> int:
+    from sos_mj.experiments.generate import GenerationError, generate_scenario, write_scenario
+    from sos_mj.sim.scenario import load_scenario
+
+    try:
+        text = generate_scenario(
+            args.seed, args.size, n_obstacles=args.obstacles, n_mud=args.mud, n_water=args.water
+        )
+    except (ValueError, GenerationError) as err:
+        raise UsageError(str(err)) from None
+    out = Path(args.output)
+    if not out.parent.is_dir():
+        raise UsageError(f"{out}: directory {out.parent} does not exist")
+    try:
+        write_scenario(text, out)
+    except OSError as err:
+        raise UsageError(f"{out}: {err.strerror or err}") from None
+    print(load_scenario(out).info.summary())
+    return 0
+
+
 def _cmd_demo(args: argparse.Namespace) -> int:
     from sos_mj.experiments.demo import run_demo
 
@@ -38,16 +60,43 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     return 0
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse, but a usage error is one line ``error: …`` (exit 2), without the usage dump."""
+
+    def error(self, message: str):
+        print(f"error: {self.prog}: {message}", file=sys.stderr)
+        raise SystemExit(2)
+
+
 def build_parser() -> argparse.ArgumentParser:
     from sos_mj.sim import paths
 
-    parser = argparse.ArgumentParser(prog="sos-mj", description=__doc__.splitlines()[0])
+    parser = _Parser(prog="sos-mj", description=__doc__.splitlines()[0])
     parser.add_argument("-v", "--verbose", action="store_true", help="log progress to stderr")
     sub = parser.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("validate", help="check a scenario file and summarise it")
     p.add_argument("path")
     p.set_defaults(func=_cmd_validate)
+
+    p = sub.add_parser("generate", help="write a random scenario that always has a safe path")
+    p.add_argument(
+        "--seed", type=_non_negative_int, required=True, help="the same seed writes the same file"
+    )
+    p.add_argument("-o", "--output", required=True, help="scenario file to write")
+    p.add_argument(
+        "--size", type=_size, default=(16.0, 10.0), help="arena WxH in metres (default 16x10)"
+    )
+    p.add_argument(
+        "--obstacles", type=_non_negative_int, default=8, help="number of obstacles (default 8)"
+    )
+    p.add_argument(
+        "--mud", type=_non_negative_int, default=2, help="number of mud patches (default 2)"
+    )
+    p.add_argument(
+        "--water", type=_non_negative_int, default=2, help="number of water pools (default 2)"
+    )
+    p.set_defaults(func=_cmd_generate)
 
     p = sub.add_parser("demo", help="render the demo video")
     p.add_argument(
@@ -58,6 +107,24 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.set_defaults(func=_cmd_demo)
     return parser
+
+
+def _non_negative_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must not be negative: {text!r}")
+    return value
+
+
+def _size(text: str) -> tuple[float, float]:
+    try:
+        width, depth = (float(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected WxH in metres, e.g. 16x10: {text!r}") from None
+    return width, depth
 
 
 def _positive_float(text: str) -> float:
@@ -73,7 +140,6 @@ def _positive_float(text: str) -> float:
 def main(argv: Sequence[str] | None = None) -> int:
     video.ensure_egl()
     parser = build_parser()
-    # argparse's own usage errors already print one line and exit 2
     args = parser.parse_args(argv)
     logging.basicConfig(
         level=logging.INFO if args.verbose else logging.WARNING, format="%(message)s"

@@ -63,3 +63,34 @@ def test_console_script_exits_2_without_traceback(tmp_path):
     )
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr and proc.stderr.startswith("error: ")
+
+
+def test_generate_writes_a_valid_scenario_and_the_same_seed_the_same_bytes(tmp_path, capsys):
+    first, second = tmp_path / "a.xml", tmp_path / "b.xml"
+    assert cli.main(["generate", "--seed", "11", "-o", str(first)]) == 0
+    assert cli.main(["generate", "--seed", "11", "-o", str(second)]) == 0
+    assert first.read_bytes() == second.read_bytes()
+    assert cli.main(["validate", str(first)]) == 0
+    assert "8 obstacles, 2 mud, 2 water" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["generate", "--seed", "-1", "-o", "x.xml"],
+        ["generate", "--seed", "one", "-o", "x.xml"],
+        ["generate", "--seed", "1", "--size", "16by10", "-o", "x.xml"],
+        ["generate", "--seed", "1", "--size", "2x1", "-o", "x.xml"],
+        ["generate", "--seed", "1", "-o", "/no/such/dir/x.xml"],
+        ["frobnicate"],
+    ],
+)
+def test_bad_arguments_give_one_error_line_and_exit_2(argv, capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(SystemExit) as stop:
+        code = cli.main(argv)
+        raise SystemExit(code)
+    assert stop.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("error: ")
+    assert not (tmp_path / "x.xml").exists()
