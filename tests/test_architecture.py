@@ -77,7 +77,8 @@ def test_ruff_is_clean():
     if not Path(ruff).exists():
         pytest.skip("ruff is not installed (it comes with the 'test' extra)")
     root = PACKAGE.parent
+    targets = [name for name in ("sos_mj", "tests", "benchmarks") if (root / name).is_dir()]
     proc = subprocess.run(
-        [ruff, "check", "sos_mj", "tests", "benchmarks"], cwd=root, capture_output=True, text=True
+        [ruff, "check", *targets], cwd=root, capture_output=True, text=True
     )
     assert proc.returncode == 0, proc.stdout + proc.stderr
