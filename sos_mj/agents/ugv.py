@@ -1,0 +1,373 @@
+"""The UGV's autonomy: Fig. 2's two-state machine over a frontier navigator (Sec. V-A, V-B).
+
+The UGV knows only its own :class:`~sos_mj.mapping.grid.OccupancyMap`, built
+from its LiDAR (the mission layer feeds the scans in), and the goal x_d. Each
+control cycle :meth:`UgvAgent.step` turns the robot pose into a (v, ω) command:
+
+1. **Target.** *Final Goal* aims at x_d; *Waypoint Tracking* at the current
+   waypoint delivered by the UAV (:meth:`UgvAgent.receive_waypoints`). A
+   newly detected obstacle within the robot's radius of the remaining waypoint
+   path drops the waypoints and returns to *Final Goal* (Sec. V-A).
+2. **Route.** The target is "in reach" when A* finds a path to it over the
+   UGV's map with obstacles inflated by the robot's radius and unknown cells
+   treated as free (optimistic). That path is followed directly. Because
+   unknown space is assumed free, the robot heads straight for the goal in an
+   open field and drives into a dead end until its 2 m LiDAR shows the walls,
+   then replans round them, as the UGV of Fig. 1(a) does. When even the
+   optimistic map has no path to the target, the robot explores: it selects
+   the frontier point x_f* of eq. 4–6 (distance to the target against the
+   turn needed) among the frontier cells it can reach, and drives there. With
+   no reachable frontier left either, the agent reports ``UNREACHABLE``.
+3. **Drive.** A carrot point ``lookahead`` m along the route, moved closer
+   until the straight segment to it crosses only *known* free cells (inflated),
+   is tracked by a proportional heading controller; speed falls with the
+   heading error, so the robot turns on the spot rather than swinging wide.
+
+Replanning runs only when the map gained obstacle cells that block the route,
+the target changed, or every ``replan_every`` cycles (to pick up shortcuts the
+map revealed), so most cycles cost only the carrot search.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import enum
+import logging
+
+import numpy as np
+from scipy import ndimage
+
+from sos_mj.mapping.grid import OccupancyMap
+from sos_mj.planning import astar, frontier, smoothing
+from sos_mj.planning.grid import GridSpec
+
+log = logging.getLogger(__name__)
+
+# The ROSbot's circumscribed radius (sim.rosbot.RADIUS); agents may not import the
+# simulator, so the mission layer passes the real value and this is only the default.
+ROSBOT_RADIUS = 0.15  # m
+
+
+class UgvState(enum.Enum):
+    """The two states of Fig. 2."""
+
+    FINAL_GOAL = "final_goal"
+    WAYPOINT_TRACKING = "waypoint_tracking"
+
+
+class UgvStatus(enum.Enum):
+    """How the last control cycle went."""
+
+    DRIVING = "driving"  # following a route to the target
+    EXPLORING = "exploring"  # target out of reach, driving to a frontier point
+    REACHED = "reached"  # within goal_tolerance of x_d
+    UNREACHABLE = "unreachable"  # no route to the target and no reachable frontier
+
+
+@dataclasses.dataclass(frozen=True)
+class UgvParams:
+    """Tuning of the UGV agent. The paper gives no values; these suit the ROSbot."""
+
+    w_d: float = frontier.FrontierParams.w_d  # w_d, eq. 4 weight of the distance cost
+    w_theta: float = frontier.FrontierParams.w_theta  # w_θ, eq. 4 weight of the heading cost
+    cruise_speed: float = 0.5  # m/s, nominal forward speed (paper Sec. VI)
+    omega_max: float = 2.0  # rad/s, turn-rate cap of the controller (below the drive limit)
+    k_heading: float = 2.5  # 1/s, ω per rad of heading error
+    turn_in_place: float = np.pi / 3  # rad, heading error above which v = 0
+    radius: float = ROSBOT_RADIUS  # m, robot radius used to inflate obstacles
+    clearance: float = 0.1  # m, extra margin kept from seen obstacles on top of radius
+    lookahead: float = 0.6  # m, carrot distance along the route
+    goal_tolerance: float = 0.2  # m, x_d counts as reached within this distance
+    waypoint_tolerance: float = 0.2  # m, an intermediate waypoint counts as passed
+    frontier_tolerance: float = 0.3  # m, a frontier point counts as visited
+    replan_every: int = 20  # cycles between unconditional replans (2 s at 10 Hz)
+    # cycles a blocked route is kept before replanning: the carrot only ever crosses known
+    # free cells, so a route made stale by a wall being revealed beam by beam is safe
+    # to follow briefly, and A* is the costliest step of a cycle
+    replan_min: int = 3
+    snap_radius: float = 0.5  # m, start/target may move this far to a passable cell
+
+    @property
+    def inflate(self) -> float:
+        """m, obstacle inflation of the route planner: radius plus clearance."""
+        return self.radius + self.clearance
+
+
+@dataclasses.dataclass(frozen=True)
+class UgvCommand:
+    """One cycle's output: the unicycle command and what the agent is doing."""
+
+    v: float  # m/s
+    omega: float  # rad/s
+    status: UgvStatus
+    target: np.ndarray | None  # (2,) m, point being driven to (x_d, waypoint or x_f*)
+    carrot: np.ndarray | None  # (2,) m, point the controller steered at
+
+
+class UgvAgent:
+    """Fig. 2's state machine, frontier navigation and a carrot controller on one map."""
+
+    def __init__(self, goal_xy, spec: GridSpec, params: UgvParams = UgvParams()) -> None:
+        self.goal = np.asarray(goal_xy, dtype=float)
+        self.params = params
+        self.map = OccupancyMap(spec)
+        self.state = UgvState.FINAL_GOAL
+        self.waypoints = np.zeros((0, 2))
+        self.events: list[tuple[str, str]] = []  # (kind, detail), drained by the mission
+        self._route: np.ndarray | None = None  # (k, 2) m polyline to the target
+        self._route_target: np.ndarray | None = None
+        self._exploring = False
+        self._since_plan = 0
+        self._blocked_check = False  # new obstacles since the route was last checked
+        self._visited = np.zeros(spec.shape, dtype=bool)  # frontier points already driven to
+        self._cost: np.ndarray | None = None  # caches of cost() and known_cost()
+        self._known_cost: np.ndarray | None = None
+        self._xy = np.zeros(2)  # m, robot position of the current cycle
+
+    # ------------------------------------------------------------------ inputs
+
+    def observe_scan(self, origin_xy, angles, ranges, hit, max_range: float) -> np.ndarray:
+        """Fold a LiDAR scan into the map; return the cells (k, 2) it turned occupied.
+
+        New obstacle cells near the waypoint path send the UGV back to *Final Goal*.
+        """
+        new = self.map.integrate_scan(origin_xy, angles, ranges, hit, max_range)
+        self._cost = self._known_cost = None  # the map changed: derived costs are stale
+        if len(new):
+            self._blocked_check = True
+            self.events.append(("detection", f"{len(new)} new obstacle cells"))
+            if self.state is UgvState.WAYPOINT_TRACKING and self._crosses_waypoints(origin_xy, new):
+                self._set_state(UgvState.FINAL_GOAL, "new obstacle crosses the waypoint path")
+                self.waypoints = np.zeros((0, 2))
+        return new
+
+    def receive_waypoints(self, waypoints) -> None:
+        """Take an ordered waypoint list X_g (k, 2) m from the UAV; the last one should be x_d."""
+        waypoints = np.asarray(waypoints, dtype=float).reshape(-1, 2)
+        if len(waypoints) == 0:
+            return
+        self.waypoints = waypoints.copy()
+        self.events.append(("waypoints", f"{len(waypoints)} waypoints received"))
+        self._set_state(UgvState.WAYPOINT_TRACKING, "rerouted by the UAV")
+        self._route = None
+
+    # ------------------------------------------------------------------ control
+
+    def target(self) -> np.ndarray:
+        """Target position of the current state: the next waypoint or x_d."""
+        if self.state is UgvState.WAYPOINT_TRACKING and len(self.waypoints):
+            return self.waypoints[0]
+        return self.goal
+
+    def step(self, pose) -> UgvCommand:
+        """One control cycle from the pose (x, y, yaw) m, rad to a command."""
+        pose = np.asarray(pose, dtype=float)
+        xy, p = pose[:2], self.params
+        self._xy = xy
+        if np.linalg.norm(xy - self.goal) <= p.goal_tolerance:
+            return UgvCommand(0.0, 0.0, UgvStatus.REACHED, self.goal.copy(), None)
+        self._advance_waypoints(xy)
+        if (
+            self._exploring
+            and self._route is not None
+            and (np.linalg.norm(xy - self._route_target) <= p.frontier_tolerance)
+        ):
+            self._mark_visited(self._route_target)
+            self._route = None
+        if self._needs_plan():
+            self._plan(pose)
+        if self._route is None:
+            return UgvCommand(0.0, 0.0, UgvStatus.UNREACHABLE, None, None)
+        self._since_plan += 1
+        carrot = self._carrot(xy)
+        v, omega = self._track(pose, carrot)
+        status = UgvStatus.EXPLORING if self._exploring else UgvStatus.DRIVING
+        return UgvCommand(v, omega, status, self._route_target.copy(), carrot)
+
+    def drain_events(self) -> list[tuple[str, str]]:
+        events, self.events = self.events, []
+        return events
+
+    # ------------------------------------------------------------------ state machine
+
+    def _set_state(self, state: UgvState, why: str) -> None:
+        if state is not self.state:
+            self.events.append(("state", f"{self.state.value} -> {state.value}: {why}"))
+            log.debug("UGV %s -> %s (%s)", self.state.value, state.value, why)
+            self.state = state
+            self._route = None
+
+    def _advance_waypoints(self, xy: np.ndarray) -> None:
+        # x_d itself is handled by goal_tolerance; only intermediate waypoints are popped.
+        while len(self.waypoints) > 1 and (
+            np.linalg.norm(xy - self.waypoints[0]) <= self.params.waypoint_tolerance
+        ):
+            self.waypoints = self.waypoints[1:]
+            self._route = None
+
+    def _crosses_waypoints(self, xy, cells: np.ndarray) -> bool:
+        """Whether obstacle cells (k, 2) lie within the robot's radius of the remaining waypoints.
+
+        The radius, not the planner's inflation: the waypoints come from a map
+        the UGV does not have, and an obstacle only "crosses" the path if the
+        robot would hit it there; half a cell allows for the cells' size.
+        """
+        polyline = np.vstack([np.asarray(xy, dtype=float)[None, :2], self.waypoints])
+        centres = self.map.spec.cell_to_world(cells)
+        reach = self.params.radius + 0.5 * self.map.spec.res
+        return bool((_distance_to_polyline(centres, polyline) < reach).any())
+
+    # ------------------------------------------------------------------ route planning
+
+    def cost(self) -> np.ndarray:
+        """Optimistic route cost: seen obstacles and the arena edge inflated, unknown = free."""
+        if self._cost is None:
+            cost = self.map.cost_map(inflate=self.params.inflate, unknown_cost=1.0)
+            cost[_edge_band(self.map.spec, self.params.inflate)] = np.inf
+            self._cost = cost
+        return self._cost
+
+    def known_cost(self) -> np.ndarray:
+        """Cost over known free cells only, obstacles inflated by the bare radius."""
+        if self._known_cost is None:
+            self._known_cost = self.map.cost_map(inflate=self.params.radius, unknown_cost=np.inf)
+        return self._known_cost
+
+    def _needs_plan(self) -> bool:
+        if self._route is None or self._since_plan >= self.params.replan_every:
+            return True
+        if not self._exploring and not np.array_equal(self._route_target, self.target()):
+            return True
+        if self._blocked_check and self._since_plan >= self.params.replan_min:
+            self._blocked_check = False
+            ahead = _route_ahead(self._route, self._xy)
+            return not np.isfinite(smoothing.path_cost_world(self.cost(), self.map.spec, ahead))
+        return False
+
+    def _plan(self, pose: np.ndarray) -> None:
+        self._since_plan = 0
+        self._blocked_check = False
+        cost, spec, p = self.cost(), self.map.spec, self.params
+        target = self.target()
+        path = astar.plan(cost, spec, pose[:2], target, snap_radius=p.snap_radius)
+        exploring = path is None
+        if exploring:
+            goal_xy = self.select_frontier(pose, target, cost)
+            if goal_xy is not None:
+                path = astar.plan(cost, spec, pose[:2], goal_xy, snap_radius=p.snap_radius)
+                target = goal_xy
+        if exploring != self._exploring:
+            what = f"frontier exploration towards ({target[0]:.2f}, {target[1]:.2f})"
+            self.events.append(("mode", what if exploring else "route to target found"))
+        self._exploring = exploring
+        if path is None:
+            self._route, self._route_target = None, None
+            return
+        route = smoothing.smooth_path(cost, spec, path.xy)
+        # The route ends on the target itself, not on its cell centre.
+        self._route = np.vstack([route[:-1], target]) if len(route) > 1 else route
+        self._route_target = np.asarray(target, dtype=float).copy()
+
+    def select_frontier(self, pose, target, cost: np.ndarray | None = None) -> np.ndarray | None:
+        """x_f* of eq. 4–6 among the frontier cells the robot can reach, or None.
+
+        Reachable means passable in ``cost`` and 4-connected to the robot's
+        cell; cells already driven to without being explored are left out.
+        """
+        pose = np.asarray(pose, dtype=float)
+        cost = self.cost() if cost is None else cost
+        spec = self.map.spec
+        start = astar.snap_to_passable(cost, spec, pose[:2], self.params.snap_radius)
+        if start is None:
+            return None
+        labels, _ = ndimage.label(np.isfinite(cost))
+        cells = frontier.frontier_cells(self.map.occupancy)
+        keep = (labels[cells[:, 0], cells[:, 1]] == labels[start]) & ~self._visited[
+            cells[:, 0], cells[:, 1]
+        ]
+        cells = cells[keep]
+        if len(cells) == 0:
+            return None
+        points = spec.cell_to_world(cells)
+        best = frontier.select_frontier(
+            points, pose[:2], float(pose[2]), target, self.params.w_d, self.params.w_theta
+        )
+        return points[best]
+
+    def _mark_visited(self, xy: np.ndarray) -> None:
+        cell = self.map.spec.world_to_cell(xy)
+        if self.map.spec.in_bounds(cell):
+            self._visited[cell[0], cell[1]] = True
+
+    # ------------------------------------------------------------------ driving
+
+    def _carrot(self, xy: np.ndarray) -> np.ndarray:
+        """Farthest point up to ``lookahead`` along the route reachable over known free cells."""
+        p, spec = self.params, self.map.spec
+        candidates = _points_along(self._route, xy, p.lookahead, n=6)
+        costs = smoothing.segment_costs(self.known_cost(), spec, xy, candidates)
+        clear = np.isfinite(costs)
+        # Candidates run from far to near; the nearest is the fallback when none is clear.
+        return candidates[int(np.argmax(clear))] if clear.any() else candidates[-1]
+
+    def _track(self, pose: np.ndarray, carrot: np.ndarray) -> tuple[float, float]:
+        """Proportional heading control with speed shaped by the heading error."""
+        p = self.params
+        offset = carrot - pose[:2]
+        error = float(np.angle(np.exp(1j * (np.arctan2(offset[1], offset[0]) - pose[2]))))
+        omega = float(np.clip(p.k_heading * error, -p.omega_max, p.omega_max))
+        if abs(error) >= p.turn_in_place:
+            return 0.0, omega
+        v = p.cruise_speed * np.cos(error * (0.5 * np.pi / p.turn_in_place))
+        return float(v), omega
+
+
+def _edge_band(spec: GridSpec, width: float) -> np.ndarray:
+    """Cells (ny, nx) whose centre lies within ``width`` m of the grid's outer edge."""
+    ny, nx = spec.shape
+    iy, ix = np.indices((ny, nx))
+    to_edge = np.minimum.reduce([iy + 0.5, ny - iy - 0.5, ix + 0.5, nx - ix - 0.5]) * spec.res
+    return to_edge <= width
+
+
+def _route_ahead(route: np.ndarray, xy: np.ndarray) -> np.ndarray:
+    """The part of ``route`` (k, 2) past the robot's projection onto it, from that point."""
+    if len(route) == 1:
+        return route
+    index, point = _project(route, xy)
+    return np.vstack([point, route[index + 1 :]])
+
+
+def _project(route: np.ndarray, xy: np.ndarray) -> tuple[int, np.ndarray]:
+    """Segment index and nearest point (2,) of the polyline ``route`` (k >= 2, 2) to ``xy``."""
+    a, d = route[:-1], np.diff(route, axis=0)
+    u = np.clip(np.einsum("ij,ij->i", xy - a, d) / np.maximum((d**2).sum(axis=1), 1e-12), 0.0, 1.0)
+    nearest = a + u[:, None] * d
+    index = int(np.argmin(np.linalg.norm(nearest - xy, axis=1)))
+    return index, nearest[index]
+
+
+def _points_along(route: np.ndarray, xy: np.ndarray, lookahead: float, n: int) -> np.ndarray:
+    """n points (n, 2) on ``route`` from ``lookahead`` m past the robot's projection back to it."""
+    if len(route) == 1:
+        return np.repeat(route, n, axis=0)
+    length = np.linalg.norm(np.diff(route, axis=0), axis=1)
+    along = np.concatenate([[0.0], np.cumsum(length)])
+    index, point = _project(route, xy)
+    s0 = along[index] + np.linalg.norm(point - route[index])
+    s = np.clip(s0 + np.linspace(lookahead, lookahead / n, n), 0.0, along[-1])
+    x = np.interp(s, along, route[:, 0])
+    y = np.interp(s, along, route[:, 1])
+    return np.stack([x, y], axis=-1)
+
+
+def _distance_to_polyline(points: np.ndarray, polyline: np.ndarray) -> np.ndarray:
+    """Distance (n,) m from each point (n, 2) to the polyline (k, 2)."""
+    if len(polyline) == 1:
+        return np.linalg.norm(points - polyline[0], axis=1)
+    a, b = polyline[:-1], polyline[1:]
+    d = b - a
+    rel = points[:, None, :] - a[None, :, :]
+    u = np.clip(np.einsum("nkj,kj->nk", rel, d) / np.maximum((d**2).sum(axis=1), 1e-12), 0.0, 1.0)
+    nearest = a[None] + u[..., None] * d[None]
+    return np.linalg.norm(points[:, None, :] - nearest, axis=-1).min(axis=1)

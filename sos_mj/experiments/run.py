@@ -1,0 +1,62 @@
+"""``sos-mj run PATH --strategy NAME [--seed N] [--json OUT]``: one mission, end to end.
+
+:func:`run_mission` checks its inputs, raising :class:`RunError` with a
+one-line message for anything the user got wrong, runs the mission and
+returns its :class:`~sos_mj.mission.runner.MissionResult`; :func:`write_json`
+stores the result as JSON.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import numbers
+from pathlib import Path
+
+from sos_mj.mission.runner import MissionConfig, MissionResult, run
+from sos_mj.mission.strategies import STRATEGIES
+from sos_mj.sim.scenario import ScenarioError, load_scenario
+
+log = logging.getLogger(__name__)
+
+
+class RunError(ValueError):
+    """A bad ``run`` request (strategy, seed or scenario); the message is one line."""
+
+
+def run_mission(
+    path: str | Path, strategy: str, seed: int = 0, config: MissionConfig | None = None
+) -> MissionResult:
+    """Run ``strategy`` on the scenario at ``path`` with ``seed``; raise RunError on bad input."""
+    if strategy not in STRATEGIES:
+        known = ", ".join(sorted(STRATEGIES))
+        raise RunError(f"unknown strategy {strategy!r} (choose from {known})")
+    seed = _check_seed(seed)
+    try:
+        scen = load_scenario(path)
+    except ScenarioError as err:
+        message = str(err)
+        raise RunError(message if message.startswith(str(path)) else f"{path}: {message}") from None
+    log.info("running %s on %s with seed %d", strategy, scen.info.name, seed)
+    return run(scen, STRATEGIES[strategy](), seed, config or MissionConfig())
+
+
+def write_json(result: MissionResult, out: str | Path) -> Path:
+    out = Path(out)
+    try:
+        out.write_text(json.dumps(result.to_json_dict(), indent=2) + "\n")
+    except OSError as err:
+        raise RunError(f"{out}: cannot write: {err.strerror}") from None
+    return out
+
+
+def _check_seed(seed) -> int:
+    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral | str):
+        raise RunError(f"seed must be a non-negative integer, got {seed!r}")
+    try:
+        value = int(seed)
+    except ValueError:
+        raise RunError(f"seed must be a non-negative integer, got {seed!r}") from None
+    if value < 0:
+        raise RunError(f"seed must be a non-negative integer, got {seed!r}")
+    return value

@@ -1,0 +1,277 @@
+"""The mission runner: World → sensors → maps → agents, one control cycle at a time.
+
+:func:`run` steps the full MuJoCo world at its physics rate (``World.step``
+runs the substeps of one control period), runs planning and control at the
+control rate and each sensor at its own rate, which must be a whole number of
+control periods. A :class:`Strategy` adds what the UGV alone does not have (a
+ground-truth planner, later the UAV) through two hooks, so new strategies plug
+in without changing the loop.
+
+A mission ends as
+
+``reached``      the UGV is within ``goal_tolerance`` of x_d;
+``hazard``       the UGV's footprint entered water;
+``timeout``      simulated time passed the limit (by default scaled to the arena);
+``unreachable``  the UGV agent found no route to its target and no reachable
+                 frontier for ``unreachable_patience`` cycles in a row (or a
+                 strategy declared the goal unreachable).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import logging
+import time
+from typing import Literal, Protocol
+
+import numpy as np
+
+from sos_mj.agents.ugv import UgvAgent, UgvCommand, UgvParams, UgvStatus
+from sos_mj.mapping.truth import grid_spec_for
+from sos_mj.sensing.lidar import Lidar, LidarParams
+from sos_mj.sim import rosbot
+from sos_mj.sim.scenario import Scenario
+from sos_mj.sim.world import World
+
+log = logging.getLogger(__name__)
+
+Outcome = Literal["reached", "hazard", "timeout", "unreachable"]
+OUTCOMES: tuple[Outcome, ...] = ("reached", "hazard", "timeout", "unreachable")
+
+
+@dataclasses.dataclass(frozen=True)
+class MissionConfig:
+    """Rates, limits and agent parameters of a mission."""
+
+    control_rate: float = 10.0  # Hz, planning and control; its period must be whole physics steps
+    # 1 cm range noise (hits only): the seed's randomness; LidarParams(noise_std=0) is exact
+    lidar: LidarParams = LidarParams(noise_std=0.01)
+    ugv: UgvParams = UgvParams(radius=rosbot.RADIUS)
+    map_res: float = 0.1  # m, cell side of every map
+    goal_tolerance: float = 0.2  # m, "reached" radius about x_d
+    timeout_s: float | None = None  # s of simulated time; None: the arena-scaled default
+    timeout_factor: float = 5.0  # default limit = factor × (width + depth) / cruise speed
+    unreachable_patience: int = 10  # cycles the agent must report UNREACHABLE in a row
+
+    def __post_init__(self) -> None:
+        if not (self.control_rate > 0 and self.timeout_factor > 0):
+            raise ValueError("need control_rate > 0 and timeout_factor > 0")
+        if self.unreachable_patience < 1:
+            raise ValueError("unreachable_patience must be at least 1 cycle")
+        if self.timeout_s is not None and not self.timeout_s > 0:
+            raise ValueError(f"timeout_s must be positive, got {self.timeout_s}")
+        self.lidar_every  # noqa: B018 - validates the rate ratio
+
+    @property
+    def control_period(self) -> float:
+        return 1.0 / self.control_rate
+
+    @property
+    def lidar_every(self) -> int:
+        """Control cycles between LiDAR scans."""
+        return _cycles_per(self.lidar.rate, self.control_rate, "LiDAR")
+
+    def timeout_for(self, scen: Scenario) -> float:
+        if self.timeout_s is not None:
+            return self.timeout_s
+        width, depth = scen.info.size
+        return self.timeout_factor * (width + depth) / self.ugv.cruise_speed
+
+
+@dataclasses.dataclass(frozen=True)
+class Event:
+    t: float  # s, simulated time
+    kind: str  # start, state, waypoints, detection, mode, hazard, end, ...
+    detail: str
+
+    def to_json_dict(self) -> dict:
+        return {"t": round(self.t, 3), "kind": self.kind, "detail": self.detail}
+
+
+@dataclasses.dataclass
+class MissionContext:
+    """What a strategy may see and touch during a mission."""
+
+    scenario: Scenario
+    world: World
+    ugv: UgvAgent
+    config: MissionConfig
+    rng: np.random.Generator
+    events: list[Event] = dataclasses.field(default_factory=list)
+    cycle: int = 0
+    end_request: tuple[Outcome, str] | None = None
+
+    def log_event(self, kind: str, detail: str) -> None:
+        self.events.append(Event(self.world.time, kind, detail))
+        log.debug("t=%.2f %s: %s", self.world.time, kind, detail)
+
+    def request_end(self, outcome: Outcome, detail: str) -> None:
+        """End the mission after this cycle (e.g. a strategy proved the goal unreachable)."""
+        self.end_request = (outcome, detail)
+
+
+class Strategy(Protocol):
+    """A mission strategy: hooks around the UGV agent's control cycle.
+
+    ``name`` is what ``--strategy`` selects; ``with_uav`` whether the world
+    holds the Crazyflie. ``start`` runs once after the first scan, ``cycle``
+    every control cycle after the UGV's sensors and before its controller
+    (where a UAV agent would fly, sense and deliver waypoints).
+    """
+
+    name: str
+    with_uav: bool
+
+    def start(self, ctx: MissionContext) -> None: ...
+
+    def cycle(self, ctx: MissionContext) -> None: ...
+
+
+@dataclasses.dataclass(frozen=True)
+class MissionResult:
+    """What a mission did: outcome, metrics, events and the UGV's trajectory."""
+
+    scenario: str
+    strategy: str
+    seed: int
+    outcome: Outcome
+    mission_time_s: float
+    path_length_m: float
+    hazard_entries: int
+    reroutes: int  # waypoint sets delivered to the UGV
+    sim_steps: int  # physics steps
+    wall_time_s: float
+    events: tuple[Event, ...]
+    trajectory: np.ndarray  # (n, 4) [t s, x m, y m, yaw rad], one row per control cycle
+
+    @property
+    def realtime_factor(self) -> float:
+        """Simulated seconds per wall-clock second."""
+        return self.mission_time_s / self.wall_time_s if self.wall_time_s > 0 else float("inf")
+
+    def to_json_dict(self) -> dict:
+        return {
+            "scenario": self.scenario,
+            "strategy": self.strategy,
+            "seed": self.seed,
+            "outcome": self.outcome,
+            "mission_time_s": round(self.mission_time_s, 3),
+            "path_length_m": round(self.path_length_m, 4),
+            "hazard_entries": self.hazard_entries,
+            "reroutes": self.reroutes,
+            "sim_steps": self.sim_steps,
+            "wall_time_s": round(self.wall_time_s, 3),
+            "realtime_factor": round(self.realtime_factor, 2),
+            "events": [e.to_json_dict() for e in self.events],
+        }
+
+    def summary(self) -> str:
+        counts: dict[str, int] = {}
+        for e in self.events:
+            counts[e.kind] = counts.get(e.kind, 0) + 1
+        kinds = ", ".join(f"{n} {k}" for k, n in sorted(counts.items()))
+        return (
+            f"{self.strategy} on {self.scenario} (seed {self.seed}): {self.outcome} after "
+            f"{self.mission_time_s:.1f} s of simulated time, driving {self.path_length_m:.2f} m "
+            f"with {self.hazard_entries} hazard entries and {self.reroutes} reroutes; "
+            f"{self.sim_steps} physics steps in {self.wall_time_s:.2f} s wall time "
+            f"({self.realtime_factor:.1f}x real time); events: {kinds}."
+        )
+
+
+def run(
+    scen: Scenario, strategy: Strategy, seed: int, config: MissionConfig | None = None
+) -> MissionResult:
+    """Run one mission of ``strategy`` on ``scen`` to its end; ``seed`` drives all randomness."""
+    wall0 = time.perf_counter()
+    config = config or MissionConfig()
+    rng = np.random.default_rng(seed)
+    world = World(scen, with_uav=strategy.with_uav, control_period=config.control_period)
+    lidar = Lidar(world.model, config.lidar, rng=rng)
+    ugv = UgvAgent(scen.info.goal, grid_spec_for(scen.info, config.map_res), config.ugv)
+    ctx = MissionContext(scen, world, ugv, config, rng)
+    timeout = config.timeout_for(scen)
+    goal = np.asarray(scen.info.goal)
+    ctx.log_event("start", f"strategy {strategy.name}, timeout {timeout:.0f} s")
+
+    poses: list[np.ndarray] = []
+    unreachable_run = 0
+    outcome: Outcome | None = None
+    detail = ""
+    while outcome is None:
+        pose = world.ugv_pose()
+        poses.append(np.concatenate([[world.time], pose]))
+        if ctx.cycle % config.lidar_every == 0:
+            _scan(lidar, world, ugv)
+        if ctx.cycle == 0:
+            strategy.start(ctx)
+        strategy.cycle(ctx)
+        command = ugv.step(pose)
+        _take_agent_events(ctx)
+        unreachable_run = unreachable_run + 1 if command.status is UgvStatus.UNREACHABLE else 0
+        outcome, detail = _check_end(ctx, pose, goal, command, unreachable_run, timeout)
+        if outcome is not None:
+            break
+        world.command_ugv(command.v, command.omega)
+        world.step()
+        ctx.cycle += 1
+        if world.hazards:
+            hz = world.hazards[0]
+            ctx.log_event("hazard", f"UGV entered water {hz.water}")
+            outcome, detail = "hazard", f"entered {hz.water}"
+            poses.append(np.concatenate([[world.time], world.ugv_pose()]))
+    ctx.log_event("end", f"{outcome}: {detail}")
+    trajectory = np.array(poses)
+    return MissionResult(
+        scenario=scen.info.name,
+        strategy=strategy.name,
+        seed=seed,
+        outcome=outcome,
+        mission_time_s=world.time,
+        path_length_m=float(np.linalg.norm(np.diff(trajectory[:, 1:3], axis=0), axis=1).sum()),
+        hazard_entries=len(world.hazards),
+        reroutes=sum(e.kind == "waypoints" for e in ctx.events),
+        sim_steps=ctx.cycle * world.substeps,
+        wall_time_s=time.perf_counter() - wall0,
+        events=tuple(ctx.events),
+        trajectory=trajectory,
+    )
+
+
+def _scan(lidar: Lidar, world: World, ugv: UgvAgent) -> None:
+    scan = lidar.scan(world.data)
+    ugv.observe_scan(scan.origin[:2], scan.angles, scan.ranges, scan.hit, lidar.params.max_range)
+
+
+def _take_agent_events(ctx: MissionContext) -> None:
+    for kind, detail in ctx.ugv.drain_events():
+        ctx.log_event(kind, detail)
+
+
+def _check_end(
+    ctx: MissionContext,
+    pose: np.ndarray,
+    goal: np.ndarray,
+    command: UgvCommand,
+    unreachable_run: int,
+    timeout: float,
+) -> tuple[Outcome | None, str]:
+    if np.linalg.norm(pose[:2] - goal) <= ctx.config.goal_tolerance:
+        return "reached", f"within {ctx.config.goal_tolerance:g} m of the goal"
+    if ctx.end_request is not None:
+        return ctx.end_request
+    if unreachable_run >= ctx.config.unreachable_patience:
+        return "unreachable", "no route to the target and no reachable frontier"
+    if ctx.world.time >= timeout - 1e-9:
+        return "timeout", f"{timeout:.0f} s limit"
+    return None, ""
+
+
+def _cycles_per(sensor_rate: float, control_rate: float, what: str) -> int:
+    ratio = control_rate / sensor_rate
+    n = int(round(ratio))
+    if n < 1 or abs(n - ratio) > 1e-9:
+        raise ValueError(
+            f"the {what} rate {sensor_rate:g} Hz must divide the control rate {control_rate:g} Hz"
+        )
+    return n
