@@ -1,0 +1,426 @@
+"""Random scenarios: MJCF arenas with obstacles, mud and water, and a guaranteed safe route.
+
+:func:`generate_scenario` draws a scenario from a seed and returns its MJCF
+text; the same seed and options give the same text, byte for byte.
+
+The arena is centred on the origin. ``start`` lies near the west end and faces
+the goal, ``goal`` near the east end. Obstacles are yawed boxes or upright
+cylinders 0.6 m tall; mud (C_t drawn in [0.3, 0.8]) and water are thin boxes or
+cylinders laid on the floor. About half the mud and water is put near the
+straight line start→goal, where the UGV driving at the goal meets it. Rules
+that every placement keeps:
+
+* obstacles and water keep :data:`KEEP_OUT` m away from start and goal, mud
+  :data:`MUD_KEEP_OUT` m;
+* two obstacles either overlap (making one compound obstacle) or leave at
+  least :data:`GAP` m between them, so no gap is too tight for the UGV to
+  tell; water keeps :data:`GAP` m from obstacles and other water; mud does not
+  overlap obstacles, water or other mud;
+* every feature lies inside the arena.
+
+A draw is kept only if it loads with :func:`~sos_mj.sim.scenario.load_scenario`
+and :func:`safe_path` finds a route from start to goal with :data:`CLEARANCE`
+m of room (a corridor at least :data:`GAP` m wide) that never enters water.
+Otherwise the layout is drawn again from the same generator, up to
+``max_attempts`` times, and then :class:`GenerationError` is raised.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import math
+import os
+import re
+import tempfile
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+
+from sos_mj.mapping.truth import cell_centres, grid_spec_for, rasterise
+from sos_mj.planning.astar import GridPath, plan
+from sos_mj.sim import rosbot
+from sos_mj.sim.scenario import ScenarioError, load_scenario
+from sos_mj.sim.semantics import ScenarioInfo
+
+GAP = 0.8  # m, narrowest corridor a generated scenario relies on
+# m, room kept on each side of the guaranteed route: half the gap, plus half a
+# cell's diagonal for the truth raster, which marks a cell by its centre only
+CLEARANCE = 0.5 * GAP + 0.05
+KEEP_OUT = 1.0  # m, from start and goal to any obstacle or water
+MUD_KEEP_OUT = 0.5  # m, from start and goal to any mud
+END_OFFSET = (0.8, 1.5)  # m, range of the start's (goal's) distance from the west (east) edge
+END_SPREAD = 0.3  # start and goal y within ± this fraction of the arena depth
+CT_RANGE = (0.3, 0.8)  # C_t of generated mud
+OBSTACLE_HALF_HEIGHT = 0.3  # m
+SLAB_Z = 0.003  # m, centre height and half thickness of mud and water geoms
+MIN_SIZE = (4.0, 2.5)  # m, smallest arena accepted
+MAX_ATTEMPTS = 200  # layouts tried before giving up
+PLACE_TRIES = 60  # positions tried for one feature before the layout is drawn again
+SAFE_RES = 0.1  # m, truth raster resolution of the safe-route check
+
+ShapeKind = Literal["box", "cylinder"]
+
+
+class GenerationError(RuntimeError):
+    """No valid scenario was found for the seed and options; the message is one line."""
+
+
+# ---------------------------------------------------------------------------------------------
+# Safe route on the ground truth
+
+
+def safe_cost_map(info: ScenarioInfo, clearance: float = rosbot.RADIUS, res: float = SAFE_RES):
+    """Truth raster of ``info`` and its cost map for a UGV that needs ``clearance`` m of room.
+
+    Returns ``(spec, cost)``: cost per metre (ny, nx), inf on obstacles and
+    water grown by ``clearance`` and on the cells within ``clearance`` of the
+    arena's edge (its walls); 1/C_t elsewhere.
+    """
+    spec = grid_spec_for(info, res)
+    truth = rasterise(info, spec)
+    cost = truth.cost_map(inflate=clearance, water_impassable=True, water_inflate=clearance)
+    cost[~info.in_bounds(cell_centres(spec), pad=clearance)] = np.inf
+    return spec, cost
+
+
+def safe_path(
+    info: ScenarioInfo, clearance: float = rosbot.RADIUS, res: float = SAFE_RES
+) -> GridPath | None:
+    """Least-cost route start→goal on the truth that keeps ``clearance`` m from obstacles,
+    water and walls, or None when there is none.
+
+    The ends may snap to a passable cell up to one cell diagonal away (a start
+    exactly ``clearance`` from an obstacle sits on an inflated cell).
+    """
+    spec, cost = safe_cost_map(info, clearance, res)
+    return plan(
+        cost, spec, np.asarray(info.start[:2]), np.asarray(info.goal), snap_radius=res * 1.5
+    )
+
+
+# ---------------------------------------------------------------------------------------------
+# Shapes
+
+
+@dataclasses.dataclass(frozen=True)
+class _Shape:
+    """A generated footprint: a box (half sizes hx, hy, yawed) or a cylinder (radius hx)."""
+
+    kind: ShapeKind
+    x: float
+    y: float
+    hx: float
+    hy: float
+    yaw_deg: float = 0.0
+
+    def sdf(self, xy: np.ndarray) -> np.ndarray:
+        """Signed distance (m) of the points (..., 2) to the footprint, negative inside."""
+        d = np.asarray(xy, dtype=float) - (self.x, self.y)
+        if self.kind == "cylinder":
+            return np.linalg.norm(d, axis=-1) - self.hx
+        c, s = math.cos(math.radians(self.yaw_deg)), math.sin(math.radians(self.yaw_deg))
+        local = np.stack([c * d[..., 0] + s * d[..., 1], -s * d[..., 0] + c * d[..., 1]], axis=-1)
+        q = np.abs(local) - (self.hx, self.hy)
+        outside = np.linalg.norm(np.maximum(q, 0.0), axis=-1)
+        return outside + np.minimum(np.max(q, axis=-1), 0.0)
+
+    def outline(self, spacing: float = 0.05) -> np.ndarray:
+        """Points (k, 2) along the footprint's boundary, at most ``spacing`` m apart."""
+        if self.kind == "cylinder":
+            n = max(16, math.ceil(2 * math.pi * self.hx / spacing))
+            t = np.linspace(0.0, 2 * math.pi, n, endpoint=False)
+            return np.stack([self.x + self.hx * np.cos(t), self.y + self.hx * np.sin(t)], axis=-1)
+        corners = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]]) * (self.hx, self.hy)
+        pts = []
+        for a, b in zip(corners, np.roll(corners, -1, axis=0), strict=True):
+            n = max(2, math.ceil(np.linalg.norm(b - a) / spacing))
+            t = np.linspace(0.0, 1.0, n, endpoint=False)[:, None]
+            pts.append(a + t * (b - a))
+        local = np.concatenate(pts)
+        c, s = math.cos(math.radians(self.yaw_deg)), math.sin(math.radians(self.yaw_deg))
+        return np.stack(
+            [
+                self.x + c * local[:, 0] - s * local[:, 1],
+                self.y + s * local[:, 0] + c * local[:, 1],
+            ],
+            axis=-1,
+        )
+
+    def distance_to(self, other: _Shape) -> float:
+        """Gap (m) between two footprints, up to the outline spacing; <= 0 when they overlap."""
+        if (
+            other.sdf(np.array([self.x, self.y])) <= 0
+            or self.sdf(np.array([other.x, other.y])) <= 0
+        ):
+            return -1.0
+        return float(min(other.sdf(self.outline()).min(), self.sdf(other.outline()).min()))
+
+    def mjcf(self, name: str, z: float, half_height: float) -> str:
+        pos = f'pos="{_num(self.x)} {_num(self.y)} {_num(z, 3)}"'
+        if self.kind == "cylinder":
+            size = f'size="{_num(self.hx)} {_num(half_height, 3)}"'
+            return f'<geom name="{name}" type="cylinder" {pos} {size}/>'
+        size = f'size="{_num(self.hx)} {_num(self.hy)} {_num(half_height, 3)}"'
+        return f'<geom name="{name}" type="box" {pos} {size} euler="0 0 {_num(self.yaw_deg, 1)}"/>'
+
+
+def _num(value: float, digits: int = 2) -> str:
+    """Fixed-point text of ``value``; never ``-0.00``."""
+    return f"{round(value, digits) + 0.0:.{digits}f}"
+
+
+def _r(value: float, digits: int = 2) -> float:
+    return round(float(value), digits) + 0.0
+
+
+# ---------------------------------------------------------------------------------------------
+# Layout sampling
+
+
+@dataclasses.dataclass(frozen=True)
+class _Layout:
+    start: tuple[float, float, float]  # x, y m; yaw deg
+    goal: tuple[float, float]
+    obstacles: tuple[_Shape, ...]
+    mud: tuple[tuple[_Shape, float], ...]  # shape, C_t
+    water: tuple[_Shape, ...]
+
+
+# Shape draws per class: P(box), box half-size ranges (hx, hy), cylinder radius range; m.
+_OBSTACLE = (0.6, (0.2, 1.5), (0.15, 0.5), (0.2, 0.6))
+_MUD = (0.6, (0.5, 1.6), (0.4, 1.2), (0.5, 1.2))
+_WATER = (0.6, (0.4, 1.4), (0.3, 1.0), (0.4, 1.0))
+# Chance that a feature is put near the straight line start→goal rather than anywhere.
+_P_ON_ROUTE = {"obstacle": 0.3, "mud": 0.5, "water": 0.5}
+_ROUTE_OFFSET = 1.5  # m, largest distance of such a feature's centre from the line
+
+
+def _draw_shape(rng: np.random.Generator, draw, centre: tuple[float, float]) -> _Shape:
+    p_box, hx_range, hy_range, r_range = draw
+    x, y = _r(centre[0]), _r(centre[1])
+    if rng.random() < p_box:
+        hx, hy = _r(rng.uniform(*hx_range)), _r(rng.uniform(*hy_range))
+        return _Shape("box", x, y, hx, hy, _r(rng.uniform(0.0, 180.0), 1))
+    r = _r(rng.uniform(*r_range))
+    return _Shape("cylinder", x, y, r, r)
+
+
+def _inside_arena(shape: _Shape, bounds) -> bool:
+    x0, x1, y0, y1 = bounds
+    if shape.kind == "cylinder":
+        pts = np.array(
+            [[shape.x - shape.hx, shape.y - shape.hx], [shape.x + shape.hx, shape.y + shape.hx]]
+        )
+    else:
+        pts = shape.outline(spacing=10.0)  # the corners
+    return bool(
+        (pts[:, 0] >= x0).all()
+        and (pts[:, 0] <= x1).all()
+        and (pts[:, 1] >= y0).all()
+        and (pts[:, 1] <= y1).all()
+    )
+
+
+def _sample_layout(
+    rng: np.random.Generator, size: tuple[float, float], counts: dict[str, int]
+) -> _Layout | None:
+    w, d = size
+    bounds = (-w / 2, w / 2, -d / 2, d / 2)
+    sx = _r(bounds[0] + rng.uniform(*END_OFFSET))
+    sy = _r(rng.uniform(-END_SPREAD * d, END_SPREAD * d))
+    gx = _r(bounds[1] - rng.uniform(*END_OFFSET))
+    gy = _r(rng.uniform(-END_SPREAD * d, END_SPREAD * d))
+    yaw = _r(math.degrees(math.atan2(gy - sy, gx - sx)), 1)
+    ends = np.array([[sx, sy], [gx, gy]])
+    along = (ends[1] - ends[0]) / np.linalg.norm(ends[1] - ends[0])
+    normal = np.array([-along[1], along[0]])
+
+    placed: dict[str, list[_Shape]] = {"obstacle": [], "water": [], "mud": []}
+    draws = {"obstacle": _OBSTACLE, "water": _WATER, "mud": _MUD}
+    for label in ("obstacle", "water", "mud"):
+        for _ in range(counts[label]):
+            for _try in range(PLACE_TRIES):
+                if rng.random() < _P_ON_ROUTE[label]:
+                    t = rng.uniform(0.2, 0.8)
+                    centre = (
+                        ends[0]
+                        + t * (ends[1] - ends[0])
+                        + rng.uniform(-1, 1) * _ROUTE_OFFSET * normal
+                    )
+                else:
+                    centre = np.array(
+                        [rng.uniform(bounds[0], bounds[1]), rng.uniform(bounds[2], bounds[3])]
+                    )
+                shape = _draw_shape(rng, draws[label], (float(centre[0]), float(centre[1])))
+                if _fits(shape, label, placed, ends, bounds):
+                    placed[label].append(shape)
+                    break
+            else:
+                return None
+    mud = tuple((shape, _r(rng.uniform(*CT_RANGE))) for shape in placed["mud"])
+    return _Layout((sx, sy, yaw), (gx, gy), tuple(placed["obstacle"]), mud, tuple(placed["water"]))
+
+
+def _fits(
+    shape: _Shape, label: str, placed: dict[str, list[_Shape]], ends: np.ndarray, bounds
+) -> bool:
+    if not _inside_arena(shape, bounds):
+        return False
+    keep_out = MUD_KEEP_OUT if label == "mud" else KEEP_OUT
+    if (shape.sdf(ends) < keep_out).any():
+        return False
+    for other_label, others in placed.items():
+        for other in others:
+            gap = shape.distance_to(other)
+            if label == "mud" or other_label == "mud":
+                ok = gap > 0.0
+            elif label == other_label == "obstacle":
+                ok = gap <= 0.0 or gap >= GAP
+            else:
+                ok = gap >= GAP
+            if not ok:
+                return False
+    return True
+
+
+# ---------------------------------------------------------------------------------------------
+# MJCF text
+
+
+def _to_mjcf(layout: _Layout, name: str, header: str, size: tuple[float, float]) -> str:
+    sx, sy, yaw = layout.start
+    gx, gy = layout.goal
+    lines = [
+        "<!--",
+        *(f"  {line}" for line in header.splitlines()),
+        "-->",
+        f'<mujoco model="{name}">',
+    ]
+    if layout.mud:
+        lines.append("  <custom>")
+        for i, (_, ct) in enumerate(layout.mud, start=1):
+            lines.append(f'    <numeric name="ct_mud_{i:02d}" data="{_num(ct)}"/>')
+        lines.append("  </custom>")
+    lines += [
+        "  <worldbody>",
+        f'    <geom name="floor" type="plane" size="{_num(size[0] / 2)} {_num(size[1] / 2)} 0.1"/>',
+        f'    <site name="start" pos="{_num(sx)} {_num(sy)} 0" euler="0 0 {_num(yaw, 1)}"/>',
+        f'    <site name="goal" pos="{_num(gx)} {_num(gy)} 0"/>',
+    ]
+    for i, shape in enumerate(layout.obstacles, start=1):
+        lines.append(
+            "    " + shape.mjcf(f"obstacle_{i:02d}", OBSTACLE_HALF_HEIGHT, OBSTACLE_HALF_HEIGHT)
+        )
+    for i, (shape, _) in enumerate(layout.mud, start=1):
+        lines.append("    " + shape.mjcf(f"mud_{i:02d}", SLAB_Z, SLAB_Z))
+    for i, shape in enumerate(layout.water, start=1):
+        lines.append("    " + shape.mjcf(f"water_{i:02d}", SLAB_Z, SLAB_Z))
+    lines += ["  </worldbody>", "</mujoco>", ""]
+    return "\n".join(lines)
+
+
+def _load_text(text: str, name: str) -> ScenarioInfo:
+    """Check MJCF text with the scenario loader (which reads files) and return its semantics."""
+    with tempfile.TemporaryDirectory(prefix="sos_mj_generate_") as tmp:
+        path = Path(tmp) / f"{name}.xml"
+        path.write_text(text, encoding="utf-8")
+        return load_scenario(path).info
+
+
+# ---------------------------------------------------------------------------------------------
+# Public entry points
+
+
+def generate_scenario(
+    seed: int,
+    size: tuple[float, float] = (16.0, 10.0),
+    n_obstacles: int = 8,
+    n_mud: int = 2,
+    n_water: int = 2,
+    *,
+    name: str | None = None,
+    max_attempts: int = MAX_ATTEMPTS,
+) -> str:
+    """MJCF text of a random scenario drawn from ``seed``.
+
+    size: arena (width along x, depth along y), m, at least :data:`MIN_SIZE`.
+    n_obstacles, n_mud, n_water: how many geoms of each class.
+    name: the model name (default ``random_<seed>``).
+    max_attempts: layouts drawn before :class:`GenerationError` is raised.
+
+    The text always loads with :func:`~sos_mj.sim.scenario.load_scenario` and
+    always has a :func:`safe_path` with :data:`CLEARANCE` m of room. Raises
+    ValueError for bad arguments.
+    """
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
+    w, d = (float(v) for v in size)
+    if not (math.isfinite(w) and math.isfinite(d)) or w < MIN_SIZE[0] or d < MIN_SIZE[1]:
+        raise ValueError(
+            f"size must be at least {MIN_SIZE[0]:g} x {MIN_SIZE[1]:g} m, got {w:g} x {d:g}"
+        )
+    counts = {"obstacle": n_obstacles, "mud": n_mud, "water": n_water}
+    for label, n in counts.items():
+        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 0:
+            raise ValueError(f"number of {label} geoms must be a non-negative integer, got {n!r}")
+    if max_attempts < 1:
+        raise ValueError(f"max_attempts must be at least 1, got {max_attempts!r}")
+    seed = int(seed)
+    counts = {k: int(v) for k, v in counts.items()}
+    if name is not None and not re.fullmatch(r"[A-Za-z0-9_-]+", name):
+        raise ValueError(f"name must be ASCII letters, digits, '_' or '-', got {name!r}")
+    call = (
+        f"generate_scenario(seed={seed}, size=({w:g}, {d:g}), n_obstacles={counts['obstacle']}, "
+        f"n_mud={counts['mud']}, n_water={counts['water']}" + (f", name={name!r})" if name else ")")
+    )
+    header = (
+        f"Random scenario from sos_mj.experiments.generate:\n{call}\n"
+        f"Start near the west end facing the goal near the east end; a route at least "
+        f"{GAP:g} m wide avoids all water."
+    )
+
+    model = name or f"random_{seed}"
+    rng = np.random.default_rng(seed)
+    for _ in range(max_attempts):
+        layout = _sample_layout(rng, (w, d), counts)
+        if layout is None:
+            continue
+        text = _to_mjcf(layout, model, header, (w, d))
+        try:
+            info = _load_text(text, model)
+        except ScenarioError:
+            continue
+        if safe_path(info, clearance=CLEARANCE) is not None:
+            return text
+    raise GenerationError(
+        f"no valid scenario for seed {seed} after {max_attempts} attempts "
+        f"({w:g} x {d:g} m, {n_obstacles} obstacles, {n_mud} mud, {n_water} water): "
+        f"try a larger arena or fewer geoms"
+    )
+
+
+def write_scenario(text: str, path: str | os.PathLike) -> Path:
+    """Write scenario text to ``path`` atomically; return the path.
+
+    The text goes to a temporary file beside ``path`` that replaces it in one
+    step (:func:`os.replace`), so a failure leaves any previous file untouched
+    and never a partial one. The directory must exist.
+    """
+    if not isinstance(text, str):
+        raise TypeError(f"text must be str, got {type(text).__name__}")
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
+    return path

@@ -1,0 +1,197 @@
+"""The random scenario generator: valid, safe, reproducible files, written atomically."""
+
+from __future__ import annotations
+
+import functools
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from sos_mj.experiments import generate
+from sos_mj.experiments.generate import (
+    CLEARANCE,
+    CT_RANGE,
+    KEEP_OUT,
+    MUD_KEEP_OUT,
+    GenerationError,
+    generate_scenario,
+    safe_path,
+    write_scenario,
+)
+from sos_mj.sim.scenario import load_scenario
+
+SEEDS = range(30)
+
+
+@functools.cache
+def _text(seed: int, **options) -> str:
+    return generate_scenario(seed, **options)
+
+
+def _load(tmp_path, text: str, name: str = "scenario"):
+    path = tmp_path / f"{name}.xml"
+    path.write_text(text)
+    return load_scenario(path).info
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_generated_scenario_loads_and_has_a_safe_path(tmp_path, seed):
+    info = _load(tmp_path, _text(seed))
+    assert (len(info.obstacles), len(info.mud), len(info.water)) == (8, 2, 2)
+    assert info.bounds == pytest.approx((-8.0, 8.0, -5.0, 5.0))
+    # the route the generator guarantees, and the one a UGV of RADIUS needs
+    assert safe_path(info, clearance=CLEARANCE) is not None
+    path = safe_path(info)
+    assert path is not None
+    assert not info.water_at(path.xy).any()
+    assert not info.obstacle_at(path.xy).any()
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_generated_layout_keeps_its_rules(tmp_path, seed):
+    info = _load(tmp_path, _text(seed))
+    x0, x1, _, _ = info.bounds
+    start, goal = np.array(info.start[:2]), np.array(info.goal)
+    assert start[0] < x0 + 2.0 and goal[0] > x1 - 2.0  # west end, east end
+    heading = np.arctan2(*(goal - start)[::-1])
+    assert info.start[2] == pytest.approx(heading, abs=np.radians(0.1))  # facing the goal
+    for end in (start, goal):
+        assert not info.obstacle_at(end, pad=KEEP_OUT - 0.01)
+        assert not info.water_at(end, pad=KEEP_OUT - 0.01)
+        assert info.ct_at(end) == 1.0
+        for patch in info.mud:
+            assert not patch.footprint.contains(end, pad=MUD_KEEP_OUT - 0.01)
+    for patch in info.mud:
+        assert CT_RANGE[0] <= patch.ct <= CT_RANGE[1]
+    for shape in info.obstacles:
+        assert shape.kind in ("box", "ellipse")
+        assert shape.height == pytest.approx(0.6)
+    for shape in info.water + tuple(p.footprint for p in info.mud):
+        assert shape.height < 0.01
+
+
+def test_some_generated_hazards_lie_on_the_straight_route(tmp_path):
+    # The generator puts water where a UGV driving at the goal meets it, in some seeds at least.
+    crossing = 0
+    for seed in SEEDS:
+        info = _load(tmp_path, _text(seed))
+        line = np.linspace(info.start[:2], info.goal, 400)
+        crossing += bool(info.water_at(line).any())
+    assert 3 <= crossing < len(SEEDS)
+
+
+def test_same_seed_gives_the_same_text():
+    assert generate_scenario(7) == generate_scenario(7) == _text(7)
+    options = {"size": (12.0, 8.0), "n_obstacles": 5, "n_mud": 1, "n_water": 3}
+    assert generate_scenario(7, **options) == generate_scenario(7, **options)
+
+
+def test_same_seed_gives_the_same_text_in_a_fresh_interpreter():
+    code = (
+        "from sos_mj.experiments.generate import generate_scenario\n"
+        "print(generate_scenario(3), end='')"
+    )
+    env = {**os.environ, "PYTHONHASHSEED": "12345"}
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env
+    )
+    assert out.stdout == _text(3)
+
+
+def test_different_seeds_give_different_scenarios():
+    texts = {_text(seed) for seed in SEEDS}
+    assert len(texts) == len(SEEDS)
+    bodies = {text.split("<worldbody>")[1] for text in texts}
+    assert len(bodies) == len(SEEDS)
+
+
+@pytest.mark.parametrize(
+    ("size", "n_obstacles", "n_mud", "n_water"),
+    [
+        ((16.0, 10.0), 0, 0, 0),
+        ((16.0, 10.0), 12, 0, 0),
+        ((16.0, 10.0), 3, 4, 1),
+        ((12.0, 6.0), 5, 1, 3),
+        ((24.0, 14.0), 20, 3, 4),
+    ],
+)
+def test_options_set_the_arena_and_the_counts(tmp_path, size, n_obstacles, n_mud, n_water):
+    text = generate_scenario(11, size=size, n_obstacles=n_obstacles, n_mud=n_mud, n_water=n_water)
+    info = _load(tmp_path, text)
+    assert (len(info.obstacles), len(info.mud), len(info.water)) == (n_obstacles, n_mud, n_water)
+    assert info.size == pytest.approx(size)
+    assert safe_path(info) is not None
+    assert f"n_obstacles={n_obstacles}, n_mud={n_mud}, n_water={n_water}" in text
+
+
+def test_name_sets_the_model_name(tmp_path):
+    info = _load(tmp_path, generate_scenario(2, name="env99_custom"), name="other")
+    assert info.name == "env99_custom"
+    assert _load(tmp_path, _text(2)).name == "random_2"
+
+
+def test_impossible_request_raises_after_bounded_attempts():
+    with pytest.raises(GenerationError, match="seed 1 after 3 attempts"):
+        generate_scenario(1, size=(4.0, 2.5), n_obstacles=30, n_water=5, max_attempts=3)
+
+
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        {"seed": -1},
+        {"seed": 1.5},
+        {"seed": True},
+        {"seed": 0, "size": (3.0, 10.0)},
+        {"seed": 0, "size": (16.0, float("nan"))},
+        {"seed": 0, "n_obstacles": -1},
+        {"seed": 0, "n_mud": 1.0},
+        {"seed": 0, "max_attempts": 0},
+        {"seed": 0, "name": "bad name"},
+        {"seed": 0, "name": 'q"uote'},
+    ],
+)
+def test_bad_arguments_raise_value_error(kwargs):
+    with pytest.raises(ValueError):
+        generate_scenario(**kwargs)
+
+
+def test_write_scenario_writes_the_text(tmp_path):
+    target = tmp_path / "out.xml"
+    assert write_scenario(_text(0), target) == target
+    assert target.read_text() == _text(0)
+    assert load_scenario(target).info.name == "random_0"
+    write_scenario(_text(1), target)  # replaces an existing file
+    assert target.read_text() == _text(1)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out.xml"]
+
+
+def _boom(*args, **kwargs):
+    raise OSError("disk full")
+
+
+@pytest.mark.parametrize("failing", ["fsync", "replace"])
+def test_failed_write_leaves_no_file(tmp_path, monkeypatch, failing):
+    monkeypatch.setattr(generate.os, failing, _boom)
+    target = tmp_path / "out.xml"
+    with pytest.raises(OSError, match="disk full"):
+        write_scenario(_text(0), target)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_failed_write_keeps_the_previous_file(tmp_path, monkeypatch):
+    target = tmp_path / "out.xml"
+    target.write_text("previous")
+    monkeypatch.setattr(generate.os, "replace", _boom)
+    with pytest.raises(OSError, match="disk full"):
+        write_scenario(_text(0), target)
+    assert target.read_text() == "previous"
+    assert [p.name for p in tmp_path.iterdir()] == ["out.xml"]
+
+
+def test_write_scenario_into_a_missing_directory_fails_cleanly(tmp_path):
+    with pytest.raises(FileNotFoundError):
+        write_scenario(_text(0), tmp_path / "missing" / "out.xml")
+    assert list(tmp_path.iterdir()) == []
