@@ -264,8 +264,14 @@ class UgvAgent:
             self._route, self._route_target = None, None
             return
         route = smoothing.smooth_path(cost, spec, path.xy)
-        # The route ends on the target itself, not on its cell centre.
-        self._route = np.vstack([route[:-1], target]) if len(route) > 1 else route
+        # The route runs from the robot itself to the target itself, not between their
+        # cell centres (half a cell off the line); a snapped start keeps its centre.
+        if len(route) > 1:
+            route = np.vstack([route[:-1], target])
+        own = spec.world_to_cell(pose[:2])
+        if spec.in_bounds(own) and np.isfinite(cost[own[0], own[1]]):
+            route = np.vstack([pose[:2], route[1:]]) if len(route) > 1 else route
+        self._route = route
         self._route_target = np.asarray(target, dtype=float).copy()
 
     def select_frontier(self, pose, target, cost: np.ndarray | None = None) -> np.ndarray | None:

@@ -1,0 +1,185 @@
+"""The UGV agent on hand-made maps: eq. 4-6 frontier choice, routes, Fig. 2 transitions."""
+
+import numpy as np
+import pytest
+
+from sos_mj.agents.ugv import UgvAgent, UgvParams, UgvState, UgvStatus
+from sos_mj.mapping.grid import FREE, OCCUPIED, UNKNOWN
+from sos_mj.planning.grid import GridSpec
+
+SPEC = GridSpec(origin=(-5.0, -5.0), res=0.1, shape=(100, 100))
+
+
+def agent_with(occupancy: np.ndarray, goal=(4.0, 0.0), **params) -> UgvAgent:
+    agent = UgvAgent(np.array(goal), SPEC, UgvParams(**params))
+    agent.map.occupancy[:] = occupancy
+    agent.map.observed[:] = occupancy != UNKNOWN
+    return agent
+
+
+def known_box(x0, x1, y0, y1) -> np.ndarray:
+    """All unknown except a free rectangle (world bounds, m)."""
+    occ = np.full(SPEC.shape, UNKNOWN, dtype=np.int8)
+    centres = SPEC.cell_to_world(np.stack(np.indices(SPEC.shape), axis=-1))
+    x, y = centres[..., 0], centres[..., 1]
+    inside = (x > x0) & (x < x1) & (y > y0) & (y < y1)
+    occ[inside] = FREE
+    return occ
+
+
+def eq4_brute_force(points, robot_xy, yaw, target, w_d, w_theta) -> np.ndarray:
+    """Eq. 4-6 written out directly, one point at a time."""
+    d = np.array([np.hypot(*(p - target)) for p in points])
+    theta = []
+    for p in points:
+        bearing = np.arctan2(p[1] - robot_xy[1], p[0] - robot_xy[0])
+        theta.append(abs((bearing - yaw + np.pi) % (2 * np.pi) - np.pi))
+    theta = np.array(theta)
+
+    def norm(v):
+        return (v - v.min()) / (v.max() - v.min()) if v.max() > v.min() else np.zeros_like(v)
+
+    return points[int(np.argmin(w_d * norm(d) + w_theta * norm(theta)))]
+
+
+def frontier_points(occupancy) -> np.ndarray:
+    """Free cells 4-adjacent to unknown ones (world centres), for the brute force."""
+    pts = []
+    ny, nx = occupancy.shape
+    for iy in range(ny):
+        for ix in range(nx):
+            if occupancy[iy, ix] != FREE:
+                continue
+            for dy, dx in ((0, 1), (1, 0), (0, -1), (-1, 0)):
+                y, x = iy + dy, ix + dx
+                if 0 <= y < ny and 0 <= x < nx and occupancy[y, x] == UNKNOWN:
+                    pts.append(SPEC.cell_to_world(np.array([iy, ix])))
+                    break
+    return np.array(pts)
+
+
+@pytest.mark.parametrize(
+    ("w_d", "w_theta"), [(1.0, 0.0), (0.0, 1.0), (1.0, 0.5), (1.0, 2.0), (0.3, 1.0)]
+)
+def test_frontier_choice_trades_distance_against_heading_as_eq4(w_d, w_theta):
+    # The robot faces +y (away from the target at +x, down a corridor of known floor).
+    occ = known_box(-3.0, 3.0, -1.0, 1.0)
+    agent = agent_with(occ, goal=(4.5, 3.0), w_d=w_d, w_theta=w_theta, clearance=0.0, radius=0.0)
+    pose = np.array([0.0, 0.0, np.pi / 2])
+    chosen = agent.select_frontier(pose, agent.goal)
+    expected = eq4_brute_force(frontier_points(occ), pose[:2], pose[2], agent.goal, w_d, w_theta)
+    np.testing.assert_allclose(chosen, expected)
+
+
+def test_distance_weight_picks_point_near_target_and_heading_weight_the_point_ahead():
+    occ = known_box(-3.0, 3.0, -1.0, 1.0)
+    pose = np.array([0.0, 0.0, np.pi / 2])  # facing +y; target far along +x
+    near_target = agent_with(occ, goal=(4.5, 0.0), w_d=1.0, w_theta=0.0, clearance=0.0, radius=0.0)
+    ahead = agent_with(occ, goal=(4.5, 0.0), w_d=0.0, w_theta=1.0, clearance=0.0, radius=0.0)
+    assert near_target.select_frontier(pose, near_target.goal)[0] > 2.8
+    xf = ahead.select_frontier(pose, ahead.goal)
+    assert abs(xf[0]) < 0.1 and xf[1] > 0.8  # straight ahead, on the corridor's north edge
+
+
+def test_frontier_behind_known_walls_is_not_chosen():
+    # a corridor between known walls, open (unknown) at both ends, with a known wall
+    # across it at x = 1.5 that seals the east end from the robot
+    occ = known_box(-3.0, 3.0, -1.0, 1.0)
+    band = known_box(-5.0, 5.0, -1.0, 1.0) == FREE
+    occ[~band] = OCCUPIED
+    ix = SPEC.world_to_cell(np.array([1.5, 0.0]))[1]
+    occ[:, ix : ix + 2] = OCCUPIED
+    agent = agent_with(occ, goal=(4.5, 0.0), w_d=1.0, w_theta=0.0)
+    xf = agent.select_frontier(np.array([0.0, 0.0, 0.0]), agent.goal)
+    assert xf[0] < 1.5
+
+
+def test_unknown_world_drives_straight_at_the_goal():
+    agent = agent_with(np.full(SPEC.shape, UNKNOWN, dtype=np.int8), goal=(4.0, 0.0))
+    cmd = agent.step(np.array([-4.0, 0.0, 0.0]))
+    assert cmd.status is UgvStatus.DRIVING
+    assert cmd.v == pytest.approx(agent.params.cruise_speed)
+    assert abs(cmd.omega) < 1e-9 or cmd.carrot is None
+    np.testing.assert_allclose(cmd.target, [4.0, 0.0])
+
+
+def test_goal_behind_the_robot_turns_on_the_spot():
+    agent = agent_with(np.full(SPEC.shape, FREE, dtype=np.int8), goal=(-4.0, 0.0))
+    cmd = agent.step(np.array([0.0, 0.0, 0.0]))
+    assert cmd.v == 0.0 and abs(cmd.omega) == pytest.approx(agent.params.omega_max)
+
+
+def walled_goal_map(unknown_outside: bool) -> np.ndarray:
+    occ = np.full(SPEC.shape, UNKNOWN if unknown_outside else FREE, dtype=np.int8)
+    occ[:, :30] = FREE  # the robot's side is known
+    centres = SPEC.cell_to_world(np.stack(np.indices(SPEC.shape), axis=-1))
+    ring = np.max(np.abs(centres - np.array([3.0, 0.0])), axis=-1)
+    occ[(ring > 0.8) & (ring < 1.0)] = OCCUPIED
+    return occ
+
+
+def test_goal_sealed_off_explores_the_frontier():
+    agent = agent_with(walled_goal_map(unknown_outside=True), goal=(3.0, 0.0))
+    pose = np.array([-4.0, 0.0, 0.0])
+    cmd = agent.step(pose)
+    assert cmd.status is UgvStatus.EXPLORING
+    np.testing.assert_allclose(cmd.target, agent.select_frontier(pose, agent.goal))
+
+
+def test_goal_sealed_off_without_frontier_is_unreachable():
+    agent = agent_with(walled_goal_map(unknown_outside=False), goal=(3.0, 0.0))
+    agent.map.occupancy[(agent.map.occupancy == FREE) & ~agent.map.observed] = FREE
+    # The ring's inside is never seen: unknown but sealed, so no frontier reachable.
+    centres = SPEC.cell_to_world(np.stack(np.indices(SPEC.shape), axis=-1))
+    inside = np.max(np.abs(centres - np.array([3.0, 0.0])), axis=-1) <= 0.8
+    agent.map.occupancy[inside] = UNKNOWN
+    cmd = agent.step(np.array([-4.0, 0.0, 0.0]))
+    assert cmd.status is UgvStatus.UNREACHABLE and cmd.v == 0.0
+
+
+def test_reached_within_tolerance():
+    agent = agent_with(np.full(SPEC.shape, FREE, dtype=np.int8), goal=(1.0, 1.0))
+    assert agent.step(np.array([1.1, 1.1, 0.0])).status is UgvStatus.REACHED
+
+
+def scan_with_hit_at(origin, point):
+    """A 4-beam scan with one beam ending on ``point``."""
+    offset = np.asarray(point) - origin
+    a = np.arctan2(offset[1], offset[0])
+    angles = np.array([a, a + np.pi / 2, a + np.pi, a - np.pi / 2])
+    ranges = np.array([np.hypot(*offset), 2.0, 2.0, 2.0])
+    return angles, ranges, np.array([True, False, False, False])
+
+
+def test_waypoints_then_new_obstacle_on_them_returns_to_final_goal():
+    agent = agent_with(np.full(SPEC.shape, UNKNOWN, dtype=np.int8), goal=(4.0, 0.0))
+    origin = np.array([-4.0, 0.0])
+    agent.receive_waypoints([[-2.0, 2.0], [2.0, 2.0], [4.0, 0.0]])
+    assert agent.state is UgvState.WAYPOINT_TRACKING
+    np.testing.assert_allclose(agent.target(), [-2.0, 2.0])
+    # an obstacle far from the waypoint path does not matter
+    agent.observe_scan(origin, *scan_with_hit_at(origin, [-3.0, -1.5]), max_range=2.0)
+    assert agent.state is UgvState.WAYPOINT_TRACKING
+    # one on the leg towards the first waypoint does
+    agent.observe_scan(origin, *scan_with_hit_at(origin, [-3.0, 1.0]), max_range=2.0)
+    assert agent.state is UgvState.FINAL_GOAL
+    np.testing.assert_allclose(agent.target(), agent.goal)
+    kinds = [k for k, _ in agent.drain_events()]
+    assert kinds.count("state") == 2 and "waypoints" in kinds and "detection" in kinds
+
+
+def test_waypoints_are_passed_in_order():
+    agent = agent_with(np.full(SPEC.shape, FREE, dtype=np.int8), goal=(4.0, 0.0))
+    agent.receive_waypoints([[-2.0, 0.0], [0.0, 1.0], [4.0, 0.0]])
+    agent.step(np.array([-2.05, 0.0, 0.0]))
+    np.testing.assert_allclose(agent.target(), [0.0, 1.0])
+    cmd = agent.step(np.array([-2.0, 0.0, 0.0]))
+    np.testing.assert_allclose(cmd.target, [0.0, 1.0])
+
+
+def test_carrot_stays_on_known_free_cells():
+    # Unknown ahead: the route goes through it optimistically, the carrot may not.
+    occ = known_box(-5.0, -3.7, -1.0, 1.0)
+    agent = agent_with(occ, goal=(4.0, 0.0))
+    cmd = agent.step(np.array([-4.0, 0.0, 0.0]))
+    assert cmd.carrot[0] < -3.7 and cmd.v > 0.0

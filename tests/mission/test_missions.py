@@ -1,0 +1,197 @@
+"""Whole missions in MuJoCo: each scenario runs once per module and the tests read the results."""
+
+import json
+
+import numpy as np
+import pytest
+
+from sos_mj.experiments.run import RunError, run_mission, write_json
+from sos_mj.mission.runner import OUTCOMES, MissionConfig
+from sos_mj.sensing.lidar import LidarParams
+from sos_mj.sim import paths
+from sos_mj.sim.scenario import load_scenario
+
+CRUISE = MissionConfig().ugv.cruise_speed
+SHIPPED = sorted(paths.SCENARIOS.glob("*.xml"))
+SUITE = sorted((paths.SCENARIOS / "suite").glob("*.xml"))
+JSON_KEYS = {
+    "scenario", "strategy", "seed", "outcome", "mission_time_s", "path_length_m",
+    "hazard_entries", "reroutes", "sim_steps", "wall_time_s", "realtime_factor", "events",
+}  # fmt: skip
+
+OPEN_FIELD = """<mujoco model="open_field"><worldbody>
+  <geom name="floor" type="plane" size="5 2 0.1"/>
+  <site name="start" pos="-4 0 0"/><site name="goal" pos="4 0 0"/>
+</worldbody></mujoco>"""
+
+# The goal stands in a closed square pen; the UGV can only explore round it.
+WALLED_GOAL = """<mujoco model="walled_goal"><worldbody>
+  <geom name="floor" type="plane" size="3 2 0.1"/>
+  <site name="start" pos="-2.3 0 0"/><site name="goal" pos="1.5 0 0"/>
+  <geom name="obstacle_n" type="box" pos="1.5 0.8 0.3" size="0.8 0.1 0.3"/>
+  <geom name="obstacle_s" type="box" pos="1.5 -0.8 0.3" size="0.8 0.1 0.3"/>
+  <geom name="obstacle_e" type="box" pos="2.2 0 0.3" size="0.1 0.7 0.3"/>
+  <geom name="obstacle_w" type="box" pos="0.8 0 0.3" size="0.1 0.7 0.3"/>
+</worldbody></mujoco>"""
+
+# A stand-in for fig10 should the shipped one go missing: water straight ahead.
+POOL_AHEAD = """<mujoco model="pool_ahead"><worldbody>
+  <geom name="floor" type="plane" size="8 5 0.1"/>
+  <site name="start" pos="-6.5 0 0"/><site name="goal" pos="6.5 0 0"/>
+  <geom name="water_pool" type="box" pos="0.5 0.4 0.003" size="1.2 1.6 0.003"/>
+</worldbody></mujoco>"""
+
+
+@pytest.fixture(scope="module")
+def inline(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("scenarios")
+
+    def write(name: str, xml: str):
+        path = folder / f"{name}.xml"
+        path.write_text(xml)
+        return path
+
+    return write
+
+
+@pytest.fixture(scope="module")
+def open_field(inline):
+    return inline("open_field", OPEN_FIELD)
+
+
+@pytest.fixture(scope="module")
+def open_field_run(open_field):
+    return run_mission(open_field, "ugv_alone", seed=3)
+
+
+@pytest.fixture(scope="module")
+def fig1():
+    path = paths.SCENARIOS / "fig1_blocked.xml"
+    return {s: run_mission(path, s, seed=0) for s in ("ugv_alone", "ideal")}
+
+
+@pytest.fixture(scope="module")
+def fig10(inline):
+    path = paths.SCENARIOS / "fig10_hazard.xml"
+    if not path.is_file():
+        path = inline("pool_ahead", POOL_AHEAD)
+    return {s: run_mission(path, s, seed=0) for s in ("ugv_alone", "ideal")}
+
+
+@pytest.fixture(scope="module")
+def ideal_runs(fig1, fig10):
+    """ideal on every shipped scenario, reusing the runs above."""
+    runs = {"fig1_blocked.xml": fig1["ideal"], "fig10_hazard.xml": fig10["ideal"]}
+    for path in SHIPPED:
+        if path.name not in runs:
+            runs[path.name] = run_mission(path, "ideal", seed=0)
+    return runs
+
+
+def test_open_field_goes_straight_within_115_percent_of_cruise_time(open_field_run):
+    r = open_field_run
+    straight = 8.0 / CRUISE
+    assert r.outcome == "reached"
+    assert r.mission_time_s <= 1.15 * straight, r.summary()
+    assert np.abs(r.trajectory[:, 2]).max() < 0.1  # never strays from the line y = 0
+
+
+def test_fig1_ugv_alone_enters_the_pocket_turns_back_and_is_slower_than_ideal(fig1):
+    alone, ideal = fig1["ugv_alone"], fig1["ideal"]
+    assert alone.outcome == "reached" and ideal.outcome == "reached"
+    x, y = alone.trajectory[:, 1], alone.trajectory[:, 2]
+    # the pocket: walls at x = 1.5 (back) and y = -1.4, 3.4 (sides), open towards x < -2.6
+    in_pocket = (x > -2.4) & (x < 1.4) & (y > -1.3) & (y < 3.3)
+    deepest = int(np.argmax(np.where(in_pocket, x, -np.inf)))
+    assert in_pocket.any() and x[deepest] > 0.0
+    assert x[deepest:].min() < -2.6  # came back out of the open end before going round
+    assert alone.mission_time_s >= 1.3 * ideal.mission_time_s, (alone.summary(), ideal.summary())
+
+
+def test_fig10_ugv_alone_drives_into_the_water_and_ideal_goes_round(fig10):
+    assert fig10["ugv_alone"].outcome == "hazard"
+    assert fig10["ugv_alone"].hazard_entries == 1
+    assert fig10["ideal"].outcome == "reached"
+    assert fig10["ideal"].hazard_entries == 0
+
+
+@pytest.mark.parametrize("name", [p.name for p in SHIPPED])
+def test_ideal_reaches_every_shipped_scenario_dry(ideal_runs, name):
+    r = ideal_runs[name]
+    assert r.outcome == "reached" and r.hazard_entries == 0, r.summary()
+    assert r.reroutes == 1
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("path", SUITE, ids=[p.name for p in SUITE])
+def test_ideal_reaches_every_suite_scenario_dry(path):
+    r = run_mission(path, "ideal", seed=0)
+    assert r.outcome == "reached" and r.hazard_entries == 0, r.summary()
+
+
+def test_walled_in_goal_ends_unreachable_quickly(inline):
+    r = run_mission(inline("walled_goal", WALLED_GOAL), "ugv_alone", seed=0)
+    assert r.outcome == "unreachable", r.summary()
+    assert r.wall_time_s < 20.0
+    # the ground-truth planner knows at once
+    r = run_mission(inline("walled_goal", WALLED_GOAL), "ideal", seed=0)
+    assert r.outcome == "unreachable" and r.mission_time_s == 0.0
+
+
+def test_same_seed_same_json_apart_from_wall_time(open_field, open_field_run):
+    again = run_mission(open_field, "ugv_alone", seed=3)
+    a, b = open_field_run.to_json_dict(), again.to_json_dict()
+    for d in (a, b):
+        del d["wall_time_s"], d["realtime_factor"]
+    assert a == b
+
+
+def test_json_has_the_documented_keys(open_field_run, tmp_path):
+    out = write_json(open_field_run, tmp_path / "run.json")
+    data = json.loads(out.read_text())
+    assert set(data) == JSON_KEYS
+    assert data["outcome"] in OUTCOMES and data["strategy"] == "ugv_alone" and data["seed"] == 3
+    assert data["sim_steps"] == round(data["mission_time_s"] / 0.002)
+    assert data["events"][0]["kind"] == "start" and data["events"][-1]["kind"] == "end"
+    assert {"t", "kind", "detail"} == set(data["events"][0])
+    assert open_field_run.realtime_factor > 1.0
+    assert "reached" in open_field_run.summary()
+
+
+def test_timeout_ends_the_mission(open_field):
+    r = run_mission(open_field, "ugv_alone", 0, MissionConfig(timeout_s=2.0))
+    assert r.outcome == "timeout" and r.mission_time_s == pytest.approx(2.0)
+
+
+@pytest.mark.parametrize(
+    ("strategy", "seed", "match"),
+    [("nope", 0, "unknown strategy"), ("ideal", -1, "seed"), ("ideal", 1.5, "seed"),
+     ("ideal", "x", "seed"), ("ideal", True, "seed")],
+)  # fmt: skip
+def test_bad_requests_raise_one_line_run_errors(open_field, strategy, seed, match):
+    with pytest.raises(RunError, match=match) as err:
+        run_mission(open_field, strategy, seed)
+    assert "\n" not in str(err.value)
+
+
+def test_unreadable_scenarios_raise_run_errors(tmp_path):
+    with pytest.raises(RunError, match="no such file"):
+        run_mission(tmp_path / "missing.xml", "ideal", 0)
+    bad = tmp_path / "bad.xml"
+    bad.write_text("<mujoco><worldbody>")
+    with pytest.raises(RunError, match="bad.xml") as err:
+        run_mission(bad, "ideal", 0)
+    assert "\n" not in str(err.value)
+
+
+def test_rates_must_divide():
+    with pytest.raises(ValueError, match="divide"):
+        MissionConfig(control_rate=15.0)  # the 10 Hz LiDAR
+    with pytest.raises(ValueError, match="divide"):
+        # 1/30 s is no whole number of 2 ms physics steps
+        config = MissionConfig(control_rate=30.0, lidar=LidarParams(rate=30.0))
+        run_mission(paths.SCENARIOS / "fig1_blocked.xml", "ideal", 0, config)
+
+
+def test_shipped_scenarios_load():
+    assert SHIPPED and all(load_scenario(p) for p in SHIPPED)
