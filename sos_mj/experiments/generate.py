@@ -369,8 +369,9 @@ def generate_scenario(
         raise ValueError(f"max_attempts must be at least 1, got {max_attempts!r}")
     seed = int(seed)
     counts = {k: int(v) for k, v in counts.items()}
-    if name is not None and not re.fullmatch(r"[A-Za-z0-9_-]+", name):
-        raise ValueError(f"name must be ASCII letters, digits, '_' or '-', got {name!r}")
+    # the name goes into the header comment too, where XML forbids "--"
+    if name is not None and (not re.fullmatch(r"[A-Za-z0-9_-]+", name) or "--" in name):
+        raise ValueError(f"name must be ASCII letters, digits, '_' or single '-', got {name!r}")
     call = (
         f"generate_scenario(seed={seed}, size=({w:g}, {d:g}), n_obstacles={counts['obstacle']}, "
         f"n_mud={counts['mud']}, n_water={counts['water']}" + (f", name={name!r})" if name else ")")

@@ -151,6 +151,7 @@ def test_impossible_request_raises_after_bounded_attempts():
         {"seed": 0, "max_attempts": 0},
         {"seed": 0, "name": "bad name"},
         {"seed": 0, "name": 'q"uote'},
+        {"seed": 0, "name": "a--b"},
     ],
 )
 def test_bad_arguments_raise_value_error(kwargs):
