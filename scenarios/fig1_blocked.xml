@@ -12,7 +12,7 @@
     <geom name="obstacle_back" type="box" pos="1.5 0.5 0.3" size="0.1 3.0 0.3"/>
     <geom name="obstacle_side_north" type="box" pos="-0.5 3.4 0.3" size="2.1 0.1 0.3"/>
     <geom name="obstacle_side_south" type="box" pos="-0.5 -1.4 0.3" size="2.1 0.1 0.3"/>
-    <geom name="obstacle_block_north" type="box" pos="1.5 4.3 0.3" size="0.1 0.7 0.3"/>
+    <geom name="obstacle_block_north" type="box" pos="1.5 4.25 0.3" size="0.1 0.75 0.3"/>
     <geom name="obstacle_pillar" type="cylinder" pos="4.5 -2.5 0.3" size="0.35 0.3"/>
   </worldbody>
 </mujoco>

@@ -12,6 +12,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from sos_mj.render import video
+from sos_mj.sim.world import SimulationDiverged
 
 
 class UsageError(Exception):
@@ -49,6 +50,19 @@ def _cmd_generate(args: argparse.Namespace) -> int:
     except OSError as err:
         raise UsageError(f"{out}: {err.strerror or err}") from None
     print(load_scenario(out).info.summary())
+    return 0
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from sos_mj.experiments.run import RunError, run_mission, write_json
+
+    try:
+        result = run_mission(args.path, args.strategy, args.seed)
+        if args.json:
+            write_json(result, args.json)
+    except RunError as err:
+        raise UsageError(str(err)) from None
+    print(result.summary())
     return 0
 
 
@@ -97,6 +111,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--water", type=_non_negative_int, default=2, help="number of water pools (default 2)"
     )
     p.set_defaults(func=_cmd_generate)
+
+    p = sub.add_parser("run", help="run one mission and report it")
+    p.add_argument("path", help="scenario file")
+    p.add_argument("--strategy", required=True, help="ugv_alone | ideal")
+    p.add_argument("--seed", default="0", help="non-negative integer (default 0)")
+    p.add_argument("--json", help="write the mission record as JSON here")
+    p.set_defaults(func=_cmd_run)
 
     p = sub.add_parser("demo", help="render the demo video")
     p.add_argument(
@@ -152,6 +173,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except video.RenderUnavailable as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
+    except SimulationDiverged as err:  # a physics failure, not the user's input
+        print(f"error: {err}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

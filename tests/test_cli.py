@@ -94,3 +94,31 @@ def test_bad_arguments_give_one_error_line_and_exit_2(argv, capsys, tmp_path, mo
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("error: ")
     assert not (tmp_path / "x.xml").exists()
+
+
+def test_run_writes_the_mission_json(tmp_path, capsys):
+    import json
+
+    out = tmp_path / "ideal.json"
+    path = paths.SCENARIOS / "fig10_hazard.xml"
+    assert cli.main(["run", str(path), "--strategy", "ideal", "--json", str(out)]) == 0
+    record = json.loads(out.read_text())
+    assert record["outcome"] == "reached" and record["hazard_entries"] == 0
+    assert "ideal on fig10_hazard" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--strategy", "teleport"], "unknown strategy 'teleport'"),
+        (["--strategy", "ideal", "--seed", "-4"], "seed must be a non-negative integer"),
+        (["--strategy", "ideal", "--seed", "1.5"], "seed must be a non-negative integer"),
+    ],
+)
+def test_run_rejects_bad_requests_with_one_error_line(argv, message, capsys, tmp_path):
+    out = tmp_path / "r.json"
+    path = str(paths.SCENARIOS / "fig1_blocked.xml")
+    assert cli.main(["run", path, *argv, "--json", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("error: ") and message in err[0]
+    assert not out.exists()

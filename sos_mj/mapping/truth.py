@@ -8,10 +8,18 @@ from sos_mj.mapping.grid import OccupancyMap, Terrain, spec_for_bounds
 from sos_mj.planning.grid import GridSpec
 from sos_mj.sim.semantics import ScenarioInfo
 
+WALL_MARGIN = 0.2  # m of grid kept outside the arena, where its boundary walls stand
 
-def grid_spec_for(info: ScenarioInfo, res: float = 0.1) -> GridSpec:
-    """Grid of ``res`` m cells covering the arena bounds, snapped outward to the ``res`` lattice."""
-    return spec_for_bounds(info.bounds, res)
+
+def grid_spec_for(info: ScenarioInfo, res: float = 0.1, margin: float = WALL_MARGIN) -> GridSpec:
+    """Grid of ``res`` m cells covering the arena bounds grown by ``margin``, snapped outward.
+
+    The margin holds the arena's walls as occupied cells (the truth marks everything
+    outside the bounds occupied, and the LiDAR sees the walls there), so planners that
+    inflate obstacles keep the robot clear of the walls too.
+    """
+    x0, x1, y0, y1 = info.bounds
+    return spec_for_bounds((x0 - margin, x1 + margin, y0 - margin, y1 + margin), res)
 
 
 def cell_centres(spec: GridSpec) -> np.ndarray:

@@ -198,6 +198,8 @@ def _check_info(info: ScenarioInfo) -> None:
         point = np.asarray(xy)
         if not info.in_bounds(point):
             raise ScenarioError(f"{label} ({xy[0]:g}, {xy[1]:g}) is outside the arena")
+        if not info.in_bounds(point, pad=rosbot.RADIUS):
+            raise ScenarioError(f"{label} ({xy[0]:g}, {xy[1]:g}) is too close to the arena wall")
         for shape in info.obstacles:
             if shape.contains(point, pad=rosbot.RADIUS):
                 raise ScenarioError(

@@ -9,7 +9,7 @@ import pytest
 
 from sos_mj.mapping.compare import compare, survey
 from sos_mj.mapping.grid import OccupancyMap, Terrain
-from sos_mj.mapping.truth import grid_spec_for, rasterise
+from sos_mj.mapping.truth import arena_mask, grid_spec_for, rasterise
 from sos_mj.planning.grid import GridSpec
 from sos_mj.sim.semantics import Footprint, MudPatch, ScenarioInfo
 
@@ -28,13 +28,18 @@ def _info() -> ScenarioInfo:
 
 def test_truth_scores_perfectly_against_itself():
     info = _info()
-    truth = rasterise(info, grid_spec_for(info))
+    spec = grid_spec_for(info)
+    truth = rasterise(info, spec)
     score = survey(truth, info)
     assert score.coverage == 1.0
     for name in ("free", "obstacle", "mud", "water"):
         s = score.classes[name]
         assert s.precision == 1.0 and s.recall == 1.0 and s.support > 0
-    assert sum(s.support for s in score.classes.values()) == truth.observed.sum()
+    # the survey scores the arena; the grid's wall margin lies outside it
+    assert (
+        sum(s.support for s in score.classes.values())
+        == truth.observed[arena_mask(info, spec)].sum()
+    )
 
 
 def _row(classes):

@@ -27,11 +27,22 @@ def _info() -> ScenarioInfo:
 
 def test_grid_spec_covers_the_arena_snapped_outward():
     info = _info()
-    spec = grid_spec_for(info, res=0.1)
+    spec = grid_spec_for(info, res=0.1, margin=0.0)
     x0, x1, y0, y1 = spec.bounds
     assert (x0, y0) == pytest.approx((-2.1, -1.5))
     assert (x1, y1) == pytest.approx((2.0, 2.0))
     assert spec.shape == (35, 41)
+
+
+def test_grid_spec_keeps_a_margin_of_occupied_cells_for_the_walls():
+    info = _info()
+    spec = grid_spec_for(info, res=0.1)  # default margin 0.2 m
+    x0, x1, y0, y1 = spec.bounds
+    assert (x0, y0) == pytest.approx((-2.3, -1.7))
+    assert (x1, y1) == pytest.approx((2.2, 2.2))
+    truth = rasterise(info, spec)
+    outside = ~arena_mask(info, spec)
+    assert outside.sum() > 0 and np.all(truth.occupancy[outside] == 1)
 
 
 @pytest.mark.parametrize(
