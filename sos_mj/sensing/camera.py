@@ -74,7 +74,10 @@ class CameraParams:
     simulated time (2 Hz: the footprint moves 0.75 m between frames at the
     UAV's 1.5 m/s top speed). min_up: smallest upward component of an
     obstacle's surface normal for a pixel to count (0.1: everything but
-    near-vertical sides).
+    near-vertical sides). occlusion_step: m, a depth step between neighbouring
+    pixels larger than this marks an occluding edge (0.1: a sixth of the 0.6 m
+    obstacles, far above the millimetres of mud and water slabs and the few
+    centimetres between pixels down a wall facing the camera).
     """
 
     radius: float = 1.5 * LidarParams().max_range
@@ -82,6 +85,7 @@ class CameraParams:
     pixels: int = 192
     rate: float = 2.0
     min_up: float = 0.1
+    occlusion_step: float = 0.1
 
     def __post_init__(self) -> None:
         if not (self.radius > 0 and self.altitude > 0 and self.pixels >= 2 and self.rate > 0):
@@ -104,12 +108,16 @@ class CameraParams:
 class GroundView:
     """One frame. points: (k, 2) m, world xy of the ground samples. classes:
     (k,) int8 :class:`Terrain` codes. ct: (k,) C_t (1.0 off mud). nadir: (2,) m,
-    world xy below the camera; every point lies within R_a of it."""
+    world xy below the camera; every point lies within R_a of it. edge: (k,)
+    bool, samples on an occluding edge (an obstacle's rim with the floor far
+    below behind it): the ground just beyond them, away from the nadir, is
+    hidden in this frame, so they say nothing about it."""
 
     points: np.ndarray
     classes: np.ndarray
     ct: np.ndarray
     nadir: np.ndarray
+    edge: np.ndarray
 
 
 class DownCamera:
@@ -195,8 +203,9 @@ class DownCamera:
     # -------------------------------------------------------------- classification
 
     def _classify(self, data, origin, dirs, geom, depth) -> GroundView:
+        edge = _occluding_edges(geom, depth, self.params)
         seen = geom >= 0
-        geom = geom[seen]
+        geom, edge = geom[seen], edge[seen]
         points = origin + depth[seen, None] * dirs[seen]
         classes = self.lookup.classes[geom]
         keep = classes != UNSEEN
@@ -211,7 +220,36 @@ class DownCamera:
             classes=classes[keep],
             ct=self.lookup.ct[geom[keep]],
             nadir=nadir,
+            edge=edge[keep],
         )
+
+
+def _occluding_edges(geom: np.ndarray, depth: np.ndarray, params: CameraParams) -> np.ndarray:
+    """Pixels (n,) bool with an 8-neighbour that sees another geom ``occlusion_step`` m deeper.
+
+    geom: (n,) geom ids, -1 where nothing was hit; depth: (n,) m along the
+    optical axis; both row-major over the square image. A deeper neighbour on
+    the same geom is the crease down a wall facing the camera, not an
+    occlusion. Pixels on the image border compare with neighbours inside it.
+    """
+    side = params.pixels
+    g = geom.reshape(side, side)
+    z = np.where(g >= 0, depth.reshape(side, side), np.inf)
+    edge = np.zeros(z.shape, dtype=bool)
+    step = params.occlusion_step
+    whole = slice(None)
+    for dy, dx in [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (-1, -1), (1, -1), (-1, 1)]:
+        here = tuple(_shifted(d, whole) for d in (dy, dx))
+        there = tuple(_shifted(-d, whole) for d in (dy, dx))
+        with np.errstate(invalid="ignore"):  # inf - inf where two misses meet
+            deeper = z[there] - z[here] > step
+        edge[here] |= deeper & (g[there] != g[here])
+    return edge.ravel()
+
+
+def _shifted(d: int, whole: slice) -> slice:
+    """The slice of an axis whose elements have a neighbour ``d`` (-1, 0, 1) further on."""
+    return whole if d == 0 else (slice(None, -1) if d > 0 else slice(1, None))
 
 
 def _pixel_rays(pixels: int, fovy_deg: float) -> np.ndarray:

@@ -144,6 +144,33 @@ def test_obstacle_tops_report_the_obstacle_at_its_xy(write_scenario):
     assert _near_outline(box, sides.points[sides.classes == Terrain.OBSTACLE]).sum() > 200
 
 
+def test_occluding_edges_are_the_rim_away_from_the_camera(write_scenario, backend):
+    path = write_scenario(
+        EMPTY + '<geom name="obstacle_box" type="box" pos="1 0.5 0.3" size="0.4 0.3 0.3"'
+        ' euler="0 0 30"/>'
+    )
+    info, model, data = _world(path)
+    box = info.obstacles[0]
+    _hover(model, data, -0.8, -0.6)
+    with DownCamera(model, info, backend=backend) as cam:
+        view = cam.capture(data)
+    rim = view.points[view.edge]
+    assert len(rim) > 50
+    assert np.all(view.classes[view.edge] == Terrain.OBSTACLE)
+    assert _near_outline(box, rim, tol=0.05).all()
+    # Only the sides facing away from the camera hide floor behind them (a pixel at a
+    # corner may be put on the other side).
+    local = box.local(rim) / np.asarray(box.half_size)
+    axis = np.argmax(np.abs(local), axis=1)
+    normal_local = np.zeros_like(local)
+    normal_local[np.arange(len(rim)), axis] = np.sign(local[np.arange(len(rim)), axis])
+    c, s = np.cos(box.yaw), np.sin(box.yaw)
+    normal = normal_local @ np.array([[c, s], [-s, c]])
+    facing_away = np.einsum("ij,ij->i", normal, rim - view.nadir)
+    assert np.mean(facing_away > -0.02) > 0.97
+    assert np.sum(facing_away > 0.1) > 0.8 * len(rim)
+
+
 def _near_outline(box, points, tol=5e-4):
     """Points (k, 2) within tol m inside a box footprint's outline."""
     margin = np.min(np.asarray(box.half_size) - np.abs(box.local(points)), axis=1)
