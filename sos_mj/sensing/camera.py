@@ -144,7 +144,8 @@ class DownCamera:
         if self.cam < 0:
             raise ValueError(f"the model has no camera '{camera}'")
         _point_down(model, self.cam)
-        model.cam_fovy[self.cam] = params.fovy(float(model.cam_pos[self.cam][2]))
+        self.mount_z = float(model.cam_pos[self.cam][2])  # m, camera above the body origin
+        model.cam_fovy[self.cam] = params.fovy(self.mount_z)
         self.lookup = GeomClasses.build(model, info)
         self._rays = _pixel_rays(params.pixels, model.cam_fovy[self.cam])
         self._mask = group_mask(CAMERA_GROUPS)
@@ -154,6 +155,12 @@ class DownCamera:
         n = self._rays.shape[0]
         self._geomid = np.zeros(n, dtype=np.int32)
         self._dist = np.zeros(n)
+
+    def radius_at(self, height: float) -> float:
+        """Radius (m) of the circle inscribed in the image on a plane ``height`` m above the
+        ground, at the working altitude: R_a on the ground, less on obstacle tops."""
+        camera_height = self.params.altitude + self.mount_z
+        return self.params.radius * (camera_height - height) / camera_height
 
     def close(self) -> None:
         if self._renderer is not None:
