@@ -5,14 +5,20 @@ Every user error ends as one line ``error: …`` on stderr and exit code 2.
 
 from __future__ import annotations
 
-import argparse
-import logging
-import sys
-from collections.abc import Sequence
-from pathlib import Path
+import os
 
-from sos_mj.render import video
-from sos_mj.sim.world import SimulationDiverged
+# before anything imports mujoco: offscreen rendering goes through EGL unless the user chose
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import argparse  # noqa: E402
+import json  # noqa: E402
+import logging  # noqa: E402
+import sys  # noqa: E402
+from collections.abc import Sequence  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+from sos_mj.render import video  # noqa: E402
+from sos_mj.sim.world import SimulationDiverged  # noqa: E402
 
 
 class UsageError(Exception):
@@ -64,6 +70,54 @@ def _cmd_run(args: argparse.Namespace) -> int:
         raise UsageError(str(err)) from None
     print(result.summary())
     return 0
+
+
+def _cmd_survey(args: argparse.Namespace) -> int:
+    from sos_mj.experiments.survey import run_survey, save_png
+    from sos_mj.sensing.camera import RenderUnavailable
+    from sos_mj.sim.scenario import ScenarioError
+
+    try:
+        report, estimate, truth = run_survey(args.path, backend=args.backend)
+    except ScenarioError as err:
+        message = str(err)
+        raise UsageError(
+            message if message.startswith(str(args.path)) else f"{args.path}: {message}"
+        ) from None
+    except RenderUnavailable as err:
+        raise UsageError(str(err)) from None
+    if args.json:
+        _write_atomically(Path(args.json), json.dumps(report, indent=2) + "\n")
+    if args.png:
+        _check_parent(Path(args.png))
+        save_png(estimate, truth, args.png)
+    scores = ", ".join(
+        f"{name} P={c['precision'] if c['precision'] is None else round(c['precision'], 3)}"
+        f" R={c['recall'] if c['recall'] is None else round(c['recall'], 3)}"
+        for name, c in report["classes"].items()
+    )
+    print(f"{report['scenario']}: coverage {report['coverage']:.3f}; {scores}")
+    return 0
+
+
+def _check_parent(path: Path) -> None:
+    if not path.parent.is_dir():
+        raise UsageError(f"{path}: directory {path.parent} does not exist")
+
+
+def _write_atomically(path: Path, text: str) -> None:
+    import tempfile
+
+    _check_parent(path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
@@ -118,6 +172,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", default="0", help="non-negative integer (default 0)")
     p.add_argument("--json", help="write the mission record as JSON here")
     p.set_defaults(func=_cmd_run)
+
+    p = sub.add_parser("survey", help="fly the UAV over the arena and score its map")
+    p.add_argument("path", help="scenario file")
+    p.add_argument("--json", help="write the report as JSON here")
+    p.add_argument("--png", help="write the map beside the truth as PNG here")
+    p.add_argument(
+        "--backend",
+        choices=("render", "ray"),
+        default="render",
+        help="camera backend: render (EGL, default) or ray (GL-free ray casting)",
+    )
+    p.set_defaults(func=_cmd_survey)
 
     p = sub.add_parser("demo", help="render the demo video")
     p.add_argument(

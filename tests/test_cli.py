@@ -122,3 +122,17 @@ def test_run_rejects_bad_requests_with_one_error_line(argv, message, capsys, tmp
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("error: ") and message in err[0]
     assert not out.exists()
+
+
+def test_survey_writes_json_and_png(tmp_path, capsys):
+    import json
+
+    out, png = tmp_path / "s.json", tmp_path / "s.png"
+    path = str(paths.SCENARIOS / "fig10_hazard.xml")
+    assert (
+        cli.main(["survey", path, "--backend", "ray", "--json", str(out), "--png", str(png)]) == 0
+    )
+    report = json.loads(out.read_text())
+    assert report["scenario"] == "fig10_hazard" and report["coverage"] >= 0.9
+    assert report["classes"]["water"]["recall"] >= 0.95
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

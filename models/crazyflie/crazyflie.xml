@@ -60,7 +60,7 @@
       <!-- thrust acts at the centre of mass; rotor plane offsets are in the mixer -->
       <site name="thrust" pos="0 0 0" size="0.004" rgba="1 1 1 0"/>
       <!-- downward camera, optical axis -z (MuJoCo cameras look along their -z) -->
-      <camera name="downcam" pos="0 0 -0.006" xyaxes="0 -1 0 -1 0 0" fovy="90"/>
+      <camera name="downcam" pos="0 0 -0.006" xyaxes="0 -1 0 1 0 0" fovy="90"/>
     </body>
   </worldbody>
 
