@@ -2,14 +2,18 @@
 
 The UAV climbs at the start to its working altitude, then flies a lawnmower
 (boustrophedon) pattern over the arena with lanes along its longer side,
-spaced less than the camera footprint's diameter, while its camera captures
-frames at a fixed rate. The frames build an
-:class:`~sos_mj.mapping.grid.OccupancyMap`, which is finally scored against
-the scenario's ground truth (:func:`sos_mj.mapping.compare.survey`).
+spaced less than the camera footprint's diameter (the footprint on obstacle
+tops, which is smaller than on the floor), while its camera captures frames
+at a fixed rate. The frames build an :class:`~sos_mj.mapping.grid.OccupancyMap`,
+which is finally scored against the scenario's ground truth
+(:func:`sos_mj.mapping.compare.compare` over the arena's cells).
 
 Fusion. ``nearest`` (the default) gives each cell the class of the one ground
 sample, over all frames, that fell nearest its centre, the class the truth
-raster gives it; the map gets one decisive sample per cell. ``frames`` folds
+raster gives it; the map gets one decisive sample per cell. A frame whose
+nearest sample to a centre is an occluding edge (``GroundView.edge``) with the
+centre behind it, away from the camera, leaves that cell to other frames: the
+floor there is hidden. ``frames`` folds
 each frame into the map as it comes (``integrate_classes``: the majority of the
 frame's samples in a cell, the last frame wins), as a mission does. Near
 obstacle outlines that majority is biased: a perspective view samples an

@@ -13,7 +13,9 @@ the nadir (the point below the camera) are reported, so the footprint is the
 disc of radius R_a whatever the UAV's tilt. 3.0 m rather than a lower flight
 keeps the view narrow: at 90° the ground sampling distance varies by 2× across
 the disc (5× at 127°, the view 1.5 m would need), and 0.6 m obstacles hide
-less of the ground behind them.
+less of the ground behind them. On a plane above the ground (an obstacle's
+top) the inscribed circle is smaller, :meth:`DownCamera.radius_at`: 2.4 m at
+0.6 m.
 
 Classification. Each pixel's line of sight ends on a geom of the world (the
 robots' geom groups are hidden); the pixel reports the xy of that 3-D point
@@ -22,7 +24,9 @@ its C_t) and WATER by the scenario's names, FREE for the floor. An obstacle
 pixel counts only where the surface faces up (the top of a box or cylinder):
 the side walls project onto the footprint's outline, and the floor they hide
 is simply not seen, so keeping them would paint obstacle onto the cells just
-outside it.
+outside it. Samples on an obstacle's rim where the floor behind it is hidden
+are flagged (``GroundView.edge``), so a consumer can tell that the ground
+beyond them is unseen rather than free or obstacle.
 
 Backends. ``render`` (the default) draws segmentation and depth images with
 ``mujoco.Renderer`` on EGL (set ``MUJOCO_GL=egl`` before importing mujoco).
@@ -70,7 +74,7 @@ class CameraParams:
     radius: R_a, m, footprint radius at ground level (1.5 × the LiDAR's
     default range = 3.0 m). altitude: m, working height of the UAV body above
     the ground (3.0). pixels: side of the square image (192: about 3 cm per
-    pixel at the nadir, 16 samples per 0.1 m cell). rate: frames per second of
+    pixel at the nadir, 10 samples per 0.1 m cell). rate: frames per second of
     simulated time (2 Hz: the footprint moves 0.75 m between frames at the
     UAV's 1.5 m/s top speed). min_up: smallest upward component of an
     obstacle's surface normal for a pixel to count (0.1: everything but
@@ -174,7 +178,10 @@ class DownCamera:
         self.close()
 
     def capture(self, data: mujoco.MjData) -> GroundView:
-        """Classify the ground the camera sees in ``data`` (geom poses must be current)."""
+        """Classify the ground the camera sees in ``data`` (geom poses must be current).
+
+        Refreshes ``data``'s camera and light poses (``mj_camlight``) and nothing else.
+        """
         # Camera poses follow the model's camera fields, which construction may have changed.
         mujoco.mj_camlight(self.model, data)
         origin = data.cam_xpos[self.cam].copy()
