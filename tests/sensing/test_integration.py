@@ -51,9 +51,10 @@ def test_lidar_map_of_a_drive_has_no_phantom_obstacles_and_no_free_cells_in_obst
     truth = rasterise(world.info, grid.spec)
     true_obstacle = truth.terrain() == Terrain.OBSTACLE  # walls too: off the arena is occupied
     occupied = grid.occupancy == OCCUPIED
-    # The pocket's three walls; the arena's walls lie off the grid, beyond its edge.
-    assert occupied[:, grid.spec.world_to_cell(np.array([1.45, 0.0]))[1]].sum() > 15
-    assert occupied.sum() > 60
+    # The pocket's back wall, and the arena's west wall seen from the start.
+    for x in (1.45, -8.05):
+        assert occupied[:, grid.spec.world_to_cell(np.array([x, 0.0]))[1]].sum() > 15, x
+    assert occupied.sum() > 80
     near_obstacle = ndimage.binary_dilation(true_obstacle, structure=np.ones((3, 3), bool))
     assert not (occupied & ~near_obstacle).any()
     free = grid.occupancy == FREE
