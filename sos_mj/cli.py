@@ -31,9 +31,7 @@ def _cmd_validate(args: argparse.Namespace) -> int:
     try:
         scen = load_scenario(args.path)
     except ScenarioError as err:
-        raise UsageError(
-            str(err) if str(err).startswith(str(args.path)) else f"{args.path}: {err}"
-        ) from None
+        raise UsageError(str(err)) from None
     print(scen.info.summary())
     return 0
 
@@ -80,10 +78,7 @@ def _cmd_survey(args: argparse.Namespace) -> int:
     try:
         report, estimate, truth = run_survey(args.path, backend=args.backend)
     except ScenarioError as err:
-        message = str(err)
-        raise UsageError(
-            message if message.startswith(str(args.path)) else f"{args.path}: {message}"
-        ) from None
+        raise UsageError(str(err)) from None
     except RenderUnavailable as err:
         raise UsageError(str(err)) from None
     if args.json:

@@ -35,8 +35,7 @@ def run_mission(
     try:
         scen = load_scenario(path)
     except ScenarioError as err:
-        message = str(err)
-        raise RunError(message if message.startswith(str(path)) else f"{path}: {message}") from None
+        raise RunError(str(err)) from None
     log.info("running %s on %s with seed %d", strategy, scen.info.name, seed)
     return run(scen, STRATEGIES[strategy](), seed, config or MissionConfig())
 

@@ -37,7 +37,7 @@ WORLD_CONTYPE, WORLD_CONAFFINITY = 1, 3
 
 
 class ScenarioError(ValueError):
-    """A scenario file that cannot be used; the message is one line for the user."""
+    """A scenario file that cannot be used; one line for the user, starting with the path."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -67,8 +67,12 @@ def load_scenario(path: str | Path) -> Scenario:
     except Exception as err:  # MuJoCo raises ValueError with the parser's reason
         reason = " ".join(str(err).split())
         raise ScenarioError(f"{path}: invalid MJCF: {reason}") from None
-    info = _extract_info(model, path.stem)
-    _check_info(info)
+    try:
+        info = _extract_info(model, path.stem)
+        _check_info(info)
+    except ScenarioError as err:
+        # every message names the file, whichever check raised it
+        raise ScenarioError(f"{path}: {err}") from None
     return Scenario(path=path, info=info, xml=text)
 
 
