@@ -128,12 +128,13 @@ class World:
         self._check_water()
 
     def _check_health(self) -> None:
-        warnings = [w.number for w in self.data.warning]
-        if any(warnings) or not np.all(np.isfinite(self.data.qpos)):
-            names = [mujoco.mjtWarning(i).name for i, n in enumerate(warnings) if n]
+        warnings = self.data.warning.number
+        finite = bool(np.isfinite(self.data.qpos).all())
+        if warnings.any() or not finite:
+            names = [mujoco.mjtWarning(i).name for i in np.flatnonzero(warnings)]
             raise SimulationDiverged(
                 f"simulation diverged at t = {self.time:.3f} s (MuJoCo warnings: {names or 'none'};"
-                f" state finite: {bool(np.all(np.isfinite(self.data.qpos)))})"
+                f" state finite: {finite})"
             )
 
     def _check_water(self) -> None:
@@ -155,12 +156,8 @@ class World:
         return bool(self.hazards)
 
 
-@dataclasses.dataclass
 class _Ugv:
-    qadr: int
-    vadr: int
-    act: np.ndarray
-    footprint: int
+    """Addresses of the UGV in the world's arrays."""
 
     def __init__(self, model: mujoco.MjModel):
         root = model.joint("rosbot/root")
@@ -171,11 +168,8 @@ class _Ugv:
         self.footprint = model.geom("rosbot/footprint").id
 
 
-@dataclasses.dataclass
 class _Uav:
-    qadr: int
-    vadr: int
-    act: np.ndarray
+    """Addresses of the UAV in the world's arrays, and its flight controller call."""
 
     def __init__(self, model: mujoco.MjModel):
         root = model.joint("crazyflie/root")
