@@ -31,15 +31,7 @@ def run_demo(
     """Simulate ``duration`` s and write the video; returns its path."""
     world = World.from_file(DEMO_SCENARIO)
     cameras = [video.Camera(world.model, name, size) for name in ("overview", "chase")]
-    frames: list[np.ndarray] = []
-    frame_times = iter(np.arange(0.0, duration, 1.0 / fps))
-    next_frame = [next(frame_times)]
-
-    def record(w: World) -> None:
-        while next_frame[0] is not None and w.time >= next_frame[0] - 1e-9:
-            frames.append(video.side_by_side(*[c.render(w.data) for c in cameras]))
-            next_frame[0] = next(frame_times, None)
-
+    record = video.FrameSampler(cameras, fps, duration)
     takeoff_xy = tuple(world.ugv_pose()[:2])
     record(world)
     while world.time < duration - 1e-9:
@@ -57,4 +49,4 @@ def run_demo(
         np.round(world.ugv_pose(), 2),
         np.round(world.uav_position(), 2),
     )
-    return video.write_video(frames, out, fps)
+    return video.write_video(record.frames, out, fps)

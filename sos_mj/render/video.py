@@ -59,6 +59,22 @@ class Camera:
         self._renderer.close()
 
 
+class FrameSampler:
+    """Samples frames on simulated time: frame k is taken at the first state with t ≥ k / fps.
+
+    Use an instance as a ``World.step`` observer; ``frames`` holds duration × fps frames.
+    """
+
+    def __init__(self, cameras: list[Camera], fps: float, duration: float):
+        self.cameras, self.fps = cameras, fps
+        self.count = int(round(duration * fps))
+        self.frames: list[np.ndarray] = []
+
+    def __call__(self, world) -> None:
+        while len(self.frames) < self.count and world.time >= len(self.frames) / self.fps - 1e-9:
+            self.frames.append(side_by_side(*[c.render(world.data) for c in self.cameras]))
+
+
 def write_video(frames: list[np.ndarray] | np.ndarray, path: str | Path, fps: float) -> Path:
     """Write frames to an mp4 atomically: a failure leaves no partial file at ``path``."""
     import imageio_ffmpeg
