@@ -115,11 +115,8 @@ class _Mount:
         return origin, np.arctan2(x_axis[:, 1], x_axis[:, 0])
 
 
-class Lidar:
-    """Planar LiDAR on ``site`` of ``model``, scanning one MjData.
-
-    rng: required when ``params.noise_std > 0``; the same seed gives the same noise.
-    """
+class _LidarBase:
+    """What a single and a batched LiDAR share: parameters, mount, beam angles, group mask."""
 
     def __init__(
         self,
@@ -134,9 +131,18 @@ class Lidar:
         self._mount = _Mount(model, site)
         self._local = params.local_angles()
         self._mask = group_mask(LIDAR_GROUPS)
-        n = params.beams
-        self._geomid = np.zeros(n, dtype=np.int32)
-        self._dist = np.zeros(n)
+
+
+class Lidar(_LidarBase):
+    """Planar LiDAR on ``site`` of ``model``, scanning one MjData.
+
+    rng: required when ``params.noise_std > 0``; the same seed gives the same noise.
+    """
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self._geomid = np.zeros(self.params.beams, dtype=np.int32)
+        self._dist = np.zeros(self.params.beams)
 
     def scan(self, data: mujoco.MjData) -> Scan:
         """Scan the world in ``data``, whose geom poses must be current (mj_step, mj_forward)."""
@@ -151,22 +157,8 @@ class Lidar:
         return Scan(origin=origin[0], angles=angles, ranges=ranges, hit=hit)
 
 
-class BatchLidar:
+class BatchLidar(_LidarBase):
     """The same LiDAR for every simulation of a ``mujoco.batch.Batch`` of one model."""
-
-    def __init__(
-        self,
-        model: mujoco.MjModel,
-        params: LidarParams = LidarParams(),
-        rng: np.random.Generator | None = None,
-        site: str = SITE,
-    ) -> None:
-        if params.noise_std > 0 and rng is None:
-            raise ValueError("a noisy LiDAR needs an explicit np.random.Generator")
-        self.params, self.rng = params, rng
-        self._mount = _Mount(model, site)
-        self._local = params.local_angles()
-        self._mask = group_mask(LIDAR_GROUPS)
 
     def scan(self, batch: mjbatch.Batch, ids: np.ndarray | None = None) -> ScanBatch:
         """Scan simulations ``ids`` (sorted; None: all) from their current state rows."""

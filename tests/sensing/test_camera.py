@@ -125,14 +125,19 @@ def test_robots_are_hidden_from_the_camera(write_scenario, backend):
     assert np.all(view.classes == Terrain.FREE)
 
 
-def test_obstacle_tops_report_the_obstacle_at_its_xy(write_scenario):
+def _yawed_box_seen_from_aside(write_scenario):
+    """A 0.6 m box yawed 30°, with the UAV hovering off its corner; (info, model, data, box)."""
     path = write_scenario(
         EMPTY + '<geom name="obstacle_box" type="box" pos="1 0.5 0.3" size="0.4 0.3 0.3"'
         ' euler="0 0 30"/>'
     )
     info, model, data = _world(path)
-    box = info.obstacles[0]
     _hover(model, data, -0.8, -0.6)
+    return info, model, data, info.obstacles[0]
+
+
+def test_obstacle_tops_report_the_obstacle_at_its_xy(write_scenario):
+    info, model, data, box = _yawed_box_seen_from_aside(write_scenario)
     view = DownCamera(model, info, backend="ray").capture(data)
     obstacle = view.points[view.classes == Terrain.OBSTACLE]
     assert len(obstacle) > 500
@@ -145,13 +150,7 @@ def test_obstacle_tops_report_the_obstacle_at_its_xy(write_scenario):
 
 
 def test_occluding_edges_are_the_rim_away_from_the_camera(write_scenario, backend):
-    path = write_scenario(
-        EMPTY + '<geom name="obstacle_box" type="box" pos="1 0.5 0.3" size="0.4 0.3 0.3"'
-        ' euler="0 0 30"/>'
-    )
-    info, model, data = _world(path)
-    box = info.obstacles[0]
-    _hover(model, data, -0.8, -0.6)
+    info, model, data, box = _yawed_box_seen_from_aside(write_scenario)
     with DownCamera(model, info, backend=backend) as cam:
         view = cam.capture(data)
     rim = view.points[view.edge]
