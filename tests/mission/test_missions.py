@@ -34,13 +34,6 @@ WALLED_GOAL = """<mujoco model="walled_goal"><worldbody>
   <geom name="obstacle_w" type="box" pos="0.8 0 0.3" size="0.1 0.7 0.3"/>
 </worldbody></mujoco>"""
 
-# A stand-in for fig10 should the shipped one go missing: water straight ahead.
-POOL_AHEAD = """<mujoco model="pool_ahead"><worldbody>
-  <geom name="floor" type="plane" size="8 5 0.1"/>
-  <site name="start" pos="-6.5 0 0"/><site name="goal" pos="6.5 0 0"/>
-  <geom name="water_pool" type="box" pos="0.5 0.4 0.003" size="1.2 1.6 0.003"/>
-</worldbody></mujoco>"""
-
 
 @pytest.fixture(scope="module")
 def inline(tmp_path_factory):
@@ -71,10 +64,8 @@ def fig1():
 
 
 @pytest.fixture(scope="module")
-def fig10(inline):
+def fig10():
     path = paths.SCENARIOS / "fig10_hazard.xml"
-    if not path.is_file():
-        path = inline("pool_ahead", POOL_AHEAD)
     return {s: run_mission(path, s, seed=0) for s in ("ugv_alone", "ideal")}
 
 
