@@ -15,9 +15,10 @@ from __future__ import annotations
 
 import logging
 
+import mujoco
 import numpy as np
 
-from sos_mj.sim import paths
+from sos_mj.sim import paths, rosbot
 
 log = logging.getLogger(__name__)
 
@@ -89,10 +90,6 @@ def measure_ratio(mu_roll: float, speed: float = 0.5, timestep: float = 0.002) -
 
 
 def _steady_speed(mu_roll: float | None, speed: float, timestep: float) -> float:
-    import mujoco
-
-    from sos_mj.sim import rosbot
-
     spec = mujoco.MjSpec.from_file(str(paths.ROSBOT_SCENE))
     spec.option.timestep = timestep
     lift = 0.0
