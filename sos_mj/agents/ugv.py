@@ -317,15 +317,23 @@ class UgvAgent:
         return candidates[int(np.argmax(clear))] if clear.any() else candidates[-1]
 
     def _track(self, pose: np.ndarray, carrot: np.ndarray) -> tuple[float, float]:
-        """Proportional heading control with speed shaped by the heading error."""
-        p = self.params
-        offset = carrot - pose[:2]
-        error = float(np.angle(np.exp(1j * (np.arctan2(offset[1], offset[0]) - pose[2]))))
-        omega = float(np.clip(p.k_heading * error, -p.omega_max, p.omega_max))
-        if abs(error) >= p.turn_in_place:
-            return 0.0, omega
-        v = p.cruise_speed * np.cos(error * (0.5 * np.pi / p.turn_in_place))
-        return float(v), omega
+        v, omega = steer(pose, carrot, self.params)
+        return float(v), float(omega)
+
+
+def steer(pose, carrot, params: UgvParams = UgvParams()) -> tuple[np.ndarray, np.ndarray]:
+    """Proportional heading control with speed shaped by the heading error.
+
+    pose: (..., 3) [x, y, yaw] m, rad; carrot: (..., 2) m. Returns v (...) m/s and
+    ω (...) rad/s; vectorised, so the virtual particles drive with the same law.
+    """
+    pose, carrot = np.asarray(pose, dtype=float), np.asarray(carrot, dtype=float)
+    offset = carrot - pose[..., :2]
+    error = np.angle(np.exp(1j * (np.arctan2(offset[..., 1], offset[..., 0]) - pose[..., 2])))
+    omega = np.clip(params.k_heading * error, -params.omega_max, params.omega_max)
+    shaped = params.cruise_speed * np.cos(error * (0.5 * np.pi / params.turn_in_place))
+    v = np.where(np.abs(error) >= params.turn_in_place, 0.0, shaped)
+    return v, omega
 
 
 def _edge_band(spec: GridSpec, width: float) -> np.ndarray:

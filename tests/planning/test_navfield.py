@@ -1,0 +1,61 @@
+"""The cost-to-go field holds A*'s optimal cost everywhere; descending it follows a route."""
+
+import numpy as np
+import pytest
+
+from sos_mj.planning import astar
+from sos_mj.planning.grid import GridSpec
+from sos_mj.planning.navfield import cost_to_go, descend
+
+
+def random_cost(rng, shape=(30, 40)):
+    cost = np.ones(shape)
+    cost[rng.random(shape) < 0.2] = np.inf
+    mud = rng.random(shape) < 0.15
+    cost[mud & np.isfinite(cost)] = 2.0
+    return cost
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_field_equals_astar_cost_from_every_sampled_cell(seed):
+    rng = np.random.default_rng(seed)
+    cost = random_cost(rng)
+    free = np.argwhere(np.isfinite(cost))
+    target = tuple(free[rng.integers(len(free))])
+    field = cost_to_go(cost, target, res=0.1)
+    for start in free[rng.choice(len(free), 15, replace=False)]:
+        _, expected = astar.astar(cost, tuple(start), target, res=0.1)
+        assert field[tuple(start)] == pytest.approx(expected, rel=1e-9, abs=1e-9)
+    assert np.all(np.isinf(field[~np.isfinite(cost)]))
+
+
+def test_descent_lowers_the_field_and_ends_at_the_target():
+    cost = np.ones((20, 20))
+    cost[5:15, 10] = np.inf  # a wall to go round
+    spec = GridSpec(origin=(0.0, 0.0), res=0.1, shape=(20, 20))
+    target = (10, 18)
+    field = cost_to_go(cost, target, spec.res)
+    starts = spec.cell_to_world(np.array([[10, 2], [3, 3], [17, 5]]))
+    before = field[tuple(spec.world_to_cell(starts).T)]
+    after_xy = descend(field, spec, starts, steps=4)
+    after = field[tuple(spec.world_to_cell(after_xy).T)]
+    assert np.all(after < before)
+    end = descend(field, spec, starts, steps=200)
+    assert np.all(spec.world_to_cell(end) == target)
+
+
+def test_points_on_either_side_of_a_ridge_go_different_ways():
+    """A block square on the straight line: points left and right of centre split."""
+    cost = np.ones((21, 30))
+    cost[6:15, 12:16] = np.inf
+    spec = GridSpec(origin=(0.0, 0.0), res=0.1, shape=(21, 30))
+    field = cost_to_go(cost, (10, 28), spec.res)
+    starts = spec.cell_to_world(np.array([[9, 2], [11, 2]]))
+    ahead = descend(field, spec, starts, steps=12)
+    assert ahead[0, 1] < 0.95 and ahead[1, 1] > 1.15  # one goes south, one north
+
+
+def test_unreachable_target_gives_an_infinite_field():
+    cost = np.ones((5, 5))
+    cost[2, 2] = np.inf
+    assert np.all(np.isinf(cost_to_go(cost, (2, 2), 0.1)))
