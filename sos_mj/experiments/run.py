@@ -13,7 +13,7 @@ import logging
 import numbers
 from pathlib import Path
 
-from sos_mj.mission.runner import MissionConfig, MissionResult, run
+from sos_mj.mission.runner import MissionConfig, MissionObserver, MissionResult, run
 from sos_mj.mission.strategies import STRATEGIES
 from sos_mj.sim.scenario import ScenarioError, load_scenario
 
@@ -25,19 +25,32 @@ class RunError(ValueError):
 
 
 def run_mission(
-    path: str | Path, strategy: str, seed: int = 0, config: MissionConfig | None = None
+    path: str | Path,
+    strategy: str,
+    seed: int = 0,
+    config: MissionConfig | None = None,
+    observer: MissionObserver | None = None,
 ) -> MissionResult:
-    """Run ``strategy`` on the scenario at ``path`` with ``seed``; raise RunError on bad input."""
-    if strategy not in STRATEGIES:
-        known = ", ".join(sorted(STRATEGIES))
-        raise RunError(f"unknown strategy {strategy!r} (choose from {known})")
+    """Run ``strategy`` on the scenario at ``path`` with ``seed``; raise RunError on bad input.
+
+    ``observer`` (a video recorder, :mod:`sos_mj.experiments.record`) watches the mission.
+    """
+    check_strategy(strategy)
     seed = _check_seed(seed)
     try:
         scen = load_scenario(path)
     except ScenarioError as err:
         raise RunError(str(err)) from None
     log.info("running %s on %s with seed %d", strategy, scen.info.name, seed)
-    return run(scen, STRATEGIES[strategy](), seed, config or MissionConfig())
+    return run(scen, STRATEGIES[strategy](), seed, config or MissionConfig(), observer=observer)
+
+
+def check_strategy(name: str) -> str:
+    """``name`` if :data:`STRATEGIES` holds it now; RunError (one line) otherwise."""
+    if name not in STRATEGIES:
+        known = ", ".join(sorted(STRATEGIES))
+        raise RunError(f"unknown strategy {name!r} (choose from {known})")
+    return name
 
 
 def write_json(result: MissionResult, out: str | Path) -> Path:

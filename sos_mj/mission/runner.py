@@ -28,6 +28,7 @@ import numpy as np
 
 from sos_mj.agents.ugv import UgvAgent, UgvCommand, UgvParams, UgvStatus
 from sos_mj.mapping.truth import grid_spec_for
+from sos_mj.mission.overlay import OverlayFrame
 from sos_mj.sensing.lidar import Lidar, LidarParams
 from sos_mj.sim import rosbot
 from sos_mj.sim.scenario import Scenario
@@ -100,6 +101,7 @@ class MissionContext:
     events: list[Event] = dataclasses.field(default_factory=list)
     cycle: int = 0
     end_request: tuple[Outcome, str] | None = None
+    overlay: OverlayFrame | None = None  # what a video shows of the strategy; set each cycle
 
     def log_event(self, kind: str, detail: str) -> None:
         self.events.append(Event(self.world.time, kind, detail))
@@ -125,6 +127,18 @@ class Strategy(Protocol):
     def start(self, ctx: MissionContext) -> None: ...
 
     def cycle(self, ctx: MissionContext) -> None: ...
+
+
+class MissionObserver(Protocol):
+    """Watches a mission without changing it (a video recorder).
+
+    ``start`` runs once, before the first cycle; the observer is then called with
+    the world after every physics substep. It must not change the state.
+    """
+
+    def start(self, ctx: MissionContext) -> None: ...
+
+    def __call__(self, world: World) -> None: ...
 
 
 @dataclasses.dataclass(frozen=True)
@@ -180,9 +194,17 @@ class MissionResult:
 
 
 def run(
-    scen: Scenario, strategy: Strategy, seed: int, config: MissionConfig | None = None
+    scen: Scenario,
+    strategy: Strategy,
+    seed: int,
+    config: MissionConfig | None = None,
+    observer: MissionObserver | None = None,
 ) -> MissionResult:
-    """Run one mission of ``strategy`` on ``scen`` to its end; ``seed`` drives all randomness."""
+    """Run one mission of ``strategy`` on ``scen`` to its end; ``seed`` drives all randomness.
+
+    ``observer`` (e.g. a video recorder) watches every physics substep; it does
+    not change the result.
+    """
     wall0 = time.perf_counter()
     config = config or MissionConfig()
     rng = np.random.default_rng(seed)
@@ -193,6 +215,8 @@ def run(
     timeout = config.timeout_for(scen)
     goal = np.asarray(scen.info.goal)
     ctx.log_event("start", f"strategy {strategy.name}, timeout {timeout:.0f} s")
+    if observer is not None:
+        observer.start(ctx)
 
     poses: list[np.ndarray] = []
     unreachable_run = 0
@@ -213,7 +237,7 @@ def run(
         if outcome is not None:
             break
         world.command_ugv(command.v, command.omega)
-        world.step()
+        world.step(observer=observer)
         ctx.cycle += 1
         if world.hazards:
             hz = world.hazards[0]
