@@ -1,0 +1,261 @@
+"""Virtual particles (paper Sec. V-D, eq. 7–9): many MuJoCo copies of the UGV.
+
+Each particle is a simulation of the ROSbot model alone in a *belief world*
+built from the UAV's map, never the ground truth:
+
+- obstacles the UAV has mapped rise from a heightfield laid just under the
+  floor; :meth:`ParticleEngine.set_belief` rewrites its elevation in place
+  (no recompilation);
+- mud the UAV has seen acts through the floor itself: before every control
+  period each particle's model gets the contact parameters of the terrain under
+  that particle (the calibrated mud physics of :mod:`sos_mj.sim.mud`, or plain
+  floor), so a particle on mud slows exactly as the real robot does;
+- water is left out: the UGV cannot sense it, and the UAV checks particle
+  positions against its own hazard map instead.
+
+All particles step together in a :class:`mujoco.batch.Batch` (C++ threads, GIL
+released), each on its own model copy (``set_models``), which also carries its
+drawn friction and mass when model uncertainty is on. The closed-loop
+controller is injected (the UAV's copy of the UGV's policy); the engine adds
+the noise w ~ N(0, σ_g²) of eq. 8 to every command and applies the ROSbot's
+limits.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import logging
+from collections.abc import Callable
+
+import mujoco
+import numpy as np
+from mujoco import batch as mjbatch
+from scipy import ndimage
+
+from sos_mj.sim import groups, mud, rosbot, scenario
+from sos_mj.sim.semantics import ScenarioInfo
+from sos_mj.sim.world import SimulationDiverged
+
+log = logging.getLogger(__name__)
+
+OBSTACLE_HEIGHT = 0.6  # m, height of mapped obstacles in the belief world
+SUNK = 0.002  # m, the heightfield's zero level lies this far under the floor
+FLOOR_CONTACT = (0, 3, (1.0, 0.005, 0.0001))  # priority, condim, friction of plain floor
+
+Controller = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
+
+
+@dataclasses.dataclass(frozen=True)
+class ParticleParams:
+    """Virtual particle settings; defaults documented in the README."""
+
+    n_particles: int = 64  # n_p
+    timestep: float = 0.005  # s; tests/sim/test_particles.py shows it tracks the 2 ms world
+    control_period: float = 0.1  # s, the UGV's control rate
+    sigma_v: float = 0.05  # σ_g on v, m/s (eq. 8)
+    sigma_omega: float = 0.15  # σ_g on ω, rad/s (eq. 8)
+    friction_spread: float = 0.0  # relative std of each particle's wheel friction
+    mass_spread: float = 0.0  # relative std of each particle's chassis mass
+    nthread: int = 2
+
+
+@dataclasses.dataclass(frozen=True)
+class Grid:
+    """The map lattice the belief world follows (mirrors planning.grid.GridSpec)."""
+
+    origin: tuple[float, float]  # m, lower-left corner of cell [0, 0]
+    res: float  # m
+    shape: tuple[int, int]  # (ny, nx)
+
+
+class ParticleEngine:
+    """n_p UGV simulations in a belief world, advanced one control period at a time."""
+
+    def __init__(
+        self,
+        info: ScenarioInfo,
+        grid: Grid,
+        params: ParticleParams = ParticleParams(),
+        rng: np.random.Generator | None = None,
+    ):
+        self.params, self.grid = params, grid
+        self.rng = rng if rng is not None else np.random.default_rng(0)
+        self.model = _belief_model(info, grid, params)
+        self._substeps = int(round(params.control_period / params.timestep))
+        if abs(self._substeps * params.timestep - params.control_period) > 1e-9:
+            raise ValueError("the particle timestep must divide the control period")
+        self._hfield = self.model.hfield("belief_obstacles")
+        self._floor = self.model.geom("floor").id
+        self._wheels = [
+            self.model.geom(f"rosbot/wheel_{s}_collision").id for s in ("left", "right")
+        ]
+        self._models = [copy.copy(self.model) for _ in range(params.n_particles)]
+        self._draw_model_uncertainty()
+        self._ct_of = np.ones(params.n_particles)
+        self._ct_map = np.ones(grid.shape)
+        self.batch = mjbatch.Batch(self.model, params.n_particles, params.nthread)
+        self.batch.set_models(self._models)
+        self._qpos, self._qvel = self.batch.bind("qpos"), self.batch.bind("qvel")
+        self._ctrl = self.batch.bind("ctrl")
+        self._command = np.zeros((params.n_particles, 2))
+        self.time = 0.0  # s, t_p of eq. 9, since the last reseed
+
+    @property
+    def n(self) -> int:
+        return self.params.n_particles
+
+    # ------------------------------------------------------------------ belief
+
+    def set_belief(self, occupied: np.ndarray, ct: np.ndarray) -> None:
+        """Mapped obstacles (ny, nx) bool and terrain C_t (ny, nx) of the UAV's map."""
+        heights = _vertex_heights(occupied).ravel()
+        if not np.array_equal(heights, self._models[0].hfield_data[self._hfield_slice()]):
+            for model in self._models:
+                model.hfield_data[self._hfield_slice()] = heights
+        self._ct_map = np.asarray(ct, dtype=float).copy()
+        self._ct_of[:] = np.nan  # force the terrain contact to be written again
+        self._apply_terrain()
+
+    def _hfield_slice(self) -> slice:
+        start = int(self._hfield.adr[0])
+        return slice(start, start + int(self._hfield.nrow[0] * self._hfield.ncol[0]))
+
+    def _apply_terrain(self) -> None:
+        """Give each particle's floor the contact physics of the terrain under it."""
+        ct = self._ct_map[tuple(self._cells(self.positions()).T)]
+        changed = np.flatnonzero(ct != self._ct_of)
+        for i in changed:
+            priority, condim, friction = _floor_contact(float(ct[i]), self.params.timestep)
+            model = self._models[i]
+            model.geom_priority[self._floor] = priority
+            model.geom_condim[self._floor] = condim
+            model.geom_friction[self._floor] = friction
+        self._ct_of = ct
+        if len(changed):
+            self.batch.set_models(self._models)
+
+    def _cells(self, xy: np.ndarray) -> np.ndarray:
+        g = self.grid
+        cells = np.floor((xy - np.asarray(g.origin)) / g.res).astype(int)[:, ::-1]
+        return np.clip(cells, 0, np.asarray(g.shape) - 1)
+
+    def _draw_model_uncertainty(self) -> None:
+        p = self.params
+        base = self.model.body("rosbot/base").id
+        for model in self._models:
+            if p.friction_spread > 0:
+                scale = max(0.1, 1.0 + p.friction_spread * self.rng.standard_normal())
+                model.geom_friction[self._wheels, 0] *= scale
+            if p.mass_spread > 0:
+                model.body_mass[base] *= max(0.5, 1.0 + p.mass_spread * self.rng.standard_normal())
+
+    # ------------------------------------------------------------------ state
+
+    def reseed(self, qpos: np.ndarray, qvel: np.ndarray, command: np.ndarray) -> None:
+        """Put every particle at the UGV's true state (its 9 qpos, 8 qvel, (v, ω) command)."""
+        self.batch.reset(stage=mujoco.mjtStage.mjSTAGE_NONE)
+        self._qpos[:] = qpos
+        self._qvel[:] = qvel
+        self._command[:] = command
+        self._ctrl[:] = rosbot.unicycle_to_wheels(*self._command.T)
+        self.batch.forward()
+        self.time = 0.0
+        self._ct_of[:] = np.nan
+        self._apply_terrain()
+
+    def positions(self) -> np.ndarray:
+        """Particle positions x_p (n, 2), m."""
+        return self._qpos[:, :2].copy()
+
+    def poses(self) -> np.ndarray:
+        """Particle poses (n, 3) [x, y, yaw]."""
+        return np.column_stack([self._qpos[:, :2], rosbot.yaw_of(self._qpos[:, 3:7])])
+
+    # ------------------------------------------------------------------ stepping
+
+    def advance(self, controller: Controller) -> np.ndarray:
+        """One control period of every particle's closed loop (eq. 8–9); returns positions."""
+        p = self.params
+        v, omega = controller(self.poses())
+        v = v + p.sigma_v * self.rng.standard_normal(self.n)
+        omega = omega + p.sigma_omega * self.rng.standard_normal(self.n)
+        v, omega = rosbot.limit_command(v, omega, *self._command.T, p.control_period)
+        self._command = np.column_stack([v, omega])
+        self._ctrl[:] = rosbot.unicycle_to_wheels(v, omega)
+        self.batch.step(nstep=self._substeps)
+        self.time += p.control_period
+        if not np.isfinite(self._qpos).all():
+            bad = np.flatnonzero(~np.isfinite(self._qpos).all(axis=1))
+            raise SimulationDiverged(
+                f"virtual particles {bad[:5].tolist()} diverged at t_p = {self.time:.2f} s"
+            )
+        self._apply_terrain()
+        return self.positions()
+
+
+def _floor_contact(ct: float, timestep: float) -> tuple[int, int, tuple[float, float, float]]:
+    if ct >= 1.0:
+        return FLOOR_CONTACT
+    mu_roll = mud.rolling_friction_for(ct, timestep)
+    return mud.MUD_PRIORITY, mud.MUD_CONDIM, (mud.MUD_SLIDING, mud.MUD_TORSION, mu_roll)
+
+
+def _vertex_heights(occupied: np.ndarray) -> np.ndarray:
+    """Heightfield elevations (2ny+1, 2nx+1) in [0, 1] that raise every occupied cell.
+
+    Vertices sit on cell centres, edges and corners; each takes the highest cell
+    it touches, so an occupied cell is a flat-topped block whose sides slope down
+    within half a cell of its outline.
+    """
+    ny, nx = occupied.shape
+    up = np.zeros((2 * ny + 1, 2 * nx + 1))
+    up[1::2, 1::2] = occupied
+    return ndimage.maximum_filter(up, size=3, mode="constant")
+
+
+def _belief_model(info: ScenarioInfo, grid: Grid, params: ParticleParams) -> mujoco.MjModel:
+    """The UGV alone on the arena's floor and walls, with an empty obstacle heightfield."""
+    x0, x1, y0, y1 = info.bounds
+    arena = ScenarioInfo(name="belief", bounds=info.bounds, start=info.start, goal=info.goal)
+    spec = mujoco.MjSpec()
+    spec.modelname = "belief"
+    scenario._set_options(spec)
+    spec.option.timestep = params.timestep
+    scenario._add_assets(spec)
+    priority, condim, friction = FLOOR_CONTACT
+    spec.worldbody.add_geom(
+        name="floor",
+        type=mujoco.mjtGeom.mjGEOM_PLANE,
+        size=[0.5 * (x1 - x0), 0.5 * (y1 - y0), 0.1],
+        pos=[0.5 * (x0 + x1), 0.5 * (y0 + y1), 0],
+        group=groups.FLOOR,
+        priority=priority,
+        condim=condim,
+        friction=friction,
+        contype=scenario.WORLD_CONTYPE,
+        conaffinity=scenario.WORLD_CONAFFINITY,
+        material="sos_floor",
+    )
+    scenario._add_walls(spec, arena)
+    ny, nx = grid.shape
+    half = (0.5 * nx * grid.res, 0.5 * ny * grid.res)
+    spec.add_hfield(
+        name="belief_obstacles",
+        nrow=2 * ny + 1,
+        ncol=2 * nx + 1,
+        size=[half[0], half[1], OBSTACLE_HEIGHT, 0.01],
+        userdata=np.zeros((2 * ny + 1) * (2 * nx + 1)).tolist(),
+    )
+    spec.worldbody.add_geom(
+        name="belief_obstacles",
+        type=mujoco.mjtGeom.mjGEOM_HFIELD,
+        hfieldname="belief_obstacles",
+        pos=[grid.origin[0] + half[0], grid.origin[1] + half[1], -SUNK],
+        group=groups.OBSTACLE,
+        contype=scenario.WORLD_CONTYPE,
+        conaffinity=scenario.WORLD_CONAFFINITY,
+        material="sos_obstacle",
+    )
+    scenario._attach_rosbot(spec, arena, lift=0.0)  # reseed() puts it where the UGV is
+    return spec.compile()

@@ -1,0 +1,115 @@
+"""Virtual particles: MuJoCo copies of the UGV in a belief world."""
+
+import mujoco
+import numpy as np
+import pytest
+
+from sos_mj.mapping.truth import grid_spec_for, rasterise
+from sos_mj.sim import paths, scenario
+from sos_mj.sim.particles import ParticleEngine, ParticleParams
+from sos_mj.sim.world import World
+
+OPEN_FIELD = """
+<geom name="floor" type="plane" size="8 8 0.1"/>
+<site name="start" pos="-6 0 0"/>
+<site name="goal" pos="6 0 0"/>
+"""
+
+
+def circle_controller(center, radius=1.0, speed=0.5):
+    """Vectorised closed loop: feed-forward curvature plus radial and heading feedback."""
+
+    def control(poses):
+        dx, dy = poses[:, 0] - center[0], poses[:, 1] - center[1]
+        tangent = np.arctan2(dy, dx) + np.pi / 2
+        heading_err = np.angle(np.exp(1j * (tangent - poses[:, 2])))
+        omega = speed / radius + 2.0 * heading_err + 2.0 * (np.hypot(dx, dy) - radius)
+        return np.full(len(poses), speed), omega
+
+    return control
+
+
+def ugv_state(world):
+    q, v = world._ugv.qadr, world._ugv.vadr
+    return world.data.qpos[q : q + 9].copy(), world.data.qvel[v : v + 8].copy()
+
+
+def engine_for(scen, **overrides):
+    spec = grid_spec_for(scen.info)
+    return ParticleEngine(scen.info, spec, ParticleParams(**overrides), np.random.default_rng(3))
+
+
+@pytest.fixture(scope="module")
+def field(tmp_path_factory):
+    path = tmp_path_factory.mktemp("s") / "field.xml"
+    path.write_text(f'<mujoco model="field"><worldbody>{OPEN_FIELD}</worldbody></mujoco>')
+    return scenario.load_scenario(path)
+
+
+def run_both(scen, engine, seconds=5.0):
+    world = World(scen, with_uav=False)
+    start = world.ugv_pose()
+    control = circle_controller((start[0], start[1] + 1.0))
+    engine.reseed(*ugv_state(world), world.command)
+    for _ in range(int(round(seconds / world.control_period))):
+        v, omega = control(world.ugv_pose()[None])
+        world.command_ugv(float(v[0]), float(omega[0]))
+        world.step()
+        engine.advance(control)
+    return world.ugv_pose()[:2], engine.positions()
+
+
+def test_coarse_particle_model_tracks_the_full_world_within_5_cm_after_5_s(field):
+    """The 10 ms particle model against the 2 ms world, same closed loop, no noise."""
+    truth, particles = run_both(field, engine_for(field, n_particles=4, sigma_v=0, sigma_omega=0))
+    assert np.max(np.linalg.norm(particles - truth, axis=1)) < 0.05
+    assert np.ptp(particles, axis=0).max() < 1e-12  # noise off: identical copies
+
+
+def test_noisy_particle_mean_tracks_the_full_world_within_5_cm_after_5_s(field):
+    truth, particles = run_both(field, engine_for(field))
+    assert np.linalg.norm(particles.mean(axis=0) - truth) < 0.05
+    assert particles.std(axis=0).max() > 0.005  # the noise really spreads them
+
+
+def test_mapped_obstacles_rise_from_the_heightfield_and_stop_particles():
+    scen = scenario.load_scenario(paths.SCENARIOS / "fig1_blocked.xml")
+    engine = engine_for(scen, n_particles=8)
+    truth = rasterise(scen.info, grid_spec_for(scen.info))
+    engine.set_belief(truth.occupancy == 1, truth.ct)
+    model = engine.batch.get_model(0)
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    geom = np.zeros(1, np.int32)
+    top = 2.0 - mujoco.mj_ray(model, data, [1.5, 0.5, 2.0], [0, 0, -1.0], None, 1, -1, geom)
+    assert model.geom(geom[0]).name == "belief_obstacles" and top == pytest.approx(0.598, abs=1e-6)
+    world = World(scen, with_uav=False)
+    engine.reseed(*ugv_state(world), world.command)
+    for _ in range(200):  # 20 s straight at the pocket's back wall (x = 1.4)
+        engine.advance(lambda p: (np.full(len(p), 0.5), np.zeros(len(p))))
+    assert np.all(engine.positions()[:, 0] < 1.4 - 0.09)
+
+
+def test_particles_on_mapped_mud_slow_to_its_ct(tmp_path):
+    path = tmp_path / "mudfield.xml"
+    path.write_text(f'<mujoco model="mudfield"><worldbody>{OPEN_FIELD}</worldbody></mujoco>')
+    scen = scenario.load_scenario(path)
+    engine = engine_for(scen, n_particles=4, sigma_v=0, sigma_omega=0)
+    spec = grid_spec_for(scen.info)
+    ct = np.ones(spec.shape)
+    xy = spec.cell_to_world(np.indices(spec.shape).transpose(1, 2, 0))
+    ct[xy[..., 0] > -3.0] = 0.5
+    engine.set_belief(np.zeros(spec.shape, bool), ct)
+    world = World(scen, with_uav=False)
+    engine.reseed(*ugv_state(world), world.command)
+    straight = lambda p: (np.full(len(p), 0.5), np.zeros(len(p)))  # noqa: E731
+    track = [engine.advance(straight)[0, 0] for _ in range(150)]
+    floor_speed = (track[25] - track[5]) / 2.0
+    mud_speed = (track[140] - track[110]) / 3.0
+    assert mud_speed / floor_speed == pytest.approx(0.5, rel=0.10)
+
+
+def test_same_seed_gives_identical_particles(field):
+    first = run_both(field, engine_for(field, n_particles=8), seconds=2.0)[1]
+    second = run_both(field, engine_for(field, n_particles=8), seconds=2.0)[1]
+    assert first.tobytes() == second.tobytes()
