@@ -6,6 +6,7 @@ it when the user has not chosen another backend, and the CLI calls it first.
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import os
 import tempfile
@@ -25,24 +26,42 @@ def ensure_egl() -> None:
 
 
 class Camera:
-    """Renders one named camera of a model at a fixed size (RGB uint8 frames)."""
+    """Renders one named camera of a model at a fixed size (RGB uint8 frames).
+
+    ``max_geom`` bounds the scene's geoms (model geoms plus overlays);
+    ``samples`` sets the offscreen multisampling (None: the model's
+    ``visual.quality.offsamples``; 0 is fastest on a software renderer). The
+    model is left as it was.
+    """
 
     def __init__(
-        self, model, camera: str, size: tuple[int, int] = (640, 480), shadows: bool = False
+        self,
+        model,
+        camera: str,
+        size: tuple[int, int] = (640, 480),
+        shadows: bool = False,
+        max_geom: int = 10000,
+        samples: int | None = None,
     ):
         import mujoco
 
         width, height = size
+        saved = int(model.vis.quality.offsamples)
+        if samples is not None:
+            model.vis.quality.offsamples = samples
         try:
-            self._renderer = mujoco.Renderer(model, height=height, width=width)
+            self._renderer = mujoco.Renderer(model, height=height, width=width, max_geom=max_geom)
         except Exception as err:  # GL context creation failed
             reason = " ".join(str(err).split())
             raise RenderUnavailable(
                 f"offscreen rendering failed (MUJOCO_GL={os.environ.get('MUJOCO_GL')}): {reason}"
             ) from None
+        finally:
+            model.vis.quality.offsamples = saved
         self._camera = camera
         self._options = mujoco.MjvOption()
         self._shadows = shadows
+        self.size = (width, height)
 
     def render(self, data, decorate=None) -> np.ndarray:
         """One frame (height, width, 3); ``decorate(scene)`` may add overlay geoms."""
@@ -77,14 +96,11 @@ class FrameSampler:
 
 def write_video(frames: list[np.ndarray] | np.ndarray, path: str | Path, fps: float) -> Path:
     """Write frames to an mp4 atomically: a failure leaves no partial file at ``path``."""
-    import imageio_ffmpeg
     import mediapy
 
-    mediapy.set_ffmpeg(imageio_ffmpeg.get_ffmpeg_exe())
+    _use_bundled_ffmpeg()
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(suffix=path.suffix or ".mp4", dir=path.parent, prefix=".partial-")
-    os.close(fd)
+    tmp = _partial_path(path)
     try:
         mediapy.write_video(tmp, np.asarray(frames), fps=fps)
         os.chmod(tmp, 0o644)
@@ -94,6 +110,75 @@ def write_video(frames: list[np.ndarray] | np.ndarray, path: str | Path, fps: fl
             os.unlink(tmp)
     log.info("wrote %s (%d frames at %g fps)", path, len(frames), fps)
     return path
+
+
+class VideoSink:
+    """Frames streamed to ffmpeg as they come; the video appears at ``path`` only on close.
+
+    Memory stays flat however long the mission. ``abort`` (or an exception
+    inside a ``with`` block) removes the partial file.
+    """
+
+    def __init__(self, path: str | Path, size: tuple[int, int], fps: float):
+        import mediapy
+
+        _use_bundled_ffmpeg()
+        self.path, self.fps, self.count = Path(path), fps, 0
+        self._tmp = _partial_path(self.path)
+        width, height = size
+        try:
+            self._writer = mediapy.VideoWriter(self._tmp, (height, width), fps=fps)
+            self._writer.__enter__()
+        except BaseException:
+            os.unlink(self._tmp)
+            raise
+
+    def add(self, frame: np.ndarray) -> None:
+        """Append one frame (height, width, 3) uint8."""
+        self._writer.add_image(frame)
+        self.count += 1
+
+    def close(self) -> Path:
+        """Finish the file and move it into place; returns ``path``."""
+        try:
+            self._writer.__exit__(None, None, None)
+            os.chmod(self._tmp, 0o644)
+            os.replace(self._tmp, self.path)
+        finally:
+            if os.path.exists(self._tmp):
+                os.unlink(self._tmp)
+        log.info("wrote %s (%d frames at %g fps)", self.path, self.count, self.fps)
+        return self.path
+
+    def abort(self) -> None:
+        with contextlib.suppress(Exception):  # the file is being thrown away
+            self._writer.__exit__(None, None, None)
+        if os.path.exists(self._tmp):
+            os.unlink(self._tmp)
+
+    def __enter__(self) -> VideoSink:
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        if exc_type is None:
+            self.close()
+        else:
+            self.abort()
+
+
+def _use_bundled_ffmpeg() -> None:
+    import imageio_ffmpeg
+    import mediapy
+
+    mediapy.set_ffmpeg(imageio_ffmpeg.get_ffmpeg_exe())
+
+
+def _partial_path(path: Path) -> str:
+    """A fresh hidden file beside ``path`` (its folder made if need be) to write into."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(suffix=path.suffix or ".mp4", dir=path.parent, prefix=".partial-")
+    os.close(fd)
+    return tmp
 
 
 def side_by_side(*frames: np.ndarray) -> np.ndarray:

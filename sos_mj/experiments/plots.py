@@ -1,0 +1,279 @@
+"""Figures: a mission's ΔX(t) (Fig. 7) and top-down paths, and the campaign's bars (Fig. 8).
+
+Everything draws on matplotlib's object API with an explicit Agg canvas (no
+display, pyplot's global state left alone) and is written atomically.
+
+The UAV-specific parts are data-driven: they appear when the mission record
+carries them, and are left out (with a log line) when it does not. A record
+carries them as
+
+``delta_x``        (n, 2) [t s, ΔX s]: the difference metric of eq. 13;
+``uav_trajectory`` (n, ≥3) [t s, x m, y m, …]: the UAV's path;
+events ``self_trigger`` / ``event_trigger``: trigger times, marked on both plots;
+events ``hazard_predicted`` / ``particle_split``: marked on the ΔX plot;
+events ``uav_state`` (detail: the new state): shaded bands on the ΔX plot;
+
+each looked up as an attribute of the result, then in its ``series`` mapping
+(if any), then in its JSON dict (see :func:`record_series`).
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import tempfile
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+
+from sos_mj.mapping.truth import grid_spec_for, terrain_truth
+from sos_mj.sim.semantics import ScenarioInfo
+
+log = logging.getLogger(__name__)
+
+TRIGGER_EVENTS = ("self_trigger", "event_trigger")
+MARK_EVENTS = ("hazard_predicted", "particle_split")
+# Terrain classes FREE, OBSTACLE, MUD, WATER as drawn on the path plot
+_TERRAIN_RGB = np.array([[1.0, 1.0, 1.0], [0.19, 0.2, 0.21], [0.9, 0.65, 0.8], [0.55, 0.7, 0.95]])
+FAILURE_MARKS = {"hazard": "H", "timeout": "T", "unreachable": "U"}
+
+
+# ---------------------------------------------------------------------- record access
+
+
+def record_series(result, name: str) -> np.ndarray | None:
+    """The series ``name`` (n, k) float of a result or JSON dict, or None where it has none."""
+    candidates = [getattr(result, name, None)]
+    series = getattr(result, "series", None)
+    if isinstance(result, Mapping):
+        candidates += [result.get(name), (result.get("series") or {}).get(name)]
+    elif isinstance(series, Mapping):
+        candidates.append(series.get(name))
+    for value in candidates:
+        if value is not None and len(value):
+            return np.asarray(value, dtype=float).reshape(len(value), -1)
+    return None
+
+
+def record_events(result) -> list[tuple[float, str, str]]:
+    """(t s, kind, detail) of every event of a result or JSON dict."""
+    events = result["events"] if isinstance(result, Mapping) else result.events
+    out = []
+    for e in events:
+        if isinstance(e, Mapping):
+            out.append((float(e["t"]), str(e["kind"]), str(e.get("detail", ""))))
+        else:
+            out.append((float(e.t), e.kind, e.detail))
+    return out
+
+
+def event_times(result, kinds: Sequence[str]) -> dict[str, list[float]]:
+    """Times (s) of the events of each kind in ``kinds`` (kinds without events left out)."""
+    times: dict[str, list[float]] = {}
+    for t, kind, _ in record_events(result):
+        if kind in kinds:
+            times.setdefault(kind, []).append(t)
+    return times
+
+
+# ---------------------------------------------------------------------- mission figures
+
+
+def mission_plots(result, info: ScenarioInfo, out_dir: str | Path) -> list[Path]:
+    """Write ``paths.png`` and, when the record has ΔX data, ``delta_x.png``; return them."""
+    out_dir = Path(out_dir)
+    stem = f"{result.scenario}_{result.strategy}_s{result.seed}"
+    written = [plot_paths(result, info, out_dir / f"{stem}_paths.png")]
+    delta = plot_delta_x(result, out_dir / f"{stem}_delta_x.png")
+    if delta is None:
+        log.info("no ΔX data in the %s record: delta_x plot skipped", result.strategy)
+    else:
+        written.append(delta)
+    return written
+
+
+def plot_delta_x(result, out: str | Path) -> Path | None:
+    """Fig. 7: ΔX(t) with the trigger times marked; None (nothing written) without ΔX data."""
+    series = record_series(result, "delta_x")
+    if series is None:
+        return None
+    fig, ax = _figure(7.0, 3.6)
+    _uav_state_bands(ax, result, series[:, 0].max())
+    ax.plot(series[:, 0], series[:, 1], color="#1f77b4", lw=1.6, label=r"$\Delta_X$")
+    styles = {"self_trigger": ("#d62728", "-"), "event_trigger": ("#ff7f0e", "--")}
+    styles |= {"hazard_predicted": ("#9467bd", ":"), "particle_split": ("#2ca02c", ":")}
+    for kind, times in event_times(result, TRIGGER_EVENTS + MARK_EVENTS).items():
+        color, ls = styles[kind]
+        for i, t in enumerate(times):
+            ax.axvline(
+                t, color=color, ls=ls, lw=1.2, label=kind.replace("_", " ") if i == 0 else None
+            )
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel(r"$\Delta_X$")
+    ax.set_title(f"difference metric, {result.strategy} on {result.scenario} (seed {result.seed})")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    return _save(fig, out)
+
+
+def plot_paths(result, info: ScenarioInfo, out: str | Path) -> Path:
+    """Top-down truth map with the UGV's path, the UAV's (if any), reroute and trigger points."""
+    spec = grid_spec_for(info, 0.05)
+    classes, _ = terrain_truth(info, spec)
+    x0, x1, y0, y1 = spec.bounds
+    width, depth = x1 - x0, y1 - y0
+    fig, ax = _figure(8.0, max(3.0, 8.0 * depth / width + 0.8))
+    ax.imshow(
+        _TERRAIN_RGB[classes], origin="lower", extent=(x0, x1, y0, y1), interpolation="nearest"
+    )
+    traj = np.asarray(result.trajectory)
+    ax.plot(traj[:, 1], traj[:, 2], color="#ff7f0e", lw=2.0, label="UGV")
+    uav = record_series(result, "uav_trajectory")
+    if uav is not None:
+        ax.plot(uav[:, 1], uav[:, 2], color="#17becf", lw=1.2, ls="--", label="UAV")
+    reroutes = event_times(result, ("waypoints",)).get("waypoints", [])
+    if reroutes:
+        pts = _ugv_at(traj, reroutes)
+        ax.scatter(
+            pts[:, 0],
+            pts[:, 1],
+            marker="D",
+            s=40,
+            color="#2ca02c",
+            zorder=5,
+            edgecolor="k",
+            label="reroute",
+        )
+    for kind, times in event_times(result, TRIGGER_EVENTS).items():
+        pts = _ugv_at(traj, times)
+        ax.scatter(
+            pts[:, 0],
+            pts[:, 1],
+            marker="*",
+            s=90,
+            color="#d62728",
+            zorder=6,
+            edgecolor="k",
+            label=kind.replace("_", " "),
+        )
+    ax.scatter(
+        *info.start[:2], marker="o", s=60, color="#1f77b4", edgecolor="k", label="start", zorder=7
+    )
+    ax.scatter(*info.goal, marker="X", s=80, color="#1f77b4", edgecolor="k", label="goal", zorder=7)
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(
+        f"{result.strategy} on {result.scenario}: {result.outcome} after "
+        f"{result.mission_time_s:.1f} s"
+    )
+    ax.legend(loc="upper left", fontsize=8, ncols=4, framealpha=0.8)
+    return _save(fig, out)
+
+
+def _ugv_at(traj: np.ndarray, times: Sequence[float]) -> np.ndarray:
+    """UGV positions (k, 2) m at ``times`` (s), interpolated along the trajectory (n, 4)."""
+    t = np.asarray(times, dtype=float)
+    return np.stack([np.interp(t, traj[:, 0], traj[:, 1]), np.interp(t, traj[:, 0], traj[:, 2])], 1)
+
+
+def _uav_state_bands(ax, result, t_end: float) -> None:
+    changes = [(t, d) for t, kind, d in record_events(result) if kind == "uav_state"]
+    if not changes:
+        return
+    names = sorted({d for _, d in changes})
+    colors = {n: f"C{i % 10}" for i, n in enumerate(names)}
+    ends = [t for t, _ in changes[1:]] + [max(t_end, changes[-1][0])]
+    labelled = set()
+    for (t0, state), t1 in zip(changes, ends, strict=True):
+        label = None if state in labelled else state
+        labelled.add(state)
+        ax.axvspan(t0, t1, color=colors[state], alpha=0.12, lw=0, label=label)
+
+
+# ---------------------------------------------------------------------- campaign figure
+
+
+def plot_fig8(rows: Sequence[Mapping], strategies: Sequence[str], out: str | Path) -> Path:
+    """Fig. 8: mission time per environment, one bar per strategy (mean over seeds).
+
+    rows: results.csv rows (scenario, strategy, outcome, mission_time_s). A bar
+    with a failed run is hatched and labelled above with H (hazard), T
+    (timeout) or U (unreachable), one letter per failed seed.
+    """
+    envs = sorted({r["scenario"] for r in rows})
+    fig, ax = _figure(max(8.0, 0.6 * len(envs) * max(1, len(strategies)) / 2 + 2), 4.2)
+    width = 0.8 / max(1, len(strategies))
+    for j, strategy in enumerate(strategies):
+        for i, env in enumerate(envs):
+            runs = [r for r in rows if r["scenario"] == env and r["strategy"] == strategy]
+            if not runs:
+                continue
+            t = float(np.mean([float(r["mission_time_s"]) for r in runs]))
+            marks = "".join(FAILURE_MARKS.get(r["outcome"], "") for r in runs)
+            x = i - 0.4 + width * (j + 0.5)
+            ax.bar(
+                x,
+                t,
+                width,
+                color=f"C{j}",
+                hatch="//" if marks else None,
+                edgecolor="k" if marks else None,
+                lw=0.5,
+                label=strategy if i == 0 else None,
+            )
+            if marks:
+                ax.text(
+                    x,
+                    t,
+                    marks,
+                    ha="center",
+                    va="bottom",
+                    fontsize=7,
+                    color="#d62728",
+                    fontweight="bold",
+                )
+    ax.set_xticks(range(len(envs)))
+    ax.set_xticklabels([_short(e) for e in envs], rotation=45, ha="right", fontsize=8)
+    ax.set_ylabel("mission time (s)")
+    ax.set_title("mission completion time (H hazard, T timeout, U unreachable)")
+    ax.grid(axis="y", alpha=0.3)
+    ax.legend(fontsize=8, ncols=len(strategies))
+    return _save(fig, out)
+
+
+def _short(env: str) -> str:
+    """``env07_hazard_slalom`` → ``env07``; other names unchanged."""
+    head = env.split("_")[0]
+    return head if head.startswith("env") and head[3:].isdigit() else env
+
+
+# ---------------------------------------------------------------------- plumbing
+
+
+def _figure(width: float, height: float):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(width, height), layout="constrained")
+    FigureCanvasAgg(fig)
+    return fig, fig.subplots()
+
+
+def _save(fig, out: str | Path, dpi: int = 110) -> Path:
+    """Write ``fig`` as PNG to ``out`` atomically (temp file + rename)."""
+    out = Path(out)
+    fd, tmp = tempfile.mkstemp(dir=out.parent, prefix=f".{out.name}.", suffix=".png")
+    os.close(fd)
+    try:
+        fig.savefig(tmp, dpi=dpi, format="png")
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, out)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+    log.info("wrote %s", out)
+    return out

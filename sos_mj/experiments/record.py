@@ -1,0 +1,60 @@
+"""``sos-mj run … --video OUT.mp4 --plot DIR``: a mission with its video and figures.
+
+:func:`run_recorded` runs a mission like :func:`~sos_mj.experiments.run.run_mission`
+(same checks, same :class:`~sos_mj.experiments.run.RunError`), filming it when
+``video`` is given (:class:`~sos_mj.render.recorder.MissionRecorder`) and
+writing the mission figures into ``plot_dir`` when given
+(:func:`~sos_mj.experiments.plots.mission_plots`). The result is the same as
+without either: the recorder only reads the simulation.
+"""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+
+from sos_mj.experiments import plots
+from sos_mj.experiments.run import RunError, run_mission
+from sos_mj.mission.runner import MissionConfig, MissionResult
+from sos_mj.render.recorder import MissionRecorder, VideoOptions
+from sos_mj.sim.scenario import load_scenario
+
+log = logging.getLogger(__name__)
+
+
+def run_recorded(
+    path: str | Path,
+    strategy: str,
+    seed: int = 0,
+    config: MissionConfig | None = None,
+    video: str | Path | None = None,
+    video_options: VideoOptions = VideoOptions(),
+    plot_dir: str | Path | None = None,
+) -> tuple[MissionResult, list[Path]]:
+    """Run the mission; return its result and the files written (video first, then plots)."""
+    for target in (video, plot_dir):
+        if target is not None and not Path(target).parent.is_dir():
+            raise RunError(f"{target}: directory {Path(target).parent} does not exist")
+    recorder = MissionRecorder(video, video_options) if video is not None else None
+    try:
+        result = run_mission(path, strategy, seed, config, observer=recorder)
+    except BaseException:
+        if recorder is not None:
+            recorder.abort()
+        raise
+    written = [recorder.finish(result.mission_time_s)] if recorder is not None else []
+    if plot_dir is not None:
+        written += write_plots(result, path, plot_dir)
+    return result, written
+
+
+def write_plots(
+    result: MissionResult, scenario_path: str | Path, plot_dir: str | Path
+) -> list[Path]:
+    """Mission figures of ``result`` (run on the scenario at ``scenario_path``) in ``plot_dir``."""
+    plot_dir = Path(plot_dir)
+    try:
+        plot_dir.mkdir(exist_ok=True)
+    except OSError as err:
+        raise RunError(f"{plot_dir}: cannot create: {err.strerror}") from None
+    return plots.mission_plots(result, load_scenario(scenario_path).info, plot_dir)
