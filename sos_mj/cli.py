@@ -60,13 +60,55 @@ def _cmd_generate(args: argparse.Namespace) -> int:
 def _cmd_run(args: argparse.Namespace) -> int:
     from sos_mj.experiments.run import RunError, run_mission, write_json
 
+    written = []
     try:
-        result = run_mission(args.path, args.strategy, args.seed)
+        if args.video or args.plot:
+            from sos_mj.experiments.record import run_recorded
+            from sos_mj.render.recorder import VideoOptions
+
+            options = VideoOptions(view=args.view, fps=args.fps, size=args.size)
+            result, written = run_recorded(
+                args.path,
+                args.strategy,
+                args.seed,
+                video=args.video,
+                video_options=options,
+                plot_dir=args.plot,
+            )
+        else:
+            result = run_mission(args.path, args.strategy, args.seed)
         if args.json:
             write_json(result, args.json)
-    except RunError as err:
+    except (RunError, ValueError) as err:
         raise UsageError(str(err)) from None
     print(result.summary())
+    for path in written:
+        print(f"wrote {path}")
+    return 0
+
+
+def _cmd_bench(args: argparse.Namespace) -> int:
+    from sos_mj.experiments.bench import CampaignOptions, run_campaign
+    from sos_mj.experiments.run import RunError
+
+    strategies = None
+    if args.strategies is not None:
+        strategies = tuple(s.strip() for s in args.strategies.split(",") if s.strip())
+    try:
+        options = CampaignOptions(
+            strategies=strategies,
+            seeds=args.seeds,
+            workers=args.workers,
+            ray=args.ray is not None,
+            ray_address=None if args.ray in (None, "local") else args.ray,
+        )
+        report = run_campaign(args.suite, args.out, options)
+    except RunError as err:
+        raise UsageError(str(err)) from None
+    print(
+        f"{report.ran} runs made, {report.skipped} already done; wrote {report.results}, "
+        f"{report.summary} and {report.figure}"
+    )
     return 0
 
 
@@ -163,10 +205,54 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("run", help="run one mission and report it")
     p.add_argument("path", help="scenario file")
-    p.add_argument("--strategy", required=True, help="ugv_alone | ideal")
+    p.add_argument("--strategy", required=True, help="a mission strategy, e.g. ugv_alone, ideal")
     p.add_argument("--seed", default="0", help="non-negative integer (default 0)")
     p.add_argument("--json", help="write the mission record as JSON here")
+    p.add_argument("--video", metavar="OUT.mp4", help="film the mission into this mp4")
+    p.add_argument(
+        "--view",
+        choices=("overview", "chase", "both"),
+        default="overview",
+        help="camera of the video: overview (top-down, default), chase, or both side by side",
+    )
+    p.add_argument(
+        "--fps", type=_positive_float, default=30.0, help="video frames per simulated second (30)"
+    )
+    p.add_argument(
+        "--size", type=_pixels, default=(640, 480), help="video size of one view, WxH px (640x480)"
+    )
+    p.add_argument("--plot", metavar="DIR", help="write the mission figures (PNG) into this folder")
     p.set_defaults(func=_cmd_run)
+
+    p = sub.add_parser("bench", help="run a campaign: every scenario x strategy x seed (Fig. 8)")
+    p.add_argument(
+        "suite",
+        nargs="?",
+        default=paths.SCENARIOS / "suite",
+        help="folder of scenario files (default scenarios/suite)",
+    )
+    p.add_argument(
+        "--strategies",
+        help="comma-separated (default: those of proposed,ugv_alone,ideal,uav_explore that exist)",
+    )
+    p.add_argument(
+        "--seeds", type=_positive_int, default=1, help="seeds 0 .. K-1 per run (default 1)"
+    )
+    p.add_argument("--out", default="bench", help="output folder (default ./bench)")
+    p.add_argument(
+        "--workers",
+        type=_positive_int,
+        default=os.cpu_count() or 1,
+        help="parallel processes, or the CPUs of a local Ray instance (default: all cores)",
+    )
+    p.add_argument(
+        "--ray",
+        nargs="?",
+        const="local",
+        metavar="ADDRESS",
+        help="run the missions as Ray tasks: a local instance, or the cluster at ADDRESS",
+    )
+    p.set_defaults(func=_cmd_bench)
 
     p = sub.add_parser("survey", help="fly the UAV over the arena and score its map")
     p.add_argument("path", help="scenario file")
@@ -207,6 +293,23 @@ def _size(text: str) -> tuple[float, float]:
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected WxH in metres, e.g. 16x10: {text!r}") from None
     return width, depth
+
+
+def _positive_int(text: str) -> int:
+    value = _non_negative_int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be positive: {text!r}")
+    return value
+
+
+def _pixels(text: str) -> tuple[int, int]:
+    try:
+        width, height = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected WxH pixels, e.g. 640x480: {text!r}") from None
+    if min(width, height) < 16 or width % 2 or height % 2:
+        raise argparse.ArgumentTypeError(f"need even sizes of at least 16 px: {text!r}")
+    return width, height
 
 
 def _positive_float(text: str) -> float:

@@ -1,0 +1,469 @@
+"""``sos-mj bench SUITE_DIR``: every scenario × strategy × seed, as in the paper's Fig. 8.
+
+:func:`run_campaign` runs the missions on a local process pool (spawned
+workers: MuJoCo and EGL do not survive a fork) or as Ray tasks, and writes into
+the output folder
+
+``results.csv``  one row per run: the mission JSON fields but the events
+                 (:data:`COLUMNS`); rows are appended and flushed as runs finish,
+                 so an interrupted campaign resumes where it stopped (rows already
+                 there are skipped), and the file is finally rewritten sorted by
+                 (scenario, strategy, seed), so any backend and any order of
+                 completion give the same file up to the wall-time columns;
+``summary.md``   per environment: times and failures of each strategy, whether
+                 T*_f ≤ T_f ≤ T̂_f holds (T* ideal, T̂ ugv_alone, T_f proposed) and
+                 the gap closure G = (T̂ − T_f) / (T̂ − T*);
+``fig8.png``     grouped bars of the mission times, failures marked.
+
+Each run is independent and seeded, so results do not depend on the backend,
+the number of workers or the order of completion.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import csv
+import dataclasses
+import io
+import logging
+import math
+import os
+import tempfile
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from multiprocessing import get_context
+from pathlib import Path
+
+import numpy as np
+
+from sos_mj.experiments import plots
+from sos_mj.experiments.run import RunError, check_strategy
+from sos_mj.mission.runner import MissionConfig, run
+from sos_mj.mission.strategies import STRATEGIES
+from sos_mj.sim import paths
+from sos_mj.sim.scenario import ScenarioError, load_scenario
+
+log = logging.getLogger(__name__)
+
+DEFAULT_SUITE = paths.SCENARIOS / "suite"
+# the paper's four strategies, in its order; the default is those STRATEGIES holds
+PAPER_STRATEGIES = ("proposed", "ugv_alone", "ideal", "uav_explore")
+COLUMNS = (
+    "scenario",
+    "strategy",
+    "seed",
+    "outcome",
+    "mission_time_s",
+    "path_length_m",
+    "hazard_entries",
+    "reroutes",
+    "sim_steps",
+    "wall_time_s",
+    "realtime_factor",
+)
+WALL_COLUMNS = ("wall_time_s", "realtime_factor")  # the only columns that vary run to run
+KEY = ("scenario", "strategy", "seed")
+
+
+class BenchError(RunError):
+    """A bad campaign request (suite, strategies, output, backend); the message is one line."""
+
+
+@dataclasses.dataclass(frozen=True)
+class CampaignOptions:
+    """What to run and where.
+
+    strategies: names in :data:`STRATEGIES` (None: those of :data:`PAPER_STRATEGIES`
+    it holds). seeds: K, runs seeds 0 … K−1. workers: processes (pool) or CPUs
+    (local Ray). ray: use Ray; ray_address: a cluster to join (None: start a
+    local instance).
+    """
+
+    strategies: tuple[str, ...] | None = None
+    seeds: int = 1
+    workers: int = 1
+    ray: bool = False
+    ray_address: str | None = None
+    config: MissionConfig | None = None
+    progress: bool = True
+
+    def __post_init__(self) -> None:
+        if self.seeds < 1:
+            raise BenchError(f"seeds must be at least 1, got {self.seeds}")
+        if self.workers < 1:
+            raise BenchError(f"workers must be at least 1, got {self.workers}")
+
+
+@dataclasses.dataclass(frozen=True)
+class Task:
+    """One run, self-contained so it can travel to another machine: the scenario as text."""
+
+    scenario: str  # name
+    file_name: str  # the scenario file's name (its stem names a model without one)
+    xml: str
+    strategy: str
+    seed: int
+    config: MissionConfig | None = None
+
+    @property
+    def key(self) -> tuple[str, str, int]:
+        return self.scenario, self.strategy, self.seed
+
+
+@dataclasses.dataclass(frozen=True)
+class CampaignReport:
+    """What a campaign did: the runs made now, those found done, and the files written."""
+
+    ran: int
+    skipped: int
+    rows: tuple[dict, ...]
+    results: Path
+    summary: Path
+    figure: Path
+
+
+# ---------------------------------------------------------------------- planning
+
+
+def resolve_strategies(names: Sequence[str] | None) -> tuple[str, ...]:
+    """The strategies to run: ``names`` checked against STRATEGIES now, or the default."""
+    if names is None:
+        chosen = tuple(s for s in PAPER_STRATEGIES if s in STRATEGIES)
+        if not chosen:
+            raise BenchError("none of the paper's strategies is available")
+        return chosen
+    if not names:
+        raise BenchError("no strategies given")
+    try:
+        return tuple(dict.fromkeys(check_strategy(n) for n in names))
+    except RunError as err:
+        raise BenchError(str(err)) from None
+
+
+def suite_files(suite: str | Path) -> list[Path]:
+    """The scenario files (``*.xml``) of a suite folder, sorted by name."""
+    suite = Path(suite)
+    if not suite.is_dir():
+        raise BenchError(f"{suite}: no such directory")
+    files = sorted(suite.glob("*.xml"))
+    if not files:
+        raise BenchError(f"{suite}: no scenario files (*.xml)")
+    return files
+
+
+def plan_tasks(
+    files: Sequence[Path], strategies: Sequence[str], seeds: int, config=None
+) -> list[Task]:
+    """Every file × strategy × seed as a :class:`Task`; a bad file is a one-line BenchError."""
+    tasks = []
+    names: dict[str, Path] = {}
+    for path in files:
+        try:
+            scen = load_scenario(path)
+        except ScenarioError as err:
+            raise BenchError(str(err)) from None
+        name = scen.info.name
+        if name in names:
+            raise BenchError(f"{path}: scenario name {name!r} already used by {names[name]}")
+        names[name] = path
+        for strategy in strategies:
+            for seed in range(seeds):
+                tasks.append(Task(name, path.name, scen.xml, strategy, seed, config))
+    return tasks
+
+
+# ---------------------------------------------------------------------- running
+
+
+def run_task(task: Task) -> dict:
+    """Run one task (in whatever process) and return its results.csv row."""
+    with tempfile.TemporaryDirectory(prefix="sos-mj-bench-") as tmp:
+        path = Path(tmp) / task.file_name
+        path.write_text(task.xml)
+        scen = load_scenario(path)
+    result = run(scen, STRATEGIES[task.strategy](), task.seed, task.config or MissionConfig())
+    record = result.to_json_dict()
+    return {c: record[c] for c in COLUMNS}
+
+
+def _pool_results(tasks: Sequence[Task], workers: int) -> Iterator[dict]:
+    if workers == 1:
+        for task in tasks:
+            yield run_task(task)
+        return
+    # spawn: a forked child would inherit the parent's MuJoCo/GL state
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn"))
+    try:
+        pending = {pool.submit(run_task, t) for t in tasks}
+        while pending:
+            done, pending = wait(pending, return_when=FIRST_COMPLETED)
+            for future in done:
+                yield future.result()
+    finally:
+        # on an interrupt, queued runs are dropped; running ones finish in the background
+        pool.shutdown(wait=not pending, cancel_futures=True)
+
+
+def _ray_results(tasks: Sequence[Task], workers: int, address: str | None) -> Iterator[dict]:
+    try:
+        import ray
+    except ImportError:
+        raise BenchError("--ray needs the ray package (pip install 'sos_mj[ray]')") from None
+    started = not ray.is_initialized()
+    if started:
+        kwargs = dict(include_dashboard=False, log_to_driver=False, logging_level=logging.WARNING)
+        try:
+            if address is None:
+                ray.init(num_cpus=workers, **kwargs)
+            else:
+                ray.init(address=address, **kwargs)
+        except Exception as err:  # noqa: BLE001 - ray raises many kinds; one line for the user
+            raise BenchError(f"cannot start ray ({address or 'local'}): {err}") from None
+    try:
+        remote = ray.remote(num_cpus=1)(run_task)
+        pending = [remote.remote(t) for t in tasks]
+        try:
+            while pending:
+                done, pending = ray.wait(pending, num_returns=1)
+                for ref in done:
+                    yield ray.get(ref)
+        finally:
+            for ref in pending:
+                ray.cancel(ref)
+    finally:
+        if started:
+            ray.shutdown()
+
+
+# ---------------------------------------------------------------------- results file
+
+
+def read_rows(path: Path) -> list[dict]:
+    """Complete rows of an existing results.csv (a torn last line is dropped); [] if none."""
+    if not path.exists():
+        return []
+    text = path.read_text()
+    reader = csv.DictReader(io.StringIO(text))
+    if reader.fieldnames is None:
+        return []
+    if tuple(reader.fieldnames) != COLUMNS:
+        raise BenchError(f"{path}: not a results file of this version (columns differ)")
+    rows = []
+    for raw in reader:
+        try:
+            rows.append(_typed(raw))
+        except (TypeError, ValueError):
+            log.warning("%s: dropping an incomplete row %s", path, raw)
+    return rows
+
+
+def _typed(raw: dict) -> dict:
+    if None in raw or any(raw.get(c) in (None, "") for c in COLUMNS):
+        raise ValueError("incomplete row")
+    row: dict = dict(raw)
+    for c in ("seed", "hazard_entries", "reroutes", "sim_steps"):
+        row[c] = int(raw[c])
+    for c in ("mission_time_s", "path_length_m", "wall_time_s", "realtime_factor"):
+        row[c] = float(raw[c])
+    return row
+
+
+def _row_key(row: dict) -> tuple[str, str, int]:
+    return row["scenario"], row["strategy"], int(row["seed"])
+
+
+class _Appender:
+    """Appends rows to results.csv, one flushed line each, the header first if new."""
+
+    def __init__(self, path: Path, rows_kept: Sequence[dict]):
+        # rewrite what was kept (this drops a torn last line), then append from there
+        _write_csv(path, rows_kept)
+        self._file = path.open("a", newline="")
+        self._writer = csv.DictWriter(self._file, fieldnames=COLUMNS)
+
+    def add(self, row: dict) -> None:
+        self._writer.writerow(row)
+        self._file.flush()
+
+    def close(self) -> None:
+        self._file.close()
+
+
+def _write_csv(path: Path, rows: Iterable[dict]) -> None:
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=COLUMNS)
+    writer.writeheader()
+    writer.writerows(rows)
+    _write_atomically(path, buf.getvalue())
+
+
+def _write_atomically(path: Path, text: str) -> None:
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", newline="") as f:
+            f.write(text)
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+
+
+def sort_rows(rows: Iterable[dict]) -> list[dict]:
+    """Rows in the campaign's fixed order: scenario, strategy, seed."""
+    return sorted(rows, key=_row_key)
+
+
+# ---------------------------------------------------------------------- campaign
+
+
+def run_campaign(
+    suite: str | Path = DEFAULT_SUITE,
+    out_dir: str | Path = "bench",
+    options: CampaignOptions = CampaignOptions(),
+    on_row: Callable[[dict], None] | None = None,
+) -> CampaignReport:
+    """Run the missing runs of ``suite`` × strategies × seeds and write the three outputs."""
+    strategies = resolve_strategies(options.strategies)
+    tasks = plan_tasks(suite_files(suite), strategies, options.seeds, options.config)
+    out_dir = Path(out_dir)
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise BenchError(f"{out_dir}: cannot create: {err.strerror}") from None
+    results = out_dir / "results.csv"
+    wanted = {t.key for t in tasks}
+    found = {_row_key(r): r for r in read_rows(results)}
+    todo = [t for t in tasks if t.key not in found]
+    log.info("campaign: %d runs, %d already in %s", len(tasks), len(tasks) - len(todo), results)
+    rows = dict(found)
+    appender = _Appender(results, sort_rows(found.values()))
+    try:
+        if options.ray:
+            stream = _ray_results(todo, options.workers, options.ray_address)
+        else:
+            stream = _pool_results(todo, options.workers)
+        with contextlib.closing(stream), _progress(len(todo), options.progress) as bar:
+            for row in stream:
+                appender.add(row)
+                rows[_row_key(row)] = row
+                bar.set_postfix_str(
+                    f"{row['scenario']} {row['strategy']}: {row['outcome']}", refresh=False
+                )
+                bar.update(1)
+                if on_row is not None:
+                    on_row(row)
+    finally:
+        appender.close()
+    everything = sort_rows(rows.values())
+    _write_csv(results, everything)
+    mine = [r for r in everything if _row_key(r) in wanted]
+    summary = out_dir / "summary.md"
+    _write_atomically(summary, summary_markdown(mine, strategies))
+    figure = plots.plot_fig8(mine, strategies, out_dir / "fig8.png")
+    return CampaignReport(len(todo), len(tasks) - len(todo), tuple(mine), results, summary, figure)
+
+
+def _progress(total: int, enabled: bool):
+    from tqdm import tqdm
+
+    return tqdm(total=total, disable=not enabled, unit="run", desc="campaign", dynamic_ncols=True)
+
+
+# ---------------------------------------------------------------------- summary
+
+
+@dataclasses.dataclass(frozen=True)
+class Cell:
+    """One environment × strategy over its seeds."""
+
+    time: float  # s, mean mission time over the seeds
+    failures: tuple[str, ...]  # outcomes other than reached
+
+    @property
+    def reached(self) -> bool:
+        return not self.failures
+
+    @property
+    def time_if_reached(self) -> float:
+        """Mean time, or ∞ when a seed failed (a failure is worse than any time)."""
+        return self.time if self.reached else math.inf
+
+
+def cells(rows: Sequence[dict]) -> dict[tuple[str, str], Cell]:
+    """(scenario, strategy) → :class:`Cell` of the rows."""
+    groups: dict[tuple[str, str], list[dict]] = {}
+    for r in rows:
+        groups.setdefault((r["scenario"], r["strategy"]), []).append(r)
+    return {
+        key: Cell(
+            float(np.mean([float(r["mission_time_s"]) for r in rs])),
+            tuple(r["outcome"] for r in rs if r["outcome"] != "reached"),
+        )
+        for key, rs in groups.items()
+    }
+
+
+def bound_and_gap(
+    ideal: Cell | None, proposed: Cell | None, alone: Cell | None
+) -> tuple[str, float | None]:
+    """Whether T*_f ≤ T_f ≤ T̂_f holds ("yes", "no" or "n/a") and G = (T̂ − T_f)/(T̂ − T*).
+
+    A failed cell counts as ∞: a proposed failure breaks the bound, a UGV-alone
+    failure keeps its upper half. G needs all three reached and T̂ > T*.
+    """
+    if ideal is None or proposed is None or alone is None or not ideal.reached:
+        return "n/a", None
+    t_star, t_f, t_hat = ideal.time, proposed.time_if_reached, alone.time_if_reached
+    holds = "yes" if t_star <= t_f + 1e-9 and t_f <= t_hat + 1e-9 else "no"
+    gap = None
+    if math.isfinite(t_f) and math.isfinite(t_hat) and t_hat - t_star > 1e-9:
+        gap = (t_hat - t_f) / (t_hat - t_star)
+    return holds, gap
+
+
+def summary_markdown(rows: Sequence[dict], strategies: Sequence[str]) -> str:
+    """The campaign summary table (Markdown), one line per environment, then the totals."""
+    table = cells(rows)
+    envs = sorted({r["scenario"] for r in rows})
+    seeds = sorted({int(r["seed"]) for r in rows})
+    head = ["environment", *[f"{s} (s)" for s in strategies], "T* ≤ T_f ≤ T̂", "G"]
+    lines = [
+        "# Campaign summary",
+        "",
+        f"{len(envs)} environments × {len(strategies)} strategies × {len(seeds)} seeds "
+        f"({len(rows)} runs). Times are means over the seeds; a failed seed is marked "
+        "H (hazard), T (timeout) or U (unreachable). T* = ideal, T̂ = ugv_alone, "
+        "T_f = proposed; G = (T̂ − T_f) / (T̂ − T*).",
+        "",
+        "| " + " | ".join(head) + " |",
+        "|" + "---|" * len(head),
+    ]
+    holds_count, gaps = {"yes": 0, "no": 0, "n/a": 0}, []
+    failures = {s: 0 for s in strategies}
+    for env in envs:
+        row = [env]
+        for s in strategies:
+            cell = table.get((env, s))
+            if cell is None:
+                row.append("–")
+                continue
+            failures[s] += len(cell.failures)
+            marks = "".join(plots.FAILURE_MARKS.get(o, "?") for o in cell.failures)
+            row.append(f"{cell.time:.1f}" + (f" {marks}" if marks else ""))
+        holds, gap = bound_and_gap(
+            table.get((env, "ideal")), table.get((env, "proposed")), table.get((env, "ugv_alone"))
+        )
+        holds_count[holds] += 1
+        if gap is not None:
+            gaps.append(gap)
+        row += [holds, "–" if gap is None else f"{gap:.2f}"]
+        lines.append("| " + " | ".join(row) + " |")
+    lines += ["", "Failed runs: " + ", ".join(f"{s} {n}" for s, n in failures.items()) + "."]
+    lines.append(
+        f"Bound T* ≤ T_f ≤ T̂ holds in {holds_count['yes']} environments, fails in "
+        f"{holds_count['no']}, not applicable in {holds_count['n/a']}."
+    )
+    if gaps:
+        lines.append(f"Mean gap closure G = {np.mean(gaps):.2f} over {len(gaps)} environments.")
+    return "\n".join(lines) + "\n"
