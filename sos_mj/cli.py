@@ -42,7 +42,12 @@ def _cmd_generate(args: argparse.Namespace) -> int:
 
     try:
         text = generate_scenario(
-            args.seed, args.size, n_obstacles=args.obstacles, n_mud=args.mud, n_water=args.water
+            args.seed,
+            args.size,
+            n_obstacles=args.obstacles,
+            n_mud=args.mud,
+            n_water=args.water,
+            relief=args.relief,
         )
     except (ValueError, GenerationError) as err:
         raise UsageError(str(err)) from None
@@ -201,6 +206,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--water", type=_non_negative_int, default=2, help="number of water pools (default 2)"
     )
+    p.add_argument(
+        "--relief",
+        type=_relief,
+        default=0.0,
+        metavar="M",
+        help="heightfield floor with M metres of gentle relief, 0 to 0.1 (default 0: a plane)",
+    )
     p.set_defaults(func=_cmd_generate)
 
     p = sub.add_parser("run", help="run one mission and report it")
@@ -293,6 +305,18 @@ def _size(text: str) -> tuple[float, float]:
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected WxH in metres, e.g. 16x10: {text!r}") from None
     return width, depth
+
+
+def _relief(text: str) -> float:
+    from sos_mj.experiments.generate import MAX_RELIEF
+
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not 0.0 <= value <= MAX_RELIEF:
+        raise argparse.ArgumentTypeError(f"must lie between 0 and {MAX_RELIEF:g} m: {text!r}")
+    return value
 
 
 def _positive_int(text: str) -> int:

@@ -18,6 +18,14 @@ that every placement keeps:
   overlap obstacles, water or other mud;
 * every feature lies inside the arena.
 
+The floor is a plane unless ``relief`` is given: then it is a heightfield of
+gentle relief, a few long sinusoids (wavelengths :data:`RELIEF_WAVELENGTH` m)
+drawn from the same generator and scaled to ``relief`` m peak to peak, flattened
+to a level plateau under every mud and water patch and :data:`PLATEAU_MARGIN` m
+around it, and blended back to the relief over :data:`PLATEAU_BLEND` m. No
+slope exceeds :data:`MAX_SLOPE_DEG`°. The layout is the one the same seed gives
+on a plane; only the floor changes.
+
 A draw is kept only if it loads with :func:`~sos_mj.sim.scenario.load_scenario`
 and :func:`safe_path` finds a route from start to goal with :data:`CLEARANCE`
 m of room (a corridor at least :data:`GAP` m wide) that never enters water.
@@ -59,6 +67,15 @@ MIN_SIZE = (4.0, 2.5)  # m, smallest arena accepted
 MAX_ATTEMPTS = 200  # layouts tried before giving up
 PLACE_TRIES = 60  # positions tried for one feature before the layout is drawn again
 SAFE_RES = 0.1  # m, truth raster resolution of the safe-route check
+MAX_RELIEF = 0.1  # m, largest peak-to-peak relief accepted
+RELIEF_CELL = 0.2  # m, heightfield grid spacing (about)
+RELIEF_WAVES = 4  # sinusoids summed into the relief
+RELIEF_WAVELENGTH = (4.0, 10.0)  # m, range of their wavelengths
+RELIEF_BASE = 0.1  # m, thickness of the heightfield's solid base below its lowest point
+PLATEAU_MARGIN = 0.3  # m, level ground kept around each mud and water footprint
+PLATEAU_BLEND = 1.5  # m, distance over which the relief rises back from a plateau
+MAX_SLOPE_DEG = 5.0  # steepest slope of generated relief
+RELIEF_TRIES = 20  # reliefs drawn for one layout before the layout is drawn again
 
 ShapeKind = Literal["box", "cylinder"]
 
@@ -289,7 +306,15 @@ def _fits(
 # MJCF text
 
 
-def _to_mjcf(layout: _Layout, name: str, header: str, size: tuple[float, float]) -> str:
+def _to_mjcf(
+    layout: _Layout,
+    name: str,
+    header: str,
+    size: tuple[float, float],
+    relief: tuple[np.ndarray, float] | None = None,
+) -> str:
+    """MJCF text of a layout; ``relief`` is (normalised elevation (nrow, ncol), peak to peak m)
+    for a heightfield floor, None for the plane."""
     sx, sy, yaw = layout.start
     gx, gy = layout.goal
     lines = [
@@ -303,9 +328,24 @@ def _to_mjcf(layout: _Layout, name: str, header: str, size: tuple[float, float])
         for i, (_, ct) in enumerate(layout.mud, start=1):
             lines.append(f'    <numeric name="ct_mud_{i:02d}" data="{_num(ct)}"/>')
         lines.append("  </custom>")
+    half = f"{_num(size[0] / 2)} {_num(size[1] / 2)}"
+    if relief is None:
+        floor = f'<geom name="floor" type="plane" size="{half} 0.1"/>'
+    else:
+        elevation, peak = relief
+        nrow, ncol = elevation.shape
+        lines += [
+            "  <asset>",
+            f'    <hfield name="terrain" nrow="{nrow}" ncol="{ncol}" '
+            f'size="{half} {_num(peak, 4)} {_num(RELIEF_BASE)}" elevation="',
+            *("      " + " ".join(f"{v:.4f}" for v in row) for row in elevation),
+            '    "/>',
+            "  </asset>",
+        ]
+        floor = '<geom name="floor" type="hfield" hfield="terrain"/>'
     lines += [
         "  <worldbody>",
-        f'    <geom name="floor" type="plane" size="{_num(size[0] / 2)} {_num(size[1] / 2)} 0.1"/>',
+        f"    {floor}",
         f'    <site name="start" pos="{_num(sx)} {_num(sy)} 0" euler="0 0 {_num(yaw, 1)}"/>',
         f'    <site name="goal" pos="{_num(gx)} {_num(gy)} 0"/>',
     ]
@@ -319,6 +359,49 @@ def _to_mjcf(layout: _Layout, name: str, header: str, size: tuple[float, float])
         lines.append("    " + shape.mjcf(f"water_{i:02d}", SLAB_Z, SLAB_Z))
     lines += ["  </worldbody>", "</mujoco>", ""]
     return "\n".join(lines)
+
+
+def _draw_relief(
+    rng: np.random.Generator, layout: _Layout, size: tuple[float, float], relief: float
+) -> np.ndarray | None:
+    """Normalised elevation (nrow, ncol) in [0, 1], rows north to south as MJCF stores them,
+    with level plateaus under mud and water; None if it came out steeper than allowed."""
+    w, d = size
+    ncol, nrow = round(w / RELIEF_CELL) + 1, round(d / RELIEF_CELL) + 1
+    x, y = np.linspace(-w / 2, w / 2, ncol), np.linspace(d / 2, -d / 2, nrow)
+    xy = np.stack(np.meshgrid(x, y), axis=-1)
+    raw = np.zeros((nrow, ncol))
+    for _ in range(RELIEF_WAVES):
+        heading = rng.uniform(0.0, math.pi)
+        k = 2 * math.pi / rng.uniform(*RELIEF_WAVELENGTH)
+        phase, amplitude = rng.uniform(0.0, 2 * math.pi), rng.uniform(0.5, 1.0)
+        along = xy[..., 0] * math.cos(heading) + xy[..., 1] * math.sin(heading)
+        raw += amplitude * np.sin(k * along + phase)
+    # patches whose blends would meet share one plateau; the groups' blends never overlap
+    patches = [shape for shape, _ in layout.mud] + list(layout.water)
+    reach = PLATEAU_MARGIN + PLATEAU_BLEND
+    group = list(range(len(patches)))
+    for i in range(len(patches)):
+        for j in range(i):
+            if patches[i].distance_to(patches[j]) < 2 * reach:
+                gi, gj = group[i], group[j]
+                group = [gj if g == gi else g for g in group]
+    height = raw.copy()
+    for g in sorted(set(group)):
+        dist = np.min([p.sdf(xy) for p, pg in zip(patches, group, strict=True) if pg == g], axis=0)
+        t = np.clip((reach - dist) / PLATEAU_BLEND, 0.0, 1.0)
+        weight = t * t * (3.0 - 2.0 * t)  # smoothstep: 1 on the plateau, 0 beyond the blend
+        level = float(raw[weight == 1.0].mean())
+        height += weight * (level - raw)
+        height[weight == 1.0] = level
+    span = float(np.ptp(height))
+    if span <= 1e-9:
+        return None
+    elevation = np.round((height - height.min()) / span, 4)
+    gy, gx = np.gradient(elevation * relief, y, x)
+    if math.degrees(math.atan(float(np.hypot(gx, gy).max()))) > MAX_SLOPE_DEG:
+        return None
+    return elevation
 
 
 def _load_text(text: str, name: str) -> ScenarioInfo:
@@ -342,6 +425,7 @@ def generate_scenario(
     *,
     name: str | None = None,
     max_attempts: int = MAX_ATTEMPTS,
+    relief: float = 0.0,
 ) -> str:
     """MJCF text of a random scenario drawn from ``seed``.
 
@@ -349,6 +433,8 @@ def generate_scenario(
     n_obstacles, n_mud, n_water: how many geoms of each class.
     name: the model name (default ``random_<seed>``).
     max_attempts: layouts drawn before :class:`GenerationError` is raised.
+    relief: peak-to-peak height (m, 0 to :data:`MAX_RELIEF`) of a heightfield floor;
+    0 (the default) gives the plane floor.
 
     The text always loads with :func:`~sos_mj.sim.scenario.load_scenario` and
     always has a :func:`safe_path` with :data:`CLEARANCE` m of room. Raises
@@ -367,6 +453,13 @@ def generate_scenario(
             raise ValueError(f"number of {label} geoms must be a non-negative integer, got {n!r}")
     if max_attempts < 1:
         raise ValueError(f"max_attempts must be at least 1, got {max_attempts!r}")
+    if (
+        isinstance(relief, bool)
+        or not isinstance(relief, (int, float, np.integer, np.floating))
+        or not 0.0 <= relief <= MAX_RELIEF
+    ):
+        raise ValueError(f"relief must be between 0 and {MAX_RELIEF:g} m, got {relief!r}")
+    relief = float(relief)
     seed = int(seed)
     counts = {k: int(v) for k, v in counts.items()}
     # the name goes into the header comment too, where XML forbids "--"
@@ -374,13 +467,20 @@ def generate_scenario(
         raise ValueError(f"name must be ASCII letters, digits, '_' or single '-', got {name!r}")
     call = (
         f"generate_scenario(seed={seed}, size=({w:g}, {d:g}), n_obstacles={counts['obstacle']}, "
-        f"n_mud={counts['mud']}, n_water={counts['water']}" + (f", name={name!r})" if name else ")")
+        f"n_mud={counts['mud']}, n_water={counts['water']}"
+        + (f", relief={relief:g}" if relief else "")
+        + (f", name={name!r})" if name else ")")
     )
     header = (
         f"Random scenario from sos_mj.experiments.generate:\n{call}\n"
         f"Start near the west end facing the goal near the east end; a route at least "
         f"{GAP:g} m wide avoids all water."
     )
+    if relief:
+        header += (
+            f"\nThe floor is a heightfield of gentle relief ({relief:g} m peak to peak), "
+            f"level under mud and water."
+        )
 
     model = name or f"random_{seed}"
     rng = np.random.default_rng(seed)
@@ -393,8 +493,22 @@ def generate_scenario(
             info = _load_text(text, model)
         except ScenarioError:
             continue
-        if safe_path(info, clearance=CLEARANCE) is not None:
+        if safe_path(info, clearance=CLEARANCE) is None:
+            continue
+        if not relief:
             return text
+        for _try in range(RELIEF_TRIES):
+            elevation = _draw_relief(rng, layout, (w, d), relief)
+            if elevation is not None:
+                break
+        else:
+            continue
+        text = _to_mjcf(layout, model, header, (w, d), (elevation, relief))
+        try:
+            _load_text(text, model)
+        except ScenarioError:
+            continue
+        return text
     raise GenerationError(
         f"no valid scenario for seed {seed} after {max_attempts} attempts "
         f"({w:g} x {d:g} m, {n_obstacles} obstacles, {n_mud} mud, {n_water} water): "

@@ -1,15 +1,25 @@
 """Scenario files: MJCF arenas that users author, loaded into a full sos_mj world.
 
 A scenario is plain MJCF (see README, "Scenario format"). :func:`load_scenario`
-reads it, checks it, extracts its :class:`~sos_mj.sim.semantics.ScenarioInfo`,
-and :func:`build_world` composes the simulated world: both robots attached at
+reads it, checks it, extracts its :class:`~sos_mj.sim.semantics.ScenarioInfo`
+and the floor heights the world is built on (:class:`Ground`), and
+:func:`build_world` composes the simulated world: both robots attached at
 ``start``, mud and water physics and looks, arena walls, lights, cameras and
 the solver settings below.
+
+The floor is a plane or a heightfield. On a heightfield the loader asks the
+compiled scenario for the floor's height by casting a ray straight down onto the
+floor geom (``mj_rayHfield``, MuJoCo's own triangulation of the hfield). The
+robots start on the highest floor point under the UGV's wheels and casters; each
+mud or water slab is laid on the highest floor point under its footprint, and a
+patch whose floor varies by more than :data:`RELIEF_TOLERANCE` is rejected, so a
+wheel never meets more than a millimetre-sized step at a slab's edge.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -31,6 +41,7 @@ SLAB = 0.0005  # m, half thickness of the mud and water slabs laid on the floor
 WALL_HEIGHT = 0.3  # m, arena boundary walls
 WALL_THICKNESS = 0.05  # m
 UAV_PERCH = 0.0425 + 0.068 + 0.04 + 0.0105  # m, Crazyflie body resting on the ROSbot's LiDAR
+RELIEF_TOLERANCE = 0.005  # m, largest variation of a heightfield floor under a mud or water patch
 
 # Collision bits: bit 0 the world and the UGV, bit 1 the UAV (contype 2, conaffinity 1).
 WORLD_CONTYPE, WORLD_CONAFFINITY = 1, 3
@@ -41,12 +52,26 @@ class ScenarioError(ValueError):
 
 
 @dataclasses.dataclass(frozen=True)
+class Ground:
+    """Heights (m, world z) of the floor where the world is built on it.
+
+    All equal the plane's height for a plane floor; on a heightfield they come
+    from rays cast down onto the floor (see the module docstring).
+    """
+
+    start: float = 0.0  # highest floor point under the UGV's wheels and casters at start
+    goal: float = 0.0  # floor under the goal
+    slabs: dict[str, float] = dataclasses.field(default_factory=dict)  # mud/water geom: slab base
+
+
+@dataclasses.dataclass(frozen=True)
 class Scenario:
-    """A loaded scenario: its source spec (unmodified) and its semantics."""
+    """A loaded scenario: its source spec (unmodified), its semantics and its floor heights."""
 
     path: Path
     info: ScenarioInfo
     xml: str
+    ground: Ground = dataclasses.field(default_factory=Ground)
 
 
 def load_scenario(path: str | Path) -> Scenario:
@@ -70,10 +95,11 @@ def load_scenario(path: str | Path) -> Scenario:
     try:
         info = _extract_info(model, path.stem)
         _check_info(info)
+        ground = _ground(model, info)
     except ScenarioError as err:
         # every message names the file, whichever check raised it
         raise ScenarioError(f"{path}: {err}") from None
-    return Scenario(path=path, info=info, xml=text)
+    return Scenario(path=path, info=info, xml=text, ground=ground)
 
 
 def _extract_info(model: mujoco.MjModel, default_name: str) -> ScenarioInfo:
@@ -217,6 +243,89 @@ def _check_info(info: ScenarioInfo) -> None:
 
 
 # ---------------------------------------------------------------------------------------------
+# Floor heights
+
+
+def _ground(model: mujoco.MjModel, info: ScenarioInfo) -> Ground:
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    fid = model.geom("floor").id
+    patches = [p.footprint for p in info.mud] + list(info.water)
+    if model.geom_type[fid] == mujoco.mjtGeom.mjGEOM_PLANE:
+        z = float(data.geom_xpos[fid][2])
+        return Ground(start=z, goal=z, slabs={p.name: z for p in patches})
+    floor = _HfieldHeights(model, data, fid)
+    x, y, yaw = info.start
+    c, s = math.cos(yaw), math.sin(yaw)
+    contacts = np.array([[x + c * u - s * v, y + s * u + c * v] for u, v in _ugv_contacts_xy()])
+    slabs = {}
+    for patch in patches:
+        z = floor.heights(_cover(patch, 0.5 * floor.cell))
+        z = z[np.isfinite(z)]
+        if z.size == 0:
+            raise ScenarioError(f"geom '{patch.name}' does not lie on the floor")
+        rise = float(z.max() - z.min())
+        if rise > RELIEF_TOLERANCE:
+            raise ScenarioError(
+                f"the heightfield under '{patch.name}' varies by {1000 * rise:.0f} mm, more than "
+                f"{1000 * RELIEF_TOLERANCE:g} mm: flatten the floor under mud and water"
+            )
+        slabs[patch.name] = float(z.max())
+    return Ground(
+        start=float(np.nanmax(floor.heights(contacts))),
+        goal=float(floor.heights(np.array([info.goal]))[0]),
+        slabs=slabs,
+    )
+
+
+class _HfieldHeights:
+    """Height of a heightfield floor under world points, by rays cast straight down onto it."""
+
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, fid: int):
+        self.model, self.data, self.fid = model, data, fid
+        hid = model.geom_dataid[fid]
+        hx, hy, zmax, _ = model.hfield_size[hid]
+        nrow, ncol = model.hfield_nrow[hid], model.hfield_ncol[hid]
+        self.cell = float(min(2 * hx / (ncol - 1), 2 * hy / (nrow - 1)))
+        self.top = float(data.geom_xpos[fid][2] + zmax + 1.0)  # above every floor point
+
+    def heights(self, xy: np.ndarray) -> np.ndarray:
+        """Floor z under each point (k, 2); nan where the ray misses the floor."""
+        down = np.array([0.0, 0.0, -1.0])
+        out = np.full(len(xy), np.nan)
+        for i, (x, y) in enumerate(np.asarray(xy, dtype=float)):
+            pnt = np.array([x, y, self.top])
+            dist = mujoco.mj_rayHfield(self.model, self.data, self.fid, pnt, down)
+            if dist >= 0:
+                out[i] = self.top - dist
+        return out
+
+
+def _cover(shape: Footprint, spacing: float) -> np.ndarray:
+    """Points (k, 2) at most ``spacing`` m apart covering a footprint grown by ``spacing``."""
+    r = shape.bounding_radius() + spacing
+    n = max(2, math.ceil(2 * r / spacing) + 1)
+    u = np.linspace(-r, r, n)
+    grid = np.stack(np.meshgrid(u, u), axis=-1).reshape(-1, 2) + np.asarray(shape.center)
+    return grid[shape.contains(grid, pad=spacing)]
+
+
+@functools.cache
+def _ugv_contacts_xy() -> tuple[tuple[float, float], ...]:
+    """(x, y) in the UGV's base frame of its collision spheres: the wheels and casters."""
+    model = mujoco.MjSpec.from_file(str(paths.ROSBOT_XML)).compile()
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    base = data.body("base")
+    rot = base.xmat.reshape(3, 3)
+    return tuple(
+        tuple(float(v) for v in (rot.T @ (data.geom_xpos[g] - base.xpos))[:2])
+        for g in range(model.ngeom)
+        if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_SPHERE and _collides(model, g)
+    )
+
+
+# ---------------------------------------------------------------------------------------------
 # World composition
 
 
@@ -234,13 +343,15 @@ def build_world(scenario: Scenario, options: WorldOptions = WorldOptions()) -> m
     info = scenario.info
     _set_options(spec)
     _add_assets(spec)
-    _style_scenario_geoms(spec, info)
+    ground = scenario.ground
+    _style_scenario_geoms(spec, info, ground)
     if options.walls:
         _add_walls(spec, info)
-    _add_lights_and_cameras(spec, info)
-    _attach_rosbot(spec, info)
+    _add_lights_and_cameras(spec, info, ground)
+    lift = _start_lift(info, ground)
+    _attach_rosbot(spec, info, lift)
     if options.with_uav:
-        _attach_crazyflie(spec, info)
+        _attach_crazyflie(spec, info, lift)
     return spec
 
 
@@ -293,7 +404,7 @@ def _add_assets(spec: mujoco.MjSpec) -> None:
     spec.add_material(name="sos_goal", rgba=[0.10, 0.80, 0.20, 0.6])
 
 
-def _style_scenario_geoms(spec: mujoco.MjSpec, info: ScenarioInfo) -> None:
+def _style_scenario_geoms(spec: mujoco.MjSpec, info: ScenarioInfo, ground: Ground) -> None:
     mud_ct = {p.footprint.name: p.ct for p in info.mud}
     water = {w.name for w in info.water}
     obstacles = {o.name for o in info.obstacles}
@@ -306,7 +417,7 @@ def _style_scenario_geoms(spec: mujoco.MjSpec, info: ScenarioInfo) -> None:
             )
             geom.material = "sos_floor"
         elif geom.name in mud_ct:
-            _flatten(geom)
+            _flatten(geom, ground.slabs[geom.name])
             geom.group, geom.contype, geom.conaffinity = (
                 groups.TERRAIN,
                 WORLD_CONTYPE,
@@ -323,7 +434,7 @@ def _style_scenario_geoms(spec: mujoco.MjSpec, info: ScenarioInfo) -> None:
             shade = mud_ct[geom.name]
             geom.rgba = [0.85 - 0.25 * (1 - shade), 0.45 + 0.3 * shade, 0.65, 1]
         elif geom.name in water:
-            _flatten(geom)
+            _flatten(geom, ground.slabs[geom.name])
             geom.group, geom.contype, geom.conaffinity = groups.TERRAIN, 0, 0
             geom.material = "sos_water"
         elif geom.name in obstacles:
@@ -335,9 +446,10 @@ def _style_scenario_geoms(spec: mujoco.MjSpec, info: ScenarioInfo) -> None:
             geom.material = geom.material or "sos_obstacle"
 
 
-def _flatten(geom) -> None:
-    """Lay a mud or water geom on the floor as a thin slab the wheels roll onto."""
-    geom.pos = [geom.pos[0], geom.pos[1], SLAB]
+def _flatten(geom, base: float) -> None:
+    """Lay a mud or water geom on the floor (its bottom at ``base``) as a thin slab the wheels
+    roll onto."""
+    geom.pos = [geom.pos[0], geom.pos[1], base + SLAB]
     if geom.type == mujoco.mjtGeom.mjGEOM_BOX:
         geom.size = [geom.size[0], geom.size[1], SLAB]
     elif geom.type == mujoco.mjtGeom.mjGEOM_CYLINDER:
@@ -374,7 +486,7 @@ def _add_walls(spec: mujoco.MjSpec, info: ScenarioInfo) -> None:
         )
 
 
-def _add_lights_and_cameras(spec: mujoco.MjSpec, info: ScenarioInfo) -> None:
+def _add_lights_and_cameras(spec: mujoco.MjSpec, info: ScenarioInfo, ground: Ground) -> None:
     x0, x1, y0, y1 = info.bounds
     cx, cy = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
     spec.worldbody.add_light(
@@ -395,27 +507,37 @@ def _add_lights_and_cameras(spec: mujoco.MjSpec, info: ScenarioInfo) -> None:
     spec.worldbody.add_site(
         name="goal_marker",
         type=mujoco.mjtGeom.mjGEOM_CYLINDER,
-        pos=[*info.goal, 0.002],
+        pos=[*info.goal, ground.goal + 0.002],
         size=[0.2, 0.002, 0],
         material="sos_goal",
         group=groups.ROBOT_VISUAL,
     )
 
 
-def _attach_rosbot(spec: mujoco.MjSpec, info: ScenarioInfo) -> None:
+def _start_lift(info: ScenarioInfo, ground: Ground) -> float:
+    """Height (m) of the ground the robots start on: the floor, or a mud slab's top."""
+    start = np.array(info.start[:2])
+    lift = ground.start
+    for patch in info.mud:
+        if patch.footprint.contains(start):
+            lift = max(lift, ground.slabs[patch.footprint.name] + 2 * SLAB)
+    return lift
+
+
+def _attach_rosbot(spec: mujoco.MjSpec, info: ScenarioInfo, lift: float) -> None:
     robot = mujoco.MjSpec.from_file(str(paths.ROSBOT_XML))
     x, y, yaw = info.start
-    lift = 2 * SLAB if info.ct_at(np.array([x, y])) < 1.0 else 0.0
     frame = spec.worldbody.add_frame(pos=[x, y, lift], quat=_yaw_quat(yaw))
     body = frame.attach_body(robot.body("base"), "rosbot/", "")
     # chase camera: behind and above, looking along the robot's heading
     body.add_camera(name="chase", pos=[-1.8, 0, 1.0], xyaxes=[0, -1, 0, 0.252, 0, 0.968], fovy=60)
 
 
-def _attach_crazyflie(spec: mujoco.MjSpec, info: ScenarioInfo) -> None:
+def _attach_crazyflie(spec: mujoco.MjSpec, info: ScenarioInfo, lift: float) -> None:
     quad = mujoco.MjSpec.from_file(str(paths.CRAZYFLIE_XML))
     x, y, yaw = info.start
-    frame = spec.worldbody.add_frame(pos=[x, y, UAV_PERCH - 0.1], quat=_yaw_quat(yaw))
+    # the Crazyflie model's body sits 0.1 m above its frame
+    frame = spec.worldbody.add_frame(pos=[x, y, lift + UAV_PERCH - 0.1], quat=_yaw_quat(yaw))
     frame.attach_body(quad.body("body"), "crazyflie/", "")
 
 

@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import ast
 import functools
 import os
+import re
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -196,3 +199,48 @@ def test_write_scenario_into_a_missing_directory_fails_cleanly(tmp_path):
     with pytest.raises(FileNotFoundError):
         write_scenario(_text(0), tmp_path / "missing" / "out.xml")
     assert list(tmp_path.iterdir()) == []
+
+
+# ---------------------------------------------------------------------------------------------
+# Relief (the physics of relief worlds: tests/physics/test_relief.py)
+
+
+def test_relief_zero_writes_the_shipped_generated_suite_files_byte_for_byte():
+    # env11 ... env20 record the call that wrote them; relief 0 must reproduce them exactly
+    suite = Path(__file__).resolve().parents[2] / "scenarios" / "suite"
+    for stem in ("env11_random_s11", "env20_random_s20"):
+        shipped = (suite / f"{stem}.xml").read_text()
+        call = re.search(r"generate_scenario\((.*)\)\n", shipped).group(1)
+        keywords = ast.parse(f"f({call})", mode="eval").body.keywords
+        kwargs = {k.arg: ast.literal_eval(k.value) for k in keywords}
+        assert generate_scenario(**kwargs, relief=0.0) == shipped
+        assert generate_scenario(**kwargs) == shipped
+
+
+def test_relief_writes_a_heightfield_floor_and_names_it_in_the_header(tmp_path):
+    text = generate_scenario(4, relief=0.03)
+    assert "relief=0.03)" in text and 'hfield="terrain"' in text and 'type="plane"' not in text
+    info = _load(tmp_path, text)
+    assert info.bounds == pytest.approx((-8.0, 8.0, -5.0, 5.0))
+    assert info == _load(tmp_path, _text(4), "flat")  # same layout as on the plane
+
+
+@pytest.mark.parametrize("relief", [-0.01, 0.11, float("nan"), True, "0.05"])
+def test_bad_relief_raises_value_error(relief):
+    with pytest.raises(ValueError, match="relief"):
+        generate_scenario(0, relief=relief)
+
+
+def test_cli_generate_relief(tmp_path, capsys):
+    from sos_mj import cli
+
+    out = tmp_path / "relief.xml"
+    assert cli.main(["generate", "--seed", "4", "--relief", "0.03", "-o", str(out)]) == 0
+    assert out.read_text() == generate_scenario(4, relief=0.03)
+    capsys.readouterr()
+    for bad in ("0.2", "-1", "x"):
+        with pytest.raises(SystemExit) as exit_:
+            cli.main(["generate", "--seed", "4", "--relief", bad, "-o", str(out)])
+        assert exit_.value.code == 2
+        err = capsys.readouterr().err
+        assert err.startswith("error:") and err.count("\n") == 1 and "--relief" in err
