@@ -27,8 +27,22 @@ def run_demo(
     duration: float = 8.0,
     fps: int = 30,
     size: tuple[int, int] = (640, 480),
+    strategy: str | None = None,
+    scenario: Path = DEMO_SCENARIO,
+    seed: int = 0,
 ) -> Path:
-    """Simulate ``duration`` s and write the video; returns its path."""
+    """Simulate ``duration`` s and write the video; returns its path.
+
+    With ``strategy``, film a whole mission of that strategy on ``scenario``
+    instead (both views, overlays; ``duration`` is then the mission's own).
+    """
+    if strategy is not None:
+        from sos_mj.experiments.record import run_recorded
+        from sos_mj.render.recorder import VideoOptions
+
+        options = VideoOptions(view="both", fps=fps, size=size)
+        _, written = run_recorded(scenario, strategy, seed, video=out, video_options=options)
+        return written[0]
     world = World.from_file(DEMO_SCENARIO)
     cameras = [video.Camera(world.model, name, size) for name in ("overview", "chase")]
     record = video.FrameSampler(cameras, fps, duration)
