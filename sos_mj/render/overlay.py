@@ -44,7 +44,8 @@ class OverlayStyle:
     z: float = 0.06  # m, height of lines and markers above the ground
     tile_z: float = 0.025  # m, height of the known-map tiles (above mud slabs)
     line_px: float = 3.0  # px, width of polylines
-    particle_radius: float = 0.05  # m
+    particle_radius: float = 0.05  # m (half side: particles are small cubes, 12 triangles
+    # each, where a sphere has hundreds; a software rasteriser feels the difference)
     waypoint_radius: float = 0.09  # m
     marker_radius: float = 0.3  # m, x_r and x_c discs
     tile_alpha: float = 0.35
@@ -66,7 +67,7 @@ class OverlayDrawer:
         self.style = style
         self.dropped = 0  # geoms left out for want of scene.maxgeom
         self._tile_key: bytes | None = None
-        self._tiles: list[tuple[np.ndarray, np.ndarray, tuple]] = []
+        self._tiles: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []  # size, pos, rgba
 
     def draw(self, scene, ugv: UgvView | None, frame: OverlayFrame | None) -> None:
         """Append the overlay geoms of ``ugv`` and ``frame`` to ``scene``."""
@@ -96,26 +97,27 @@ class OverlayDrawer:
         scene.ngeom += 1
         return geom
 
-    def _sphere(self, scene, xy, radius: float, rgba) -> None:
-        geom = self._next(scene)
-        if geom is not None:
-            pos = np.array([xy[0], xy[1], self.style.z])
-            _init(geom, mujoco.mjtGeom.mjGEOM_SPHERE, [radius, 0, 0], pos, rgba)
+    def _many(self, scene, kind, size, xy, z: float, rgba) -> None:
+        """One geom of ``kind`` and ``size`` (3,) at each point (n, 2), rgba (4,) or (n, 4)."""
+        pts = np.empty((len(xy), 3))
+        pts[:, :2], pts[:, 2] = xy, z
+        size = np.asarray(size, dtype=float)
+        colours = np.broadcast_to(np.asarray(rgba, dtype=np.float32), (len(xy), 4))
+        for pos, colour in zip(pts, colours, strict=True):
+            geom = self._next(scene)
+            if geom is None:
+                return
+            _init(geom, kind, size, pos, colour)
 
     def _disc(self, scene, xy, rgba) -> None:
-        if xy is None:
-            return
-        geom = self._next(scene)
-        if geom is not None:
-            r = self.style.marker_radius
-            pos = np.array([xy[0], xy[1], self.style.z])
-            _init(geom, mujoco.mjtGeom.mjGEOM_CYLINDER, [r, 0.01, 0], pos, rgba)
+        if xy is not None:
+            size = (self.style.marker_radius, 0.01, 0.0)
+            self._many(scene, _CYLINDER, size, np.reshape(xy, (1, 2)), self.style.z, rgba)
 
     def _points(self, scene, xy, radius: float, rgba) -> None:
-        if xy is None:
-            return
-        for p in np.asarray(xy, dtype=float).reshape(-1, 2):
-            self._sphere(scene, p, radius, rgba)
+        if xy is not None:
+            xy = np.asarray(xy, dtype=float).reshape(-1, 2)
+            self._many(scene, _SPHERE, (radius, 0.0, 0.0), xy, self.style.z, rgba)
 
     def _polyline(self, scene, xy, rgba) -> None:
         if xy is None or len(xy) < 2:
@@ -126,45 +128,51 @@ class OverlayDrawer:
             xy = xy[keep]
         z = np.full((len(xy), 1), self.style.z)
         pts = np.hstack([xy, z])
+        rgba = np.asarray(rgba, dtype=np.float32)
         for a, b in zip(pts[:-1], pts[1:], strict=True):
             geom = self._next(scene)
             if geom is None:
                 return
-            _init(geom, mujoco.mjtGeom.mjGEOM_LINE, [1, 1, 1], np.zeros(3), rgba)
-            mujoco.mjv_connector(geom, mujoco.mjtGeom.mjGEOM_LINE, self.style.line_px, a, b)
+            _init(geom, _LINE, _ONES, _ZERO, rgba)
+            mujoco.mjv_connector(geom, _LINE, self.style.line_px, a, b)
 
     def _particles(self, scene, xy, labels) -> None:
         if xy is None:
             return
         xy = np.asarray(xy, dtype=float).reshape(-1, 2)
         labels = np.full(len(xy), -1) if labels is None else np.asarray(labels).reshape(-1)
-        for p, label in zip(xy, labels, strict=True):
-            rgb = (0.6, 0.6, 0.6) if label < 0 else CLUSTER_RGB[int(label) % len(CLUSTER_RGB)]
-            self._sphere(scene, p, self.style.particle_radius, (*rgb, 1.0))
+        palette = np.array([(*rgb, 1.0) for rgb in CLUSTER_RGB], dtype=np.float32)
+        colours = palette[labels % len(palette)]
+        colours[labels < 0] = (0.6, 0.6, 0.6, 1.0)
+        half = self.style.particle_radius
+        self._many(scene, _BOX, (half, half, half), xy, self.style.z, colours)
 
     def _known_map(self, scene, classes: np.ndarray, spec: GridSpec) -> None:
         key = hashlib.blake2b(classes.tobytes(), digest_size=16).digest() + repr(spec).encode()
         if key != self._tile_key:
-            self._tiles = map_tiles(classes, spec, self.style.tile_alpha)
+            z = self.style.tile_z
+            self._tiles = [
+                (np.array([*half, 0.004]), np.array([*centre, z]), np.asarray(rgba, np.float32))
+                for centre, half, rgba in map_tiles(classes, spec, self.style.tile_alpha)
+            ]
             self._tile_key = key
-        z = self.style.tile_z
-        for center, half, rgba in self._tiles:
+        for size, pos, rgba in self._tiles:
             geom = self._next(scene)
             if geom is None:
                 return
-            _init(geom, mujoco.mjtGeom.mjGEOM_BOX, [half[0], half[1], 0.004], [*center, z], rgba)
+            _init(geom, _BOX, size, pos, rgba)
 
 
-def _init(geom, kind, size, pos, rgba) -> None:
-    mujoco.mjv_initGeom(
-        geom,
-        kind,
-        np.asarray(size, dtype=float),
-        np.asarray(pos, dtype=float),
-        np.eye(3).ravel(),
-        np.asarray(rgba, dtype=np.float32),
-    )
-    geom.category = mujoco.mjtCatBit.mjCAT_DECOR
+_SPHERE, _BOX = int(mujoco.mjtGeom.mjGEOM_SPHERE), int(mujoco.mjtGeom.mjGEOM_BOX)
+_CYLINDER, _LINE = int(mujoco.mjtGeom.mjGEOM_CYLINDER), int(mujoco.mjtGeom.mjGEOM_LINE)
+_DECOR = int(mujoco.mjtCatBit.mjCAT_DECOR)
+_EYE, _ONES, _ZERO = np.eye(3).ravel(), np.ones(3), np.zeros(3)
+
+
+def _init(geom, kind: int, size: np.ndarray, pos: np.ndarray, rgba: np.ndarray) -> None:
+    """Fill a scene geom: size (3,) and pos (3,) float64, rgba (4,) float32, no rotation."""
+    mujoco.mjv_initGeom(geom, kind, size, pos, _EYE, rgba)
+    geom.category = _DECOR
 
 
 def map_tiles(
