@@ -84,7 +84,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
             result = run_mission(args.path, args.strategy, args.seed)
         if args.json:
             write_json(result, args.json)
-    except (RunError, ValueError) as err:
+    except RunError as err:
         raise UsageError(str(err)) from None
     print(result.summary())
     for path in written:
