@@ -4,7 +4,13 @@ Mud geoms outrank the wheels (``priority``) and use condim 6, so the wheel-mud
 contact has rolling friction. The soft rolling constraint resists the wheels'
 rolling roughly in proportion to their rolling speed, so under the ROSbot's
 velocity servos the robot settles at a fixed fraction of its commanded speed,
-nearly independent of that speed and of the timestep. The fraction depends on
+nearly independent of that speed and of the timestep. The tangential coefficient
+is high on purpose: MuJoCo's elliptic cone couples sliding and rolling, and with
+a rubber-like 1.0 the traction force used up enough of the cone that the rolling
+resistance depended on the heading the robot entered the mud with (0.51 straight
+along x, 0.61 at 1°, 0.70 at 10° for C_t 0.5). At 6.0 traction stays well inside
+the cone and every entry gives C_t within a few percent
+(tests/physics/test_terrain.py). The fraction depends on
 the rolling coefficient alone; :data:`CALIBRATION` maps one to the other and was
 measured with :func:`measure_ratio` at cruise speed on the world's timestep
 (``python -m sos_mj.sim.mud [TIMESTEP]`` prints a fresh table). The casters outrank mud, so
@@ -24,76 +30,75 @@ log = logging.getLogger(__name__)
 
 MUD_PRIORITY = 2  # above the wheels (0), below the casters (3)
 MUD_CONDIM = 6
-MUD_SLIDING = 1.0  # tangential friction coefficient of wheel on mud
+MUD_SLIDING = 6.0  # tangential friction coefficient of wheel on mud (see module docstring)
 MUD_TORSION = 0.005  # torsional friction, m
 
 # (rolling friction coefficient m, measured speed ratio) at 0.5 m/s, dt = 2 ms.
 CALIBRATION: tuple[tuple[float, float], ...] = (
-    (0.001000, 0.9998),
-    (0.001166, 0.9997),
-    (0.001359, 0.9995),
-    (0.001585, 0.9993),
-    (0.001848, 0.9990),
-    (0.002154, 0.9952),
-    (0.002512, 0.9902),
-    (0.002929, 0.9857),
-    (0.003415, 0.9794),
-    (0.003981, 0.9716),
-    (0.004642, 0.9594),
-    (0.005412, 0.9463),
-    (0.006310, 0.9302),
-    (0.007356, 0.9042),
-    (0.008577, 0.8798),
-    (0.010000, 0.8466),
-    (0.011659, 0.8006),
-    (0.013594, 0.7567),
-    (0.015849, 0.6886),
-    (0.018478, 0.6349),
-    (0.021544, 0.5531),
-    (0.025119, 0.4892),
-    (0.029286, 0.4349),
-    (0.034145, 0.4037),
-    (0.039811, 0.3735),
-    (0.046416, 0.2611),
-    (0.054117, 0.1946),
-    (0.063096, 0.1395),
-    (0.073564, 0.0952),
-    (0.085770, 0.0590),
-    (0.100000, 0.0324),
+    (0.002000, 0.9998),
+    (0.002759, 0.9997),
+    (0.003241, 0.9996),
+    (0.003807, 0.9994),
+    (0.004472, 0.9992),
+    (0.005253, 0.9989),
+    (0.006170, 0.9985),
+    (0.007248, 0.9979),
+    (0.008513, 0.9971),
+    (0.010000, 0.9960),
+    (0.011746, 0.9945),
+    (0.013797, 0.9926),
+    (0.016207, 0.9900),
+    (0.019037, 0.9863),
+    (0.022361, 0.9814),
+    (0.026265, 0.9747),
+    (0.030852, 0.9508),
+    (0.036239, 0.8993),
+    (0.042567, 0.8429),
+    (0.050000, 0.7777),
+    (0.058731, 0.7226),
+    (0.068986, 0.6345),
+    (0.081033, 0.5091),
+    (0.095183, 0.3678),
+    (0.111803, 0.2828),
+    (0.131326, 0.2108),
+    (0.154258, 0.1305),
+    (0.181195, 0.1024),
+    (0.212835, 0.0586),
+    (0.250000, 0.0386),
 )
 
 # The same at dt = 5 ms, the virtual particles' timestep.
 CALIBRATION_5MS: tuple[tuple[float, float], ...] = (
-    (0.001000, 0.9998),
-    (0.001166, 0.9997),
-    (0.001359, 0.9995),
-    (0.001585, 0.9993),
-    (0.001848, 0.9990),
-    (0.002154, 0.9909),
-    (0.002512, 0.9852),
-    (0.003415, 0.9785),
-    (0.003981, 0.9669),
-    (0.004642, 0.9524),
-    (0.005412, 0.9440),
-    (0.006310, 0.9222),
-    (0.007356, 0.8973),
-    (0.008577, 0.8647),
-    (0.010000, 0.8298),
-    (0.011659, 0.7756),
-    (0.013594, 0.7161),
-    (0.015849, 0.6455),
-    (0.018478, 0.5988),
-    (0.021544, 0.5303),
-    (0.025119, 0.4501),
-    (0.029286, 0.4108),
-    (0.034145, 0.2926),
-    (0.039811, 0.2714),
-    (0.046416, 0.2109),
-    (0.054117, 0.1538),
-    (0.063096, 0.1090),
-    (0.073564, 0.0738),
-    (0.085770, 0.0356),
-    (0.100000, 0.0203),
+    (0.002000, 0.9998),
+    (0.002759, 0.9997),
+    (0.003241, 0.9996),
+    (0.003807, 0.9994),
+    (0.004472, 0.9992),
+    (0.005253, 0.9989),
+    (0.006170, 0.9985),
+    (0.007248, 0.9979),
+    (0.008513, 0.9971),
+    (0.010000, 0.9960),
+    (0.011746, 0.9945),
+    (0.013797, 0.9926),
+    (0.016207, 0.9900),
+    (0.019037, 0.9863),
+    (0.022361, 0.9814),
+    (0.026265, 0.9747),
+    (0.030852, 0.9227),
+    (0.036239, 0.8610),
+    (0.042567, 0.8010),
+    (0.050000, 0.7213),
+    (0.058731, 0.6578),
+    (0.068986, 0.5663),
+    (0.081033, 0.3640),
+    (0.095183, 0.3382),
+    (0.111803, 0.2423),
+    (0.131326, 0.2093),
+    (0.154258, 0.1316),
+    (0.181195, 0.1193),
+    (0.212835, 0.0587),
+    (0.250000, 0.0204),
 )
 
 
@@ -156,7 +161,7 @@ def calibrate(
     mus: np.ndarray | None = None, timestep: float = 0.002
 ) -> tuple[tuple[float, float], ...]:
     """Measure the speed ratio for a range of rolling coefficients."""
-    mus = np.geomspace(0.001, 0.1, 31) if mus is None else mus
+    mus = np.geomspace(0.002, 0.25, 31) if mus is None else mus
     rows = [(float(mu), round(measure_ratio(float(mu), timestep=timestep), 4)) for mu in mus]
     # Near C_t = 1 the wheels' stick-slip makes neighbouring ratios cross by a few 0.001;
     # keep the strictly falling envelope so the table inverts, dropping (not moving) points.

@@ -203,11 +203,6 @@ def test_mud_on_relief_is_a_slab_on_its_plateau_and_slows_as_on_the_plane(
     assert ratio < 0.7
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="sim.mud's calibration holds for driving exactly along x: on a plane a start 1 degree "
-    "off the x axis already gives 0.61 for C_t 0.5, and on relief the robot is never aligned",
-)
 def test_mud_on_relief_slows_the_robot_to_ct_within_10_percent(relief_mud):
     ratio, _, _ = relief_mud
     assert ratio == pytest.approx(0.5, rel=0.10)

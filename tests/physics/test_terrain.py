@@ -8,11 +8,12 @@ from sos_mj.sim.world import World
 from tests.physics.helpers import drive, speed_over
 
 
-def mud_field(ct: float) -> str:
+def mud_field(ct: float, yaw_deg: float = 0.0) -> tuple[str, str]:
+    """A mud strip east of the start; the robot starts yawed ``yaw_deg`` degrees."""
     return (
-        """
+        f"""
     <geom name="floor" type="plane" size="8 3 0.1"/>
-    <site name="start" pos="-7 0 0"/>
+    <site name="start" pos="-7 0 0" euler="0 0 {yaw_deg}"/>
     <site name="goal" pos="7 0 0"/>
     <geom name="mud_strip" type="box" pos="1 0 0.004" size="6 2 0.004"/>
     """,
@@ -20,9 +21,12 @@ def mud_field(ct: float) -> str:
     )
 
 
+@pytest.mark.parametrize("yaw_deg", [0.0, 1.0, 10.0])
 @pytest.mark.parametrize("ct", [0.3, 0.5, 0.8])
-def test_speed_on_mud_over_floor_speed_is_ct_within_10_percent(make_scenario, ct):
-    body, custom = mud_field(ct)
+def test_speed_on_mud_over_floor_speed_is_ct_within_10_percent(make_scenario, ct, yaw_deg):
+    """Whatever the heading the robot enters the mud with (the elliptic cone once made
+    the aligned case special: 0.51 at 0°, 0.61 at 1°, 0.70 at 10° for C_t 0.5)."""
+    body, custom = mud_field(ct, yaw_deg)
     world = World(make_scenario(body, custom), with_uav=False)
     poses = drive(world, 0.5, 0.0, 1.6)  # floor: x from -7 to about -6.2
     floor_speed = speed_over(poses, 0.8, 1.6)
