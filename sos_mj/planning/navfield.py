@@ -19,6 +19,7 @@ from sos_mj.planning.astar import NEIGHBOUR_STEPS, edge_costs
 from sos_mj.planning.grid import GridSpec
 
 _STEPS = np.array(NEIGHBOUR_STEPS)  # (8, 2) [diy, dix]
+TIE_BREAK = 1e-7  # cost units; far below any real cost difference (0.1 m × 4e-6)
 
 
 def cost_to_go(cost: np.ndarray, target: tuple[int, int], res: float) -> np.ndarray:
@@ -44,21 +45,59 @@ def cost_to_go(cost: np.ndarray, target: tuple[int, int], res: float) -> np.ndar
     return field.reshape(ny, nx)
 
 
-def descend(field: np.ndarray, spec: GridSpec, xy: np.ndarray, steps: int) -> np.ndarray:
-    """Points (n, 2) m reached by ``steps`` steepest-descent cell moves from ``xy`` (n, 2).
+def descend(
+    field: np.ndarray,
+    cost: np.ndarray,
+    spec: GridSpec,
+    xy: np.ndarray,
+    steps: int,
+    toward: np.ndarray | None = None,
+) -> np.ndarray:
+    """Points (n, 2) m reached by ``steps`` optimal cell moves from ``xy`` (n, 2)."""
+    return descent_paths(field, cost, spec, xy, steps, toward)[:, -1]
 
-    Each move goes to the neighbour of lowest cost-to-go; a cell with no lower
-    neighbour (the target, or a cell cut off from it) is kept. Vectorised over
-    the points.
+
+def descent_paths(
+    field: np.ndarray,
+    cost: np.ndarray,
+    spec: GridSpec,
+    xy: np.ndarray,
+    steps: int,
+    toward: np.ndarray | None = None,
+) -> np.ndarray:
+    """Cell centres (n, steps + 1, 2) m of the optimal routes from ``xy`` (n, 2).
+
+    field: :func:`cost_to_go` of ``cost``. Each move goes to the neighbour that
+    minimises step cost + cost-to-go — the first move of an optimal route, as
+    A* would take it; a cell whose best move does not lower its cost-to-go (the
+    target, or a cell cut off from it) is kept. Vectorised over the points.
+
+    On open floor many 8-connected routes cost the same; with ``toward`` (2,) m
+    (the target) ties go to the move that stays nearest the straight line from
+    the start point to it, so the cells straddle that line as a
+    line-of-sight-smoothed A* route does.
     """
     ny, nx = field.shape
+    xy = np.asarray(xy, dtype=float)
+    if toward is not None:
+        line = np.asarray(toward, dtype=float) - xy
+        line /= np.maximum(np.linalg.norm(line, axis=1, keepdims=True), 1e-12)
+    steps_cost = edge_costs(cost, spec.res)  # (8, ny, nx)
     padded = np.full((ny + 2, nx + 2), np.inf)
     padded[1:-1, 1:-1] = field
-    cells = np.clip(spec.world_to_cell(np.asarray(xy, dtype=float)), 0, [ny - 1, nx - 1])
+    cells = np.clip(spec.world_to_cell(xy), 0, [ny - 1, nx - 1])
+    rows = np.arange(len(cells))
+    visited = [cells]
     for _ in range(steps):
         around = cells[:, None, :] + _STEPS[None]  # (n, 8, 2)
-        values = padded[around[..., 0] + 1, around[..., 1] + 1]
+        ahead = padded[around[..., 0] + 1, around[..., 1] + 1]
+        values = ahead + steps_cost[:, cells[:, 0], cells[:, 1]].T
+        if toward is not None:
+            rel = spec.cell_to_world(around) - xy[:, None, :]  # (n, 8, 2)
+            off_line = np.abs(rel[..., 0] * line[:, None, 1] - rel[..., 1] * line[:, None, 0])
+            values = values + TIE_BREAK * off_line / spec.res  # only splits near-ties
         best = np.argmin(values, axis=1)
-        lower = values[np.arange(len(cells)), best] < padded[cells[:, 0] + 1, cells[:, 1] + 1]
-        cells = np.where(lower[:, None], around[np.arange(len(cells)), best], cells)
-    return spec.cell_to_world(cells)
+        lower = ahead[rows, best] < field[cells[:, 0], cells[:, 1]]
+        cells = np.where(lower[:, None], around[rows, best], cells)
+        visited.append(cells)
+    return spec.cell_to_world(np.stack(visited, axis=1))

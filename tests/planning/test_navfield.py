@@ -5,7 +5,7 @@ import pytest
 
 from sos_mj.planning import astar
 from sos_mj.planning.grid import GridSpec
-from sos_mj.planning.navfield import cost_to_go, descend
+from sos_mj.planning.navfield import cost_to_go, descend, descent_paths
 
 
 def random_cost(rng, shape=(30, 40)):
@@ -37,10 +37,10 @@ def test_descent_lowers_the_field_and_ends_at_the_target():
     field = cost_to_go(cost, target, spec.res)
     starts = spec.cell_to_world(np.array([[10, 2], [3, 3], [17, 5]]))
     before = field[tuple(spec.world_to_cell(starts).T)]
-    after_xy = descend(field, spec, starts, steps=4)
+    after_xy = descend(field, cost, spec, starts, steps=4)
     after = field[tuple(spec.world_to_cell(after_xy).T)]
     assert np.all(after < before)
-    end = descend(field, spec, starts, steps=200)
+    end = descend(field, cost, spec, starts, steps=200)
     assert np.all(spec.world_to_cell(end) == target)
 
 
@@ -51,11 +51,38 @@ def test_points_on_either_side_of_a_ridge_go_different_ways():
     spec = GridSpec(origin=(0.0, 0.0), res=0.1, shape=(21, 30))
     field = cost_to_go(cost, (10, 28), spec.res)
     starts = spec.cell_to_world(np.array([[9, 2], [11, 2]]))
-    ahead = descend(field, spec, starts, steps=12)
+    ahead = descend(field, cost, spec, starts, steps=12)
     assert ahead[0, 1] < 0.95 and ahead[1, 1] > 1.15  # one goes south, one north
+
+
+def test_descent_follows_an_optimal_route_not_the_steepest_drop():
+    """In open floor towards a target 12° off the x axis, the route keeps near that line."""
+    cost = np.ones((30, 80))
+    spec = GridSpec(origin=(0.0, 0.0), res=0.1, shape=(30, 80))
+    field = cost_to_go(cost, (25, 75), spec.res)
+    path = descent_paths(field, cost, spec, spec.cell_to_world(np.array([[10, 5]])), 70)[0]
+    walked = np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1))
+    assert walked == pytest.approx(field[10, 5], rel=1e-9)  # it walks the optimal cost
+    assert np.all(path[:, 1] <= spec.cell_to_world(np.array([25, 75]))[1] + 1e-9)
 
 
 def test_unreachable_target_gives_an_infinite_field():
     cost = np.ones((5, 5))
     cost[2, 2] = np.inf
     assert np.all(np.isinf(cost_to_go(cost, (2, 2), 0.1)))
+
+
+def test_ties_go_to_the_cells_nearest_the_straight_line_to_the_target():
+    cost = np.ones((30, 80))
+    spec = GridSpec(origin=(0.0, 0.0), res=0.1, shape=(30, 80))
+    goal_cell = (25, 75)
+    field = cost_to_go(cost, goal_cell, spec.res)
+    start = spec.cell_to_world(np.array([[10, 5]]))
+    goal = spec.cell_to_world(np.array(goal_cell))
+    path = descent_paths(field, cost, spec, start, 70, toward=goal)[0]
+    line = (goal - start[0]) / np.linalg.norm(goal - start[0])
+    rel = path - start[0]
+    off = np.abs(rel[:, 0] * line[1] - rel[:, 1] * line[0])
+    assert off.max() < spec.res  # within a cell of the line all the way
+    walked = np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1))
+    assert walked == pytest.approx(field[10, 5], rel=1e-9)  # and still optimal

@@ -1,0 +1,108 @@
+"""The UAV's prediction of the UGV: particles, their LiDARs and the UGV's policy, wired.
+
+:class:`ParticlePredictor` owns the particle engine (a MuJoCo batch in the
+belief world), a batched copy of the UGV's LiDAR and the vectorised UGV policy.
+Each period it advances every particle one control period (eq. 8–9) and, at the
+LiDAR's rate, lets the particles sense the belief world so that their policy
+replans around what they see. Their beams are cast through the belief grid
+(:func:`sos_mj.mapping.raycast.first_hits`), which is what the belief world's
+obstacles are made of, rather than through its heightfield in MuJoCo, which
+costs about 0.8 s per scan of 64 particles. The mean positions over time are the predicted
+trajectory V_g = {(x̂_g(k), t_p(k))}.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from sos_mj.agents.particle_policy import ParticlePolicy
+from sos_mj.agents.ugv import UgvParams
+from sos_mj.mapping.raycast import first_hits
+from sos_mj.planning.grid import GridSpec
+from sos_mj.sensing.lidar import LidarParams
+from sos_mj.sim.particles import ParticleEngine, ParticleParams
+from sos_mj.sim.semantics import ScenarioInfo
+
+
+@dataclasses.dataclass(frozen=True)
+class PredictionParams:
+    particles: ParticleParams = ParticleParams()
+    # the particles' LiDAR: the UGV's range; 90 beams suffice to see walls at 2 m
+    # (7 cm between beams there) and cost a quarter of 360
+    lidar: LidarParams = LidarParams(beams=90)
+
+
+class ParticlePredictor:
+    """V_g from n_p virtual particles; reseeded from the UGV whenever the UAV meets it."""
+
+    def __init__(
+        self,
+        info: ScenarioInfo,
+        spec: GridSpec,
+        params: PredictionParams = PredictionParams(),
+        ugv_params: UgvParams = UgvParams(),
+        rng: np.random.Generator | None = None,
+    ):
+        self.spec, self.params, self.ugv_params = spec, params, ugv_params
+        rng = rng if rng is not None else np.random.default_rng(0)
+        self.engine = ParticleEngine(info, spec, params.particles, rng)
+        self._belief = np.zeros(spec.shape, dtype=bool)
+        self.goal = np.asarray(info.goal, dtype=float)
+        self.policy: ParticlePolicy | None = None
+        self._scan_every = max(1, int(round(params.lidar.period / params.particles.control_period)))
+        self.t0 = 0.0
+        self.times: list[float] = []
+        self.history: list[np.ndarray] = []  # positions (n, 2) per period
+
+    def set_belief(self, occupied: np.ndarray, ct: np.ndarray) -> None:
+        """The UAV's mapped obstacles (ny, nx) and terrain C_t (ny, nx)."""
+        self._belief = np.asarray(occupied, dtype=bool).copy()
+        self.engine.set_belief(occupied, ct)
+
+    def reseed(
+        self,
+        time: float,
+        qpos: np.ndarray,
+        qvel: np.ndarray,
+        command: np.ndarray,
+        ugv_obstacles: np.ndarray,
+        waypoints: np.ndarray | None = None,
+    ) -> None:
+        """Restart from the UGV's true state, map and waypoints at simulated ``time``."""
+        self.engine.reseed(qpos, qvel, command)
+        self.policy = ParticlePolicy(
+            self.spec, ugv_obstacles, self.goal, waypoints, self.ugv_params
+        )
+        self.t0 = time
+        self.times = [time]
+        self.history = [self.engine.positions()]
+        self._sense()
+
+    def step(self) -> np.ndarray:
+        """Advance one control period; positions (n, 2)."""
+        positions = self.engine.advance(self.policy)
+        self.times.append(self.t0 + self.engine.time)
+        self.history.append(positions)
+        if (len(self.history) - 1) % self._scan_every == 0:
+            self._sense()
+        return positions
+
+    def _sense(self) -> None:
+        poses = self.engine.poses()
+        angles = poses[:, 2:3] + self.params.lidar.local_angles()[None]
+        hits = first_hits(
+            self._belief, self.spec, poses[:, :2], angles, self.params.lidar.max_range
+        )
+        if len(hits):
+            self.policy.sense(hits)
+
+    @property
+    def front(self) -> np.ndarray:
+        """x̂_g(N_k): the mean position of the newest period (2,) m."""
+        return self.history[-1].mean(axis=0)
+
+    def trajectory(self) -> tuple[np.ndarray, np.ndarray]:
+        """V_g: mean positions (k, 2) m and their times t_p (k,) s."""
+        return np.array([p.mean(axis=0) for p in self.history]), np.array(self.times)

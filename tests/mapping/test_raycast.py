@@ -1,0 +1,36 @@
+"""Grid beams stop at the first occupied cell, like a LiDAR scan of the grid world."""
+
+import numpy as np
+
+from sos_mj.mapping.raycast import first_hits
+from sos_mj.planning.grid import GridSpec
+
+
+def test_beams_hit_the_nearest_wall_cell_and_miss_beyond_range():
+    spec = GridSpec(origin=(0.0, 0.0), res=0.1, shape=(40, 40))
+    occupied = np.zeros(spec.shape, bool)
+    occupied[:, 30] = True  # wall at x in [3.0, 3.1)
+    occupied[:, 35] = True  # a second wall behind it, never seen
+    hits = first_hits(
+        occupied, spec, np.array([[1.0, 2.0], [1.0, 1.0]]), np.array([0.0, np.pi]), 2.5
+    )
+    assert hits.shape == (2, 2)  # the beams east hit; the beams west find nothing
+    assert np.all((hits[:, 0] >= 3.0) & (hits[:, 0] < 3.0 + 0.1 / 4 + 1e-9))
+    assert first_hits(occupied, spec, np.array([[1.0, 2.0]]), np.array([0.0]), 1.5).shape == (0, 2)
+
+
+def test_hit_points_lie_in_occupied_cells_and_nothing_occupied_lies_before_them():
+    rng = np.random.default_rng(0)
+    spec = GridSpec(origin=(-2.0, -2.0), res=0.1, shape=(40, 40))
+    occupied = rng.random(spec.shape) < 0.05
+    origins = rng.uniform(-1.5, 1.5, (8, 2))
+    angles = rng.uniform(-np.pi, np.pi, (8, 30))
+    for o, a in zip(origins, angles, strict=True):
+        for point in first_hits(occupied, spec, o[None], a[None], 2.0):
+            cell = spec.world_to_cell(point)
+            assert occupied[tuple(cell)]
+            d = np.linalg.norm(point - o)
+            before = o + np.outer(np.arange(0.025, d - 1e-9, 0.025), (point - o) / d)
+            cells = spec.world_to_cell(before)
+            cells = cells[spec.in_bounds(cells)]
+            assert not occupied[cells[:, 0], cells[:, 1]].any()

@@ -1,0 +1,70 @@
+"""The UAV's particle prediction of the UGV (paper Sec. V-D)."""
+
+import numpy as np
+import pytest
+
+from sos_mj.experiments.run import run_mission
+from sos_mj.mapping.truth import grid_spec_for, rasterise
+from sos_mj.mission.prediction import ParticlePredictor
+from sos_mj.planning.clusters import cluster_particles, n_clusters
+from sos_mj.sim import paths, scenario
+from sos_mj.sim.world import World
+
+DELTA_C = 1.0  # m, δ_c
+
+
+def predictor_at_start(path, seed=0):
+    """A predictor whose belief is the whole truth, seeded from the UGV at its start."""
+    scen = scenario.load_scenario(path)
+    spec = grid_spec_for(scen.info)
+    truth = rasterise(scen.info, spec)
+    pred = ParticlePredictor(scen.info, spec, rng=np.random.default_rng(seed))
+    pred.set_belief(truth.occupancy == 1, truth.ct)
+    world = World(scen, with_uav=False)
+    q, v = world._ugv.qadr, world._ugv.vadr
+    known = np.zeros(spec.shape, dtype=bool)  # the UGV has seen nothing yet
+    pred.reseed(0.0, world.data.qpos[q : q + 9], world.data.qvel[v : v + 8], world.command, known)
+    return pred
+
+
+def test_open_field_particle_mean_tracks_the_real_ugv_alone_within_0_3_m_over_10_s(tmp_path):
+    path = tmp_path / "open.xml"
+    path.write_text(
+        '<mujoco model="open"><worldbody><geom name="floor" type="plane" size="8 4 0.1"/>'
+        '<site name="start" pos="-6 -1 0" euler="0 0 20"/><site name="goal" pos="6 1.5 0"/>'
+        "</worldbody></mujoco>"
+    )
+    real = run_mission(path, "ugv_alone", seed=0).trajectory  # [t, x, y, yaw] per cycle
+    pred = predictor_at_start(path)
+    for _ in range(100):
+        pred.step()
+    mean, times = pred.trajectory()
+    for t, xy in zip(times[1:], mean[1:], strict=True):
+        row = real[np.argmin(np.abs(real[:, 0] - t))]
+        assert np.linalg.norm(xy - row[1:3]) < 0.3, t
+
+
+def test_fork_splits_the_particles_before_the_ugv_reaches_the_fork():
+    pred = predictor_at_start(paths.SCENARIOS / "fork.xml")
+    block_west = -1.0  # the splitting block's west face, m
+    split_at = None
+    for _ in range(250):
+        positions = pred.step()
+        if n_clusters(cluster_particles(positions, DELTA_C)) > 1:
+            split_at = positions.mean(axis=0)
+            break
+    assert split_at is not None, "the particles never split"
+    assert split_at[0] < block_west  # predicted while the mean is still short of the block
+    sides = np.sign(positions[:, 1])
+    assert (sides > 0).any() and (sides < 0).any()  # one cluster each way
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_same_seed_gives_the_same_prediction(seed):
+    runs = []
+    for _ in range(2):
+        pred = predictor_at_start(paths.SCENARIOS / "fig1_blocked.xml", seed)
+        for _ in range(30):
+            pred.step()
+        runs.append(pred.trajectory()[0])
+    assert runs[0].tobytes() == runs[1].tobytes()
