@@ -86,7 +86,14 @@ class Ideal:
         return waypoints
 
 
+def _proposed() -> Strategy:
+    from sos_mj.mission.uav import Proposed  # heavy: particles, camera
+
+    return Proposed()
+
+
 STRATEGIES: dict[str, Callable[[], Strategy]] = {
     UgvAlone.name: UgvAlone,
     Ideal.name: Ideal,
+    "proposed": _proposed,
 }

@@ -1,0 +1,93 @@
+"""The UAV's decisions (paper Sec. V-C to V-F), as pure functions over arrays.
+
+The mission layer (:mod:`sos_mj.mission.uav`) flies the Crazyflie, runs its
+camera and the virtual particles, and asks these functions what to do.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import enum
+
+import numpy as np
+
+from sos_mj.planning.grid import GridSpec
+
+
+class UavState(enum.Enum):
+    """Fig. 4."""
+
+    PARTICLE_FOLLOW = "particle_follow"
+    FRONTIER_EXPLORATION = "frontier_exploration"
+    OPTIMAL_PATH_CHECK = "optimal_path_check"
+    RENDEZVOUS = "rendezvous"
+    PATH_REFINEMENT = "path_refinement"
+    DONE = "done"  # the UGV is on a safe, efficient path: hold position
+
+
+@dataclasses.dataclass(frozen=True)
+class UavParams:
+    """The UAV's behaviour; the paper gives no values, these defaults are ours."""
+
+    altitude: float = 3.0  # m, working height (camera footprint R_a = 3 m there)
+    speed: float = 1.5  # m/s, v_a: 3 × the UGV's cruise (paper Sec. VI)
+    sensor_range: float = 3.0  # m, R_a
+    comm_radius: float = 1.0  # m, r_c
+    delta_c: float = 1.0  # m, δ_c, cluster diameter (eq. 11)
+    delta_x: float = 2.0  # s, δ_X, least worthwhile improvement of travel time (eq. 14)
+    delta_m: float = 0.5  # s, δ_m, noise margin below the peak Δ_max (eq. 15)
+    delta_t: float = 1.0  # m, δ_t, event trigger distance ‖x_c − x_r‖ (Sec. V-E)
+    periods_per_cycle: int = 4  # particle control periods advanced per UAV cycle at most
+    horizon: float = 60.0  # s, longest prediction ahead of the UGV
+    max_waypoints: int = 32  # what one message may carry
+    clearance: float = 0.1  # m, extra margin of delivered routes from obstacles and water
+
+
+def travel_time(path_cost: float, cruise: float) -> float:
+    """S_X of a route: its cost (m of free floor; 1/C_t per metre on mud) at cruise speed."""
+    return path_cost / cruise
+
+
+def delta_x(predicted_time: float, optimal_cost: float, cruise: float) -> float:
+    """Δ_X = S_X(X̂) − S_X(X*) (eq. 13), in seconds."""
+    return predicted_time - travel_time(optimal_cost, cruise)
+
+
+def particles_in_hazard(positions: np.ndarray, hazard: np.ndarray, spec: GridSpec) -> np.ndarray:
+    """(n,) bool: which particle positions (n, 2) lie in a mapped hazard cell (eq. 3)."""
+    cells = spec.world_to_cell(np.asarray(positions, dtype=float))
+    inside = spec.in_bounds(cells)
+    out = np.zeros(len(cells), dtype=bool)
+    out[inside] = hazard[cells[inside, 0], cells[inside, 1]]
+    return out
+
+
+def first_unknown(path_xy: np.ndarray, known: np.ndarray, spec: GridSpec) -> np.ndarray | None:
+    """The first point (2,) of a polyline (k, 2) over an unobserved cell, or None."""
+    path_xy = np.asarray(path_xy, dtype=float)
+    if len(path_xy) < 2:
+        return None
+    seg = np.diff(path_xy, axis=0)
+    lengths = np.linalg.norm(seg, axis=1)
+    steps = np.maximum(1, np.ceil(lengths / (spec.res / 2)).astype(int))
+    points = np.concatenate(
+        [
+            a + np.outer(np.arange(n) / n, d)
+            for a, d, n in zip(path_xy[:-1], seg, steps, strict=True)
+        ]
+        + [path_xy[-1:]]
+    )
+    cells = spec.world_to_cell(points)
+    inside = spec.in_bounds(cells)
+    unknown = np.zeros(len(points), dtype=bool)
+    unknown[inside] = ~known[cells[inside, 0], cells[inside, 1]]
+    return points[np.argmax(unknown)] if unknown.any() else None
+
+
+def cap_waypoints(waypoints: np.ndarray, limit: int) -> np.ndarray:
+    """At most ``limit`` waypoints: a longer list keeps its last point and is thinned evenly."""
+    waypoints = np.asarray(waypoints, dtype=float)
+    if len(waypoints) <= limit:
+        return waypoints
+    keep = np.unique(np.round(np.linspace(0, len(waypoints) - 1, limit)).astype(int))
+    return waypoints[keep]

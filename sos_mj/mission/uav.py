@@ -1,0 +1,484 @@
+"""UAV strategies: the paper's Proposed method and the UAV Explore baseline.
+
+:class:`Proposed` (Sec. V-C to V-F). Each control cycle the UAV
+
+1. folds its camera frames (2 Hz) into its own map;
+2. advances the virtual particles (:class:`~sos_mj.mission.prediction.ParticlePredictor`)
+   in the belief world built from that map until their front is R_a ahead of it;
+3. checks the particles for water (hazard: explore for a safe route) and for a
+   split into clusters (fork: follow the largest), keeping the last safe mean
+   position as the rerouting checkpoint x_c;
+4. computes the rendezvous point x_r (Algorithm 1), the optimal route X* from
+   x_r to the prediction's front and Δ_X (eq. 13); fires the self trigger
+   (eq. 14–15) or the event trigger (‖x_c − x_r‖ < δ_t), after flying over any
+   unknown cells of X* first (Optimal Path Check);
+5. when triggered flies to the UGV; within r_c it reads the UGV's state, plans
+   the route to the goal on its map, refines it with MPPI on MuJoCo rollouts of
+   the UGV in the belief world, delivers at most 32 waypoints and restarts the
+   particles from the UGV's true state.
+
+Nothing crosses between the robots farther apart than r_c (:class:`Radio`).
+:class:`UavExplore` keeps the UGV at the start until the UAV has mapped a route
+to the goal through known cells, then hands it over the same way.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import logging
+
+import numpy as np
+
+from sos_mj.agents.uav import (
+    UavParams,
+    UavState,
+    cap_waypoints,
+    delta_x,
+    first_unknown,
+    particles_in_hazard,
+)
+from sos_mj.mapping.grid import OCCUPIED, OccupancyMap
+from sos_mj.mission.overlay import OverlayFrame
+from sos_mj.mission.prediction import ParticlePredictor, PredictionParams
+from sos_mj.mission.runner import MissionContext
+from sos_mj.planning import astar, frontier, mppi, smoothing
+from sos_mj.planning.clusters import cluster_particles, largest_cluster, n_clusters
+from sos_mj.planning.rendezvous import rendezvous_point
+from sos_mj.planning.triggers import SelfTrigger, TriggerParams
+from sos_mj.sensing.camera import CameraParams, DownCamera
+from sos_mj.sim.particles import ParticleEngine
+from sos_mj.sim.quadrotor import Setpoint
+
+log = logging.getLogger(__name__)
+
+
+@dataclasses.dataclass(frozen=True)
+class ProposedParams:
+    uav: UavParams = UavParams()
+    prediction: PredictionParams = PredictionParams()
+    camera: CameraParams = CameraParams()
+    camera_backend: str = "ray"  # GL-free and deterministic; "render" uses EGL
+    mppi: mppi.MPPIParams = mppi.MPPIParams(n_samples=64, n_iter=2, sigma=0.15)
+    mppi_horizon: float = 4.0  # s, T_H
+    mppi_budget_s: float = 2.0  # s of wall time for one refinement
+
+
+class Radio:
+    """The only channel between the robots: it carries nothing farther than r_c."""
+
+    def __init__(self, comm_radius: float):
+        self.comm_radius = comm_radius
+        self.log: list[tuple[float, str, float]] = []  # (t, what, distance)
+
+    def in_range(self, uav_xy: np.ndarray, ugv_xy: np.ndarray) -> bool:
+        return float(np.linalg.norm(np.asarray(uav_xy) - np.asarray(ugv_xy))) <= self.comm_radius
+
+    def send(self, t: float, what: str, uav_xy, ugv_xy) -> bool:
+        distance = float(np.linalg.norm(np.asarray(uav_xy) - np.asarray(ugv_xy)))
+        if distance > self.comm_radius:
+            return False
+        self.log.append((t, what, distance))
+        return True
+
+
+class _Uav:
+    """The machinery both UAV strategies share: flight, camera, map, routes, handover."""
+
+    def __init__(self, ctx: MissionContext, params: ProposedParams):
+        self.p = params
+        world = ctx.world
+        self.spec = ctx.ugv.map.spec
+        self.map = OccupancyMap(self.spec)
+        self.camera = DownCamera(
+            world.model, ctx.scenario.info, params.camera, backend=params.camera_backend
+        )
+        self.radio = Radio(params.uav.comm_radius)
+        self.goal = np.asarray(ctx.scenario.info.goal, dtype=float)
+        self.state = UavState.PARTICLE_FOLLOW
+        self._frame_every = max(1, int(round(ctx.config.control_rate / params.camera.rate)))
+        self.inflate = ctx.config.ugv.inflate + params.uav.clearance
+        self.delivered: np.ndarray | None = None
+
+    # -- flying and seeing
+    def fly(self, ctx: MissionContext, xy) -> None:
+        ctx.world.command_uav(Setpoint(z=self.p.uav.altitude, xy=(float(xy[0]), float(xy[1]))))
+
+    def xy(self, ctx: MissionContext) -> np.ndarray:
+        return ctx.world.uav_position()[:2]
+
+    def look(self, ctx: MissionContext) -> bool:
+        """Fold a camera frame into the map at the camera's rate; True if one was taken."""
+        if ctx.cycle % self._frame_every or ctx.world.uav_position()[2] < 0.5 * self.p.uav.altitude:
+            return False
+        view = self.camera.capture(ctx.world.data)
+        if len(view.points):
+            self.map.integrate_classes(view.points, view.classes, view.ct)
+        return True
+
+    def set_state(self, ctx: MissionContext, state: UavState, why: str) -> None:
+        if state is not self.state:
+            self.state = state
+            ctx.log_event("uav_state", f"{state.value}: {why}")
+
+    # -- routes on the UAV's map
+    def cost(self, unknown_cost: float = 1.0) -> np.ndarray:
+        cost = self.map.cost_map(
+            inflate=self.inflate, unknown_cost=unknown_cost, water_inflate=self.inflate
+        )
+        return cost
+
+    def route(self, start, goal, unknown_cost: float = 1.0) -> tuple[np.ndarray, float] | None:
+        """Smoothed route (k, 2) from ``start`` to ``goal`` and its cost (m of floor)."""
+        cost = self.cost(unknown_cost)
+        path = astar.plan(cost, self.spec, np.asarray(start), np.asarray(goal), snap_radius=0.6)
+        if path is None:
+            return None
+        xy = smoothing.smooth_path(cost, self.spec, path.xy)
+        xy[0], xy[-1] = start, goal
+        return xy, smoothing.path_cost_world(cost, self.spec, xy)
+
+    def known(self) -> np.ndarray:
+        return self.map.observed
+
+    # -- handover
+    def handover(self, ctx: MissionContext, waypoints: np.ndarray) -> bool:
+        """Deliver waypoints to the UGV if within r_c; True when delivered."""
+        ugv_xy = ctx.world.ugv_pose()[:2]
+        waypoints = cap_waypoints(waypoints, self.p.uav.max_waypoints)
+        if not self.radio.send(ctx.world.time, "waypoints", self.xy(ctx), ugv_xy):
+            return False
+        ctx.ugv.receive_waypoints(waypoints)
+        self.delivered = waypoints
+        return True
+
+
+class Proposed:
+    """The paper's UAV-assisted strategy."""
+
+    name = "proposed"
+    with_uav = True
+
+    def __init__(self, params: ProposedParams = ProposedParams()):
+        self.params = params
+
+    # ------------------------------------------------------------------ hooks
+
+    def start(self, ctx: MissionContext) -> None:
+        p = self.params
+        self.uav = _Uav(ctx, p)
+        self.predictor = ParticlePredictor(
+            ctx.scenario.info,
+            self.uav.spec,
+            p.prediction,
+            ctx.config.ugv,
+            np.random.default_rng(ctx.rng.integers(2**32)),
+        )
+        self.trigger = SelfTrigger(TriggerParams(p.uav.delta_x, p.uav.delta_m, p.uav.delta_t))
+        self.delta_series: list[tuple[float, float]] = []
+        self.checkpoint: np.ndarray | None = None
+        self.hazard_seen = False
+        self.split_seen = False
+        self.pending: np.ndarray | None = None  # X* waiting to be delivered
+        self.mppi_route: np.ndarray | None = None
+        self.rendezvous = None
+        self.optimal: np.ndarray | None = None
+        self._belief_version = -1
+        self._reseed(ctx)
+
+    def cycle(self, ctx: MissionContext) -> None:
+        uav = self.uav
+        changed = uav.look(ctx)
+        if changed:
+            self.predictor.set_belief(uav.map.occupancy == OCCUPIED, uav.map.ct)
+        if uav.state is UavState.RENDEZVOUS:
+            self._fly_to_meet(ctx)
+        elif uav.state is UavState.DONE:
+            uav.fly(ctx, uav.xy(ctx))
+        else:
+            self._scout(ctx)
+        self._overlay(ctx)
+
+    # ------------------------------------------------------------------ scouting
+
+    def _scout(self, ctx: MissionContext) -> None:
+        uav, up = self.uav, self.params.uav
+        self._extend(ctx)
+        positions = self.predictor.history[-1]
+        labels = cluster_particles(positions, up.delta_c)
+        if n_clusters(labels) > 1 and not self.split_seen:
+            self.split_seen = True
+            self.checkpoint = self._last_safe_mean()
+            ctx.log_event(
+                "particle_split", f"{n_clusters(labels)} clusters; x_c = {_fmt(self.checkpoint)}"
+            )
+        hazard = particles_in_hazard(
+            np.concatenate(self.predictor.history), uav.map.water, uav.spec
+        ).any()
+        if hazard and not self.hazard_seen:
+            self.hazard_seen = True
+            self.checkpoint = self._last_safe_mean()
+            ctx.log_event("hazard_predicted", f"particles in water; x_c = {_fmt(self.checkpoint)}")
+            uav.set_state(ctx, UavState.FRONTIER_EXPLORATION, "hazard on the predicted path")
+        traj_xy, traj_t = self.predictor.trajectory()
+        self.rendezvous = rendezvous_point(uav.xy(ctx), up.speed, traj_xy, traj_t, ctx.world.time)
+        if self.hazard_seen:
+            self._explore_for_safe_route(ctx)
+        else:
+            self._follow_and_compare(ctx, traj_xy, traj_t, labels)
+
+    def _extend(self, ctx: MissionContext) -> None:
+        """Advance the particles until their front is R_a from the UAV (or the goal).
+
+        A particle may only drive over ground the UAV has seen: the prediction
+        stops while any particle's next half metre is unobserved, so that no
+        particle passes an obstacle the camera has yet to map.
+        """
+        up = self.params.uav
+        for _ in range(up.periods_per_cycle):
+            front = self.predictor.front
+            if np.linalg.norm(front - self.uav.xy(ctx)) >= up.sensor_range:
+                break
+            if np.linalg.norm(front - self.uav.goal) < ctx.config.goal_tolerance:
+                break
+            if self.predictor.times[-1] - ctx.world.time > up.horizon:
+                break
+            if not self._ahead_is_seen():
+                break
+            self.predictor.step()
+
+    def _ahead_is_seen(self, reach: float = 0.5) -> bool:
+        poses = self.predictor.engine.poses()
+        ahead = poses[:, :2] + reach * np.column_stack([np.cos(poses[:, 2]), np.sin(poses[:, 2])])
+        cells = self.uav.spec.world_to_cell(np.vstack([poses[:, :2], ahead]))
+        inside = self.uav.spec.in_bounds(cells)
+        return bool(self.uav.map.observed[cells[inside, 0], cells[inside, 1]].all())
+
+    def _last_safe_mean(self) -> np.ndarray:
+        """x_c: the last mean position before the particles split or met water."""
+        water = self.uav.map.water
+        for positions in reversed(self.predictor.history):
+            labels = cluster_particles(positions, self.params.uav.delta_c)
+            if (
+                n_clusters(labels) == 1
+                and not particles_in_hazard(positions, water, self.uav.spec).any()
+            ):
+                return positions.mean(axis=0)
+        return self.predictor.history[0].mean(axis=0)
+
+    def _follow_and_compare(self, ctx, traj_xy, traj_t, labels) -> None:
+        uav, up = self.uav, self.params.uav
+        follow = self.predictor.history[-1][labels == largest_cluster(labels)].mean(axis=0)
+        uav.fly(ctx, follow)
+        r = self.rendezvous
+        planned = uav.route(r.point, traj_xy[-1])
+        if planned is None:
+            return
+        self.optimal, cost = planned
+        dx = delta_x(traj_t[-1] - r.time, cost, ctx.config.ugv.cruise_speed)
+        self.delta_series.append((ctx.world.time, dx))
+        fired = self.trigger.update(dx)
+        if fired:
+            ctx.log_event(
+                "self_trigger", f"ΔX = {dx:.1f} s below its peak {self.trigger.delta_max:.1f} s"
+            )
+            self._prepare(ctx, "self trigger")
+        elif self.split_seen and np.linalg.norm(self.checkpoint - r.point) < up.delta_t:
+            ctx.log_event("event_trigger", f"‖x_c − x_r‖ < δ_t at a fork ({_fmt(r.point)})")
+            self._prepare(ctx, "event trigger (fork)", along=traj_xy)
+        elif self._predicted_reaches_goal(traj_xy) and dx <= up.delta_x:
+            uav.set_state(ctx, UavState.DONE, "the UGV is on a safe, efficient route")
+
+    def _predicted_reaches_goal(self, traj_xy) -> bool:
+        return bool(np.linalg.norm(traj_xy[-1] - self.uav.goal) < 0.5)
+
+    def _explore_for_safe_route(self, ctx: MissionContext) -> None:
+        """Frontier Exploration / Optimal Path Check: map a safe route from x_c to the goal.
+
+        Water counts as an obstacle. The UAV flies over the first unknown cell of
+        the best route (or to a frontier when none exists) and meets the UGV only
+        when it must: when x_r comes within δ_t of the checkpoint (event trigger).
+        """
+        uav, up = self.uav, self.params.uav
+        planned = uav.route(self.checkpoint, uav.goal)
+        if planned is None:
+            uav.set_state(ctx, UavState.FRONTIER_EXPLORATION, "no route past the hazard yet")
+            uav.fly(ctx, self._frontier_target(ctx))
+        else:
+            self.optimal = planned[0]
+            gap = first_unknown(self.optimal, uav.known(), uav.spec)
+            if gap is not None:
+                uav.set_state(ctx, UavState.OPTIMAL_PATH_CHECK, f"unknown cells at {_fmt(gap)}")
+                uav.fly(ctx, gap)
+            else:  # a safe route is mapped: wait near the checkpoint
+                uav.fly(ctx, self.checkpoint)
+        if np.linalg.norm(self.checkpoint - self.rendezvous.point) < up.delta_t:
+            ctx.log_event("event_trigger", f"‖x_c − x_r‖ < δ_t at {_fmt(self.rendezvous.point)}")
+            self._prepare(ctx, "event trigger (hazard)")
+
+    def _frontier_target(self, ctx: MissionContext) -> np.ndarray:
+        cells = frontier.frontier_cells(self.uav.map.occupancy)
+        if len(cells) == 0:
+            return self.uav.goal
+        points = self.uav.spec.cell_to_world(cells)
+        pos = ctx.world.uav_position()
+        i = frontier.select_frontier(points, pos[:2], 0.0, self.uav.goal, 1.0, 0.0)
+        return points[i]
+
+    # ------------------------------------------------------------------ rendezvous
+
+    def _prepare(self, ctx: MissionContext, why: str, along: np.ndarray | None = None) -> None:
+        self.uav.set_state(ctx, UavState.RENDEZVOUS, why)
+        self._along = along
+
+    def _fly_to_meet(self, ctx: MissionContext) -> None:
+        uav = self.uav
+        traj_xy, traj_t = self.predictor.trajectory()
+        k = int(np.clip(np.searchsorted(traj_t, ctx.world.time), 0, len(traj_xy) - 1))
+        predicted_now = traj_xy[k]
+        ugv_xy = ctx.world.ugv_pose()[:2]
+        if uav.radio.in_range(uav.xy(ctx), ugv_xy):
+            self._meet(ctx)
+            return
+        uav.fly(ctx, predicted_now)
+
+    def _meet(self, ctx: MissionContext) -> None:
+        uav = self.uav
+        ugv_xy = ctx.world.ugv_pose()[:2]
+        planned = uav.route(ugv_xy, uav.goal)
+        if planned is not None:
+            uav.set_state(ctx, UavState.PATH_REFINEMENT, "met the UGV")
+            waypoints = self._refine(ctx, planned[0])
+            if uav.handover(ctx, waypoints[1:]):
+                ctx.log_event("delivery", f"{len(uav.delivered)} waypoints within r_c")
+        self._reseed(ctx)
+        self.trigger.reset()
+        self.hazard_seen = self.split_seen = False
+        uav.set_state(ctx, UavState.PARTICLE_FOLLOW, "waypoints delivered")
+
+    def _refine(self, ctx: MissionContext, route: np.ndarray) -> np.ndarray:
+        """MPPI (eq. 16–21) on MuJoCo rollouts of the UGV tracking perturbed waypoints."""
+        p = self.params
+        self.astar_route = route
+        refined = refine_on_particles(
+            ctx,
+            self.uav,
+            route,
+            p.mppi,
+            p.prediction.particles,
+            p.mppi_horizon,
+            p.mppi_budget_s,
+            self.predictor,
+        )
+        self.mppi_route = refined
+        return refined
+
+    def _reseed(self, ctx: MissionContext) -> None:
+        world = ctx.world
+        q, v = world._ugv.qadr, world._ugv.vadr  # the UGV's state, read within r_c only
+        waypoints = ctx.ugv.waypoints if len(ctx.ugv.waypoints) else None
+        self.predictor.reseed(
+            world.time,
+            world.data.qpos[q : q + 9],
+            world.data.qvel[v : v + 8],
+            world.command,
+            ctx.ugv.map.occupancy == OCCUPIED,
+            waypoints,
+        )
+        self.predictor.set_belief(self.uav.map.occupancy == OCCUPIED, self.uav.map.ct)
+
+    def _overlay(self, ctx: MissionContext) -> None:
+        traj_xy, _ = self.predictor.trajectory()
+        positions = self.predictor.history[-1]
+        ctx.overlay = OverlayFrame(
+            predicted=traj_xy,
+            particles=positions,
+            clusters=cluster_particles(positions, self.params.uav.delta_c),
+            astar=self.optimal,
+            mppi=self.mppi_route,
+            rendezvous=None if self.rendezvous is None else self.rendezvous.point,
+            checkpoint=self.checkpoint,
+            uav_state=self.uav.state.value,
+            known_map=self.uav.map.terrain(),
+            map_spec=self.uav.spec,
+        )
+
+
+def refine_on_particles(ctx, uav, route, params, particle_params, horizon, budget, predictor):
+    """Refine ``route`` (k, 2) with MPPI; rollouts are particle-engine simulations."""
+    engine = ParticleEngine(
+        ctx.scenario.info,
+        uav.spec,
+        dataclasses.replace(particle_params, n_particles=params.n_samples),
+        np.random.default_rng(ctx.rng.integers(2**32)),
+    )
+    engine.set_belief(uav.map.occupancy == OCCUPIED, uav.map.ct)
+    world = ctx.world
+    q, v = world._ugv.qadr, world._ugv.vadr
+    qpos, qvel = world.data.qpos[q : q + 9].copy(), world.data.qvel[v : v + 8].copy()
+    periods = int(round(horizon / particle_params.control_period))
+    reach = horizon * ctx.config.ugv.cruise_speed
+    movable = mppi.horizon_mask(route, reach)
+    movable[0] = False
+    movable[-1] = False  # x_d stays x_d
+
+    def rollout(perturbed: np.ndarray) -> np.ndarray:
+        engine.reseed(qpos, qvel, world.command)
+        tracker = _WaypointTracker(perturbed, ctx.config.ugv)
+        out = np.empty((len(perturbed), periods, 2))
+        for k in range(periods):
+            out[:, k] = engine.advance(tracker)
+        return out
+
+    water = uav.map.water
+    occupied = uav.map.obstacle_mask(inflate=ctx.config.ugv.radius)
+    cost = mppi.WaypointCost.from_params(
+        _grid_lookup(occupied, uav.spec),
+        _grid_lookup(water, uav.spec),
+        _grid_lookup(uav.map.ct, uav.spec, fill=1.0),
+        params,
+    )
+    return mppi.refine_waypoints(
+        route,
+        rollout,
+        cost,
+        params,
+        np.random.default_rng(ctx.rng.integers(2**32)),
+        time_budget_s=budget,
+        movable=movable,
+    )
+
+
+class _WaypointTracker:
+    """Vectorised waypoint following for MPPI rollouts: steer at each sample's next waypoint."""
+
+    def __init__(self, waypoints: np.ndarray, params):
+        from sos_mj.agents.ugv import steer
+
+        self.waypoints, self.params, self._steer = waypoints, params, steer
+        self.next = np.ones(len(waypoints), dtype=int)
+
+    def __call__(self, poses: np.ndarray):
+        n, m, _ = self.waypoints.shape
+        rows = np.arange(n)
+        target = self.waypoints[rows, np.minimum(self.next, m - 1)]
+        passed = (
+            np.linalg.norm(poses[:, :2] - target, axis=1) < self.params.waypoint_tolerance
+        ) & (self.next < m - 1)
+        self.next = self.next + passed
+        return self._steer(poses, self.waypoints[rows, np.minimum(self.next, m - 1)], self.params)
+
+
+def _grid_lookup(layer: np.ndarray, spec, fill=False):
+    def lookup(xy):
+        xy = np.asarray(xy, dtype=float)
+        cells = spec.world_to_cell(xy)
+        inside = spec.in_bounds(cells)
+        out = np.full(xy.shape[:-1], fill, dtype=layer.dtype)
+        out[inside] = layer[cells[inside][..., 0], cells[inside][..., 1]]
+        return out
+
+    return lookup
+
+
+def _fmt(xy) -> str:
+    return "none" if xy is None else f"({xy[0]:.2f}, {xy[1]:.2f})"
