@@ -102,6 +102,9 @@ class MissionContext:
     cycle: int = 0
     end_request: tuple[Outcome, str] | None = None
     overlay: OverlayFrame | None = None  # what a video shows of the strategy; set each cycle
+    # time series a strategy records for the JSON and the plots, name -> rows [t, ...]
+    series: dict[str, list[list[float]]] = dataclasses.field(default_factory=dict)
+    hold_ugv: bool = False  # a strategy keeps the UGV standing (UAV Explore's wait)
 
     def log_event(self, kind: str, detail: str) -> None:
         self.events.append(Event(self.world.time, kind, detail))
@@ -157,6 +160,7 @@ class MissionResult:
     wall_time_s: float
     events: tuple[Event, ...]
     trajectory: np.ndarray  # (n, 4) [t s, x m, y m, yaw rad], one row per control cycle
+    series: dict[str, np.ndarray] = dataclasses.field(default_factory=dict)  # e.g. delta_x
 
     @property
     def realtime_factor(self) -> float:
@@ -177,6 +181,7 @@ class MissionResult:
             "wall_time_s": round(self.wall_time_s, 3),
             "realtime_factor": round(self.realtime_factor, 2),
             "events": [e.to_json_dict() for e in self.events],
+            **{name: np.round(rows, 4).tolist() for name, rows in sorted(self.series.items())},
         }
 
     def summary(self) -> str:
@@ -236,7 +241,10 @@ def run(
         outcome, detail = _check_end(ctx, pose, goal, command, unreachable_run, timeout)
         if outcome is not None:
             break
-        world.command_ugv(command.v, command.omega)
+        if ctx.hold_ugv:
+            world.command_ugv(0.0, 0.0)
+        else:
+            world.command_ugv(command.v, command.omega)
         world.step(observer=observer)
         ctx.cycle += 1
         if world.hazards:
@@ -259,6 +267,7 @@ def run(
         wall_time_s=time.perf_counter() - wall0,
         events=tuple(ctx.events),
         trajectory=trajectory,
+        series={name: np.asarray(rows, dtype=float) for name, rows in ctx.series.items() if rows},
     )
 
 

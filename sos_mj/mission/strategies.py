@@ -92,8 +92,15 @@ def _proposed() -> Strategy:
     return Proposed()
 
 
+def _uav_explore() -> Strategy:
+    from sos_mj.mission.uav import UavExplore
+
+    return UavExplore()
+
+
 STRATEGIES: dict[str, Callable[[], Strategy]] = {
     UgvAlone.name: UgvAlone,
     Ideal.name: Ideal,
     "proposed": _proposed,
+    "uav_explore": _uav_explore,
 }

@@ -140,6 +140,21 @@ class _Uav:
     def known(self) -> np.ndarray:
         return self.map.observed
 
+    def frontier_target(self, ctx: MissionContext) -> np.ndarray:
+        """The frontier point of eq. 4–6 nearest the goal (the UAV has no heading cost)."""
+        cells = frontier.frontier_cells(self.map.occupancy)
+        if len(cells) == 0:
+            return self.goal
+        points = self.spec.cell_to_world(cells)
+        i = frontier.select_frontier(points, self.xy(ctx), 0.0, self.goal, 1.0, 0.0)
+        return points[i]
+
+    def record_path(self, ctx: MissionContext) -> None:
+        if ctx.cycle % 5 == 0:
+            ctx.series.setdefault("uav_trajectory", []).append(
+                [ctx.world.time, *ctx.world.uav_position()]
+            )
+
     # -- handover
     def handover(self, ctx: MissionContext, waypoints: np.ndarray) -> bool:
         """Deliver waypoints to the UGV if within r_c; True when delivered."""
@@ -174,7 +189,6 @@ class Proposed:
             np.random.default_rng(ctx.rng.integers(2**32)),
         )
         self.trigger = SelfTrigger(TriggerParams(p.uav.delta_x, p.uav.delta_m, p.uav.delta_t))
-        self.delta_series: list[tuple[float, float]] = []
         self.checkpoint: np.ndarray | None = None
         self.hazard_seen = False
         self.split_seen = False
@@ -197,6 +211,7 @@ class Proposed:
         else:
             self._scout(ctx)
         self._overlay(ctx)
+        uav.record_path(ctx)
 
     # ------------------------------------------------------------------ scouting
 
@@ -275,7 +290,7 @@ class Proposed:
             return
         self.optimal, cost = planned
         dx = delta_x(traj_t[-1] - r.time, cost, ctx.config.ugv.cruise_speed)
-        self.delta_series.append((ctx.world.time, dx))
+        ctx.series.setdefault("delta_x", []).append([ctx.world.time, dx])
         fired = self.trigger.update(dx)
         if fired:
             ctx.log_event(
@@ -302,7 +317,7 @@ class Proposed:
         planned = uav.route(self.checkpoint, uav.goal)
         if planned is None:
             uav.set_state(ctx, UavState.FRONTIER_EXPLORATION, "no route past the hazard yet")
-            uav.fly(ctx, self._frontier_target(ctx))
+            uav.fly(ctx, uav.frontier_target(ctx))
         else:
             self.optimal = planned[0]
             gap = first_unknown(self.optimal, uav.known(), uav.spec)
@@ -314,15 +329,6 @@ class Proposed:
         if np.linalg.norm(self.checkpoint - self.rendezvous.point) < up.delta_t:
             ctx.log_event("event_trigger", f"‖x_c − x_r‖ < δ_t at {_fmt(self.rendezvous.point)}")
             self._prepare(ctx, "event trigger (hazard)")
-
-    def _frontier_target(self, ctx: MissionContext) -> np.ndarray:
-        cells = frontier.frontier_cells(self.uav.map.occupancy)
-        if len(cells) == 0:
-            return self.uav.goal
-        points = self.uav.spec.cell_to_world(cells)
-        pos = ctx.world.uav_position()
-        i = frontier.select_frontier(points, pos[:2], 0.0, self.uav.goal, 1.0, 0.0)
-        return points[i]
 
     # ------------------------------------------------------------------ rendezvous
 
@@ -401,6 +407,71 @@ class Proposed:
             known_map=self.uav.map.terrain(),
             map_spec=self.uav.spec,
         )
+
+
+class UavExplore:
+    """Baseline: the UGV waits while the UAV maps the optimal route, then follows it.
+
+    The UAV explores along the best route through its map (unknown cells taken
+    as free): it flies over that route's first unknown cell, or to a frontier
+    when no route exists, until the best route runs over known cells only.
+    Then it flies back to the UGV, hands the route over within r_c, and the
+    UGV drives (the mission time includes the wait).
+    """
+
+    name = "uav_explore"
+    with_uav = True
+
+    def __init__(self, params: ProposedParams = ProposedParams()):
+        self.params = params
+
+    def start(self, ctx: MissionContext) -> None:
+        self.uav = _Uav(ctx, self.params)
+        self.uav.state = UavState.FRONTIER_EXPLORATION
+        self.start_xy = ctx.world.ugv_pose()[:2].copy()
+        self.route: np.ndarray | None = None
+        self.target = self.start_xy
+        ctx.hold_ugv = True
+
+    def cycle(self, ctx: MissionContext) -> None:
+        uav = self.uav
+        seen = uav.look(ctx)
+        if uav.state is UavState.FRONTIER_EXPLORATION and seen:
+            self._explore(ctx)
+        if uav.state is UavState.RENDEZVOUS:
+            self.target = ctx.world.ugv_pose()[:2] if ctx.hold_ugv else self.target
+            if uav.radio.in_range(uav.xy(ctx), self.start_xy) and self._handover(ctx):
+                uav.set_state(ctx, UavState.DONE, "route handed over")
+        uav.fly(ctx, self.target if uav.state is not UavState.DONE else uav.xy(ctx))
+        uav.record_path(ctx)
+        ctx.overlay = OverlayFrame(
+            astar=self.route,
+            uav_state=uav.state.value,
+            known_map=uav.map.terrain(),
+            map_spec=uav.spec,
+        )
+
+    def _explore(self, ctx: MissionContext) -> None:
+        uav = self.uav
+        best = uav.route(self.start_xy, uav.goal)
+        if best is None:
+            self.target = uav.frontier_target(ctx)
+            return
+        gap = first_unknown(best[0], uav.known(), uav.spec)
+        if gap is not None:
+            self.target = gap
+            return
+        self.route = best[0]
+        ctx.log_event("plan", f"optimal route mapped: {len(self.route)} waypoints")
+        uav.set_state(ctx, UavState.RENDEZVOUS, "optimal route validated")
+        self.target = self.start_xy
+
+    def _handover(self, ctx: MissionContext) -> bool:
+        if not self.uav.handover(ctx, self.route[1:]):
+            return False
+        ctx.log_event("delivery", f"{len(self.uav.delivered)} waypoints within r_c")
+        ctx.hold_ugv = False
+        return True
 
 
 def refine_on_particles(ctx, uav, route, params, particle_params, horizon, budget, predictor):
