@@ -38,6 +38,7 @@ class UavParams:
     delta_m: float = 0.5  # s, δ_m, noise margin below the peak Δ_max (eq. 15)
     delta_t: float = 1.0  # m, δ_t, event trigger distance ‖x_c − x_r‖ (Sec. V-E)
     periods_per_cycle: int = 4  # particle control periods advanced per UAV cycle at most
+    compare_every: int = 5  # cycles between evaluations of X* and Δ_X (A* is the costly step)
     horizon: float = 60.0  # s, longest prediction ahead of the UGV
     max_waypoints: int = 32  # what one message may carry
     clearance: float = 0.1  # m, extra margin of delivered routes from obstacles and water

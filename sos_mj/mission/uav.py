@@ -196,7 +196,6 @@ class Proposed:
         self.mppi_route: np.ndarray | None = None
         self.rendezvous = None
         self.optimal: np.ndarray | None = None
-        self._belief_version = -1
         self._reseed(ctx)
 
     def cycle(self, ctx: MissionContext) -> None:
@@ -226,8 +225,11 @@ class Proposed:
             ctx.log_event(
                 "particle_split", f"{n_clusters(labels)} clusters; x_c = {_fmt(self.checkpoint)}"
             )
-        hazard = particles_in_hazard(
-            np.concatenate(self.predictor.history), uav.map.water, uav.spec
+        # particles only drive over seen ground, so each position needs checking once
+        fresh = self.predictor.history[self._checked :]
+        self._checked = len(self.predictor.history)
+        hazard = bool(fresh) and particles_in_hazard(
+            np.concatenate(fresh), uav.map.water, uav.spec
         ).any()
         if hazard and not self.hazard_seen:
             self.hazard_seen = True
@@ -284,6 +286,8 @@ class Proposed:
         uav, up = self.uav, self.params.uav
         follow = self.predictor.history[-1][labels == largest_cluster(labels)].mean(axis=0)
         uav.fly(ctx, follow)
+        if ctx.cycle % up.compare_every:
+            return
         r = self.rendezvous
         planned = uav.route(r.point, traj_xy[-1])
         if planned is None:
@@ -391,6 +395,7 @@ class Proposed:
             waypoints,
         )
         self.predictor.set_belief(self.uav.map.occupancy == OCCUPIED, self.uav.map.ct)
+        self._checked = 0
 
     def _overlay(self, ctx: MissionContext) -> None:
         traj_xy, _ = self.predictor.trajectory()
