@@ -1,0 +1,128 @@
+"""Virtual-particle, MPPI and mission speed, as ratios measured in one run.
+
+    python benchmarks/particles.py
+
+1. Particle engine steps/s ÷ raw ``mujoco.rollout`` steps/s on the same belief
+   model, batch (64) and threads (2): the cost of closed-loop stepping through
+   ``mujoco.batch`` (target ≥ 0.9).
+2. One MPPI refinement, 256 samples × 2 s horizon, on particle rollouts (target ≤ 150 ms).
+3. Real-time factor of a ``proposed`` mission on fig1_blocked, headless (target ≥ 10×).
+"""
+
+from __future__ import annotations
+
+import os
+import time
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import mujoco  # noqa: E402
+import numpy as np  # noqa: E402
+from mujoco import rollout  # noqa: E402
+
+from sos_mj.experiments.run import run_mission  # noqa: E402
+from sos_mj.mapping.truth import grid_spec_for, rasterise  # noqa: E402
+from sos_mj.planning import mppi  # noqa: E402
+from sos_mj.sim import paths, rosbot, scenario  # noqa: E402
+from sos_mj.sim.particles import ParticleEngine, ParticleParams  # noqa: E402
+from sos_mj.sim.world import World  # noqa: E402
+
+FIG1 = paths.SCENARIOS / "fig1_blocked.xml"
+N, THREADS, PERIODS = 64, 2, 50
+
+
+def engine_and_state():
+    scen = scenario.load_scenario(FIG1)
+    spec = grid_spec_for(scen.info)
+    truth = rasterise(scen.info, spec)
+    engine = ParticleEngine(scen.info, spec, ParticleParams(n_particles=N, nthread=THREADS))
+    engine.set_belief(truth.occupancy == 1, truth.ct)
+    world = World(scen, with_uav=False)
+    q, v = world._ugv.qadr, world._ugv.vadr
+    return engine, world.data.qpos[q : q + 9].copy(), world.data.qvel[v : v + 8].copy()
+
+
+def particle_steps_per_second(engine, qpos, qvel) -> float:
+    engine.reseed(qpos, qvel, np.zeros(2))
+    straight = lambda p: (np.full(len(p), 0.5), np.zeros(len(p)))  # noqa: E731
+    start = time.perf_counter()
+    for _ in range(PERIODS):
+        engine.advance(straight)
+    steps = N * PERIODS * engine._substeps
+    return steps / (time.perf_counter() - start)
+
+
+def rollout_steps_per_second(engine, qpos, qvel) -> float:
+    model = engine.model
+    data = [mujoco.MjData(model) for _ in range(THREADS)]
+    d = mujoco.MjData(model)
+    d.qpos[:9], d.qvel[:8] = qpos, qvel
+    size = mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_FULLPHYSICS)
+    state = np.empty(size)
+    mujoco.mj_getState(model, d, state, mujoco.mjtState.mjSTATE_FULLPHYSICS)
+    nstep = PERIODS * engine._substeps
+    control = np.tile(rosbot.unicycle_to_wheels(0.5, 0.0), (N, nstep, 1))
+    with rollout.Rollout(nthread=THREADS) as pool:
+        start = time.perf_counter()
+        pool.rollout([model] * N, data, np.tile(state, (N, 1)), control)
+        elapsed = time.perf_counter() - start
+    return N * nstep / elapsed
+
+
+def mppi_refinement_ms() -> float:
+    scen = scenario.load_scenario(paths.SCENARIOS / "fig9_hazard_mud.xml")
+    spec = grid_spec_for(scen.info)
+    truth = rasterise(scen.info, spec)
+    params = ParticleParams(n_particles=256, nthread=THREADS)
+    engine = ParticleEngine(scen.info, spec, params)
+    engine.set_belief(truth.occupancy == 1, truth.ct)
+    world = World(scen, with_uav=False)
+    q, v = world._ugv.qadr, world._ugv.vadr
+    qpos, qvel = world.data.qpos[q : q + 9].copy(), world.data.qvel[v : v + 8].copy()
+    start_xy = world.ugv_pose()[:2]
+    route = np.array([start_xy, start_xy + [0.5, 0.0], start_xy + [1.0, 0.2]])
+    periods = int(round(2.0 / params.control_period))
+
+    def rollout_fn(perturbed):
+        engine.reseed(qpos, qvel, np.zeros(2))
+        out = np.empty((len(perturbed), periods, 2))
+        target = perturbed[:, -1]
+        for k in range(periods):
+            out[:, k] = engine.advance(
+                lambda p: (np.full(len(p), 0.5), np.arctan2(*(target - p[:, :2]).T[::-1]) - p[:, 2])
+            )
+        return out
+
+    cost = mppi.WaypointCost.from_params(
+        lambda xy: np.zeros(xy.shape[:-1], bool),
+        lambda xy: np.zeros(xy.shape[:-1], bool),
+        lambda xy: np.ones(xy.shape[:-1]),
+        mppi.MPPIParams(),
+    )
+    start = time.perf_counter()
+    mppi.refine_waypoints(
+        route, rollout_fn, cost, mppi.MPPIParams(n_iter=1), np.random.default_rng(0)
+    )
+    return (time.perf_counter() - start) * 1e3
+
+
+def main() -> None:
+    engine, qpos, qvel = engine_and_state()
+    ours = particle_steps_per_second(engine, qpos, qvel)
+    raw = rollout_steps_per_second(engine, qpos, qvel)
+    print(f"particle engine           {ours:10.0f} steps/s")
+    print(f"raw mujoco.rollout        {raw:10.0f} steps/s")
+    ratio = ours / raw
+    print(f"ratio engine / rollout    {ratio:10.2f}    target >= 0.9: {_verdict(ratio >= 0.9)}")
+    ms = mppi_refinement_ms()
+    print(f"MPPI 256 x 2 s, 1 iter    {ms:10.0f} ms     target <= 150 ms: {_verdict(ms <= 150)}")
+    rtf = run_mission(FIG1, "proposed", seed=0).realtime_factor
+    print(f"proposed on fig1 RTF      {rtf:10.2f} x    target >= 10x: {_verdict(rtf >= 10)}")
+
+
+def _verdict(met: bool) -> str:
+    return "met" if met else "NOT met"
+
+
+if __name__ == "__main__":
+    main()
