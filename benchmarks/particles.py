@@ -38,8 +38,7 @@ def engine_and_state():
     engine = ParticleEngine(scen.info, spec, ParticleParams(n_particles=N, nthread=THREADS))
     engine.set_belief(truth.occupancy == 1, truth.ct)
     world = World(scen, with_uav=False)
-    q, v = world._ugv.qadr, world._ugv.vadr
-    return engine, world.data.qpos[q : q + 9].copy(), world.data.qvel[v : v + 8].copy()
+    return engine, *world.ugv_state()
 
 
 def particle_steps_per_second(engine, qpos, qvel) -> float:
@@ -77,8 +76,7 @@ def mppi_refinement_ms() -> float:
     engine = ParticleEngine(scen.info, spec, params)
     engine.set_belief(truth.occupancy == 1, truth.ct)
     world = World(scen, with_uav=False)
-    q, v = world._ugv.qadr, world._ugv.vadr
-    qpos, qvel = world.data.qpos[q : q + 9].copy(), world.data.qvel[v : v + 8].copy()
+    qpos, qvel = world.ugv_state()
     start_xy = world.ugv_pose()[:2]
     route = np.array([start_xy, start_xy + [0.5, 0.0], start_xy + [1.0, 0.2]])
     periods = int(round(2.0 / params.control_period))

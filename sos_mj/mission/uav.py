@@ -37,6 +37,7 @@ from sos_mj.agents.uav import (
     first_unknown,
     particles_in_hazard,
 )
+from sos_mj.agents.ugv import steer
 from sos_mj.mapping.grid import OCCUPIED, OccupancyMap
 from sos_mj.mission.overlay import OverlayFrame
 from sos_mj.mission.prediction import ParticlePredictor, PredictionParams
@@ -46,7 +47,8 @@ from sos_mj.planning.clusters import cluster_particles, largest_cluster, n_clust
 from sos_mj.planning.rendezvous import rendezvous_point
 from sos_mj.planning.triggers import SelfTrigger, TriggerParams
 from sos_mj.sensing.camera import CameraParams, DownCamera
-from sos_mj.sim.particles import ParticleEngine
+from sos_mj.sim import rosbot
+from sos_mj.sim.particles import ParticleEngine, ParticleParams
 from sos_mj.sim.quadrotor import Setpoint
 
 log = logging.getLogger(__name__)
@@ -188,6 +190,15 @@ class Proposed:
             ctx.config.ugv,
             np.random.default_rng(ctx.rng.integers(2**32)),
         )
+        self.refiner = MppiRefiner(
+            ctx.scenario.info,
+            self.uav.spec,
+            p.mppi,
+            p.prediction.particles,
+            ctx.config.ugv,
+            p.mppi_horizon,
+            np.random.default_rng(ctx.rng.integers(2**32)),
+        )
         self.trigger = SelfTrigger(TriggerParams(p.uav.delta_x, p.uav.delta_m, p.uav.delta_t))
         self.checkpoint: np.ndarray | None = None
         self.hazard_seen = False
@@ -228,9 +239,10 @@ class Proposed:
         # particles only drive over seen ground, so each position needs checking once
         fresh = self.predictor.history[self._checked :]
         self._checked = len(self.predictor.history)
-        hazard = bool(fresh) and particles_in_hazard(
-            np.concatenate(fresh), uav.map.water, uav.spec
-        ).any()
+        hazard = (
+            bool(fresh)
+            and particles_in_hazard(np.concatenate(fresh), uav.map.water, uav.spec).any()
+        )
         if hazard and not self.hazard_seen:
             self.hazard_seen = True
             self.checkpoint = self._last_safe_mean()
@@ -367,29 +379,18 @@ class Proposed:
 
     def _refine(self, ctx: MissionContext, route: np.ndarray) -> np.ndarray:
         """MPPI (eq. 16–21) on MuJoCo rollouts of the UGV tracking perturbed waypoints."""
-        p = self.params
-        self.astar_route = route
-        refined = refine_on_particles(
-            ctx,
-            self.uav,
-            route,
-            p.mppi,
-            p.prediction.particles,
-            p.mppi_horizon,
-            p.mppi_budget_s,
-            self.predictor,
+        state = (*ctx.world.ugv_state(), ctx.world.command)  # read within r_c
+        self.mppi_route = self.refiner.refine(
+            self.uav.map, state, route, self.params.mppi_budget_s
         )
-        self.mppi_route = refined
-        return refined
+        return self.mppi_route
 
     def _reseed(self, ctx: MissionContext) -> None:
         world = ctx.world
-        q, v = world._ugv.qadr, world._ugv.vadr  # the UGV's state, read within r_c only
         waypoints = ctx.ugv.waypoints if len(ctx.ugv.waypoints) else None
         self.predictor.reseed(
             world.time,
-            world.data.qpos[q : q + 9],
-            world.data.qvel[v : v + 8],
+            *world.ugv_state(),  # the UGV's state, read within r_c only
             world.command,
             ctx.ugv.map.occupancy == OCCUPIED,
             waypoints,
@@ -479,58 +480,72 @@ class UavExplore:
         return True
 
 
-def refine_on_particles(ctx, uav, route, params, particle_params, horizon, budget, predictor):
-    """Refine ``route`` (k, 2) with MPPI; rollouts are particle-engine simulations."""
-    engine = ParticleEngine(
-        ctx.scenario.info,
-        uav.spec,
-        dataclasses.replace(particle_params, n_particles=params.n_samples),
-        np.random.default_rng(ctx.rng.integers(2**32)),
-    )
-    engine.set_belief(uav.map.occupancy == OCCUPIED, uav.map.ct)
-    world = ctx.world
-    q, v = world._ugv.qadr, world._ugv.vadr
-    qpos, qvel = world.data.qpos[q : q + 9].copy(), world.data.qvel[v : v + 8].copy()
-    periods = int(round(horizon / particle_params.control_period))
-    reach = horizon * ctx.config.ugv.cruise_speed
-    movable = mppi.horizon_mask(route, reach)
-    movable[0] = False
-    movable[-1] = False  # x_d stays x_d
+class MppiRefiner:
+    """MPPI waypoint refinement (eq. 16–21) on MuJoCo rollouts of the UGV in the belief world.
 
-    def rollout(perturbed: np.ndarray) -> np.ndarray:
-        engine.reseed(qpos, qvel, world.command)
-        tracker = _WaypointTracker(perturbed, ctx.config.ugv)
-        out = np.empty((len(perturbed), periods, 2))
-        for k in range(periods):
-            out[:, k] = engine.advance(tracker)
+    One particle engine of ``n_samples`` simulations, built once; each
+    refinement rewrites its belief from the UAV's map and restarts it from the
+    UGV's true state. Water counts as entered within the UGV's half width of a
+    water cell, where its footprint would touch it.
+    """
+
+    def __init__(
+        self,
+        info,
+        spec,
+        params: mppi.MPPIParams,
+        particle_params: ParticleParams,
+        ugv_params,
+        horizon: float,
+        rng: np.random.Generator,
+    ):
+        self.params, self.ugv_params, self.spec = params, ugv_params, spec
+        self.horizon = horizon
+        self.rng = rng
+        self.engine = ParticleEngine(
+            info, spec, dataclasses.replace(particle_params, n_particles=params.n_samples), rng
+        )
+        self.periods = int(round(horizon / particle_params.control_period))
+
+    def rollouts(self, waypoint_sets: np.ndarray, state) -> np.ndarray:
+        """Positions (N, T, 2) of the UGV tracking each waypoint set (N, m, 2) for T_H."""
+        self.engine.reseed(*state)
+        tracker = _WaypointTracker(waypoint_sets, self.ugv_params)
+        out = np.empty((len(waypoint_sets), self.periods, 2))
+        for k in range(self.periods):
+            out[:, k] = self.engine.advance(tracker)
         return out
 
-    water = uav.map.water
-    occupied = uav.map.obstacle_mask(inflate=ctx.config.ugv.radius)
-    cost = mppi.WaypointCost.from_params(
-        _grid_lookup(occupied, uav.spec),
-        _grid_lookup(water, uav.spec),
-        _grid_lookup(uav.map.ct, uav.spec, fill=1.0),
-        params,
-    )
-    return mppi.refine_waypoints(
-        route,
-        rollout,
-        cost,
-        params,
-        np.random.default_rng(ctx.rng.integers(2**32)),
-        time_budget_s=budget,
-        movable=movable,
-    )
+    def cost(self, uav_map: OccupancyMap) -> mppi.WaypointCost:
+        half_width = rosbot.FOOTPRINT_HALF[1]
+        return mppi.WaypointCost.from_params(
+            _grid_lookup(uav_map.obstacle_mask(inflate=self.ugv_params.radius), self.spec),
+            _grid_lookup(uav_map.hazard_mask(inflate=half_width), self.spec),
+            _grid_lookup(uav_map.ct, self.spec, fill=1.0),
+            self.params,
+        )
+
+    def refine(self, uav_map: OccupancyMap, state, route: np.ndarray, budget: float | None):
+        """X' from X* = ``route`` (k, 2), its first point the UGV; state = (qpos, qvel, command)."""
+        self.engine.set_belief(uav_map.occupancy == OCCUPIED, uav_map.ct)
+        movable = mppi.horizon_mask(route, self.horizon * self.ugv_params.cruise_speed)
+        movable[0] = movable[-1] = False  # the UGV's own position and x_d stay
+        return mppi.refine_waypoints(
+            route,
+            lambda sets: self.rollouts(sets, state),
+            self.cost(uav_map),
+            self.params,
+            self.rng,
+            time_budget_s=budget,
+            movable=movable,
+        )
 
 
 class _WaypointTracker:
     """Vectorised waypoint following for MPPI rollouts: steer at each sample's next waypoint."""
 
     def __init__(self, waypoints: np.ndarray, params):
-        from sos_mj.agents.ugv import steer
-
-        self.waypoints, self.params, self._steer = waypoints, params, steer
+        self.waypoints, self.params = waypoints, params
         self.next = np.ones(len(waypoints), dtype=int)
 
     def __call__(self, poses: np.ndarray):
@@ -541,7 +556,7 @@ class _WaypointTracker:
             np.linalg.norm(poses[:, :2] - target, axis=1) < self.params.waypoint_tolerance
         ) & (self.next < m - 1)
         self.next = self.next + passed
-        return self._steer(poses, self.waypoints[rows, np.minimum(self.next, m - 1)], self.params)
+        return steer(poses, self.waypoints[rows, np.minimum(self.next, m - 1)], self.params)
 
 
 def _grid_lookup(layer: np.ndarray, spec, fill=False):

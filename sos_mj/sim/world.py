@@ -82,6 +82,11 @@ class World:
         yaw = self.ugv_pose()[2]
         return float(np.cos(yaw) * v[0] + np.sin(yaw) * v[1]), float(v[5])
 
+    def ugv_state(self) -> tuple[np.ndarray, np.ndarray]:
+        """Copies of the UGV's joint state: qpos (9,) [free joint, wheels], qvel (8,)."""
+        q, v = self._ugv.qadr, self._ugv.vadr
+        return self.data.qpos[q : q + 9].copy(), self.data.qvel[v : v + 8].copy()
+
     def uav_position(self) -> np.ndarray:
         if self._uav is None:
             raise RuntimeError("this world has no UAV")

@@ -21,9 +21,8 @@ def predictor_at_start(path, seed=0):
     pred = ParticlePredictor(scen.info, spec, rng=np.random.default_rng(seed))
     pred.set_belief(truth.occupancy == 1, truth.ct)
     world = World(scen, with_uav=False)
-    q, v = world._ugv.qadr, world._ugv.vadr
     known = np.zeros(spec.shape, dtype=bool)  # the UGV has seen nothing yet
-    pred.reseed(0.0, world.data.qpos[q : q + 9], world.data.qvel[v : v + 8], world.command, known)
+    pred.reseed(0.0, *world.ugv_state(), world.command, known)
     return pred
 
 

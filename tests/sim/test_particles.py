@@ -29,11 +29,6 @@ def circle_controller(center, radius=1.0, speed=0.5):
     return control
 
 
-def ugv_state(world):
-    q, v = world._ugv.qadr, world._ugv.vadr
-    return world.data.qpos[q : q + 9].copy(), world.data.qvel[v : v + 8].copy()
-
-
 def engine_for(scen, **overrides):
     spec = grid_spec_for(scen.info)
     return ParticleEngine(scen.info, spec, ParticleParams(**overrides), np.random.default_rng(3))
@@ -50,7 +45,7 @@ def run_both(scen, engine, seconds=5.0):
     world = World(scen, with_uav=False)
     start = world.ugv_pose()
     control = circle_controller((start[0], start[1] + 1.0))
-    engine.reseed(*ugv_state(world), world.command)
+    engine.reseed(*world.ugv_state(), world.command)
     for _ in range(int(round(seconds / world.control_period))):
         v, omega = control(world.ugv_pose()[None])
         world.command_ugv(float(v[0]), float(omega[0]))
@@ -84,7 +79,7 @@ def test_mapped_obstacles_rise_from_the_heightfield_and_stop_particles():
     top = 2.0 - mujoco.mj_ray(model, data, [1.5, 0.5, 2.0], [0, 0, -1.0], None, 1, -1, geom)
     assert model.geom(geom[0]).name == "belief_obstacles" and top == pytest.approx(0.598, abs=1e-6)
     world = World(scen, with_uav=False)
-    engine.reseed(*ugv_state(world), world.command)
+    engine.reseed(*world.ugv_state(), world.command)
     for _ in range(200):  # 20 s straight at the pocket's back wall (x = 1.4)
         engine.advance(lambda p: (np.full(len(p), 0.5), np.zeros(len(p))))
     assert np.all(engine.positions()[:, 0] < 1.4 - 0.09)
@@ -101,7 +96,7 @@ def test_particles_on_mapped_mud_slow_to_its_ct(tmp_path):
     ct[xy[..., 0] > -3.0] = 0.5
     engine.set_belief(np.zeros(spec.shape, bool), ct)
     world = World(scen, with_uav=False)
-    engine.reseed(*ugv_state(world), world.command)
+    engine.reseed(*world.ugv_state(), world.command)
     straight = lambda p: (np.full(len(p), 0.5), np.zeros(len(p)))  # noqa: E731
     track = [engine.advance(straight)[0, 0] for _ in range(150)]
     floor_speed = (track[25] - track[5]) / 2.0
