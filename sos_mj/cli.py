@@ -163,9 +163,17 @@ def _write_atomically(path: Path, text: str) -> None:
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
-    from sos_mj.experiments.demo import run_demo
+    from sos_mj.experiments.demo import run_demo, run_headline
 
-    out = run_demo(out=args.out, duration=args.duration)
+    if args.first_look:
+        print(f"wrote {run_demo(out=args.out, duration=args.duration)}")
+        return 0
+    out, results = run_headline(out=Path(args.out))
+    for r in results:
+        print(f"{r.strategy:>10} on {r.scenario}: {r.outcome} in {r.mission_time_s:.1f} s")
+    proposed, alone = results
+    saving = 1.0 - proposed.mission_time_s / alone.mission_time_s
+    print(f"the UAV saved {100 * saving:.0f} % of the UGV's mission time (paper, Fig. 1: 37 %)")
     print(f"wrote {out}")
     return 0
 
@@ -278,12 +286,20 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.set_defaults(func=_cmd_survey)
 
-    p = sub.add_parser("demo", help="render the demo video")
+    p = sub.add_parser("demo", help="film Proposed vs UGV Alone on fig1 (renders/demo.mp4)")
     p.add_argument(
         "--out", default=paths.RENDERS / "demo.mp4", help="video path (default renders/demo.mp4)"
     )
     p.add_argument(
-        "--duration", type=_positive_float, default=8.0, help="simulated seconds (default 8)"
+        "--first-look",
+        action="store_true",
+        help="instead, a short clip of the UGV on a fixed command while the UAV hovers",
+    )
+    p.add_argument(
+        "--duration",
+        type=_positive_float,
+        default=8.0,
+        help="simulated seconds of the --first-look clip (default 8)",
     )
     p.set_defaults(func=_cmd_demo)
     return parser

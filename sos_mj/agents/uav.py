@@ -36,7 +36,7 @@ class UavParams:
     delta_c: float = 1.0  # m, δ_c, cluster diameter (eq. 11)
     delta_x: float = 2.0  # s, δ_X, least worthwhile improvement of travel time (eq. 14)
     delta_m: float = 0.5  # s, δ_m, noise margin below the peak Δ_max (eq. 15)
-    delta_t: float = 1.0  # m, δ_t, event trigger distance ‖x_c − x_r‖ (Sec. V-E)
+    delta_t: float = 2.0  # m, δ_t, event trigger distance ‖x_c − x_r‖ (Sec. V-E)
     periods_per_cycle: int = 4  # particle control periods advanced per UAV cycle at most
     compare_every: int = 5  # cycles between evaluations of X* and Δ_X (A* is the costly step)
     horizon: float = 60.0  # s, longest prediction ahead of the UGV

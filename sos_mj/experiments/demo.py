@@ -1,7 +1,10 @@
-"""``sos-mj demo``: the UGV drives a fixed command while the UAV takes off and hovers.
+"""``sos-mj demo``: the headline — Proposed against UGV Alone on the paper's Fig. 1.
 
-A first look at the world: both robots, the scenario, the top-down and chase
-cameras side by side, written to ``renders/demo.mp4``.
+:func:`run_headline` films both missions on ``fig1_blocked.xml`` (top-down view
+with the UAV's overlays), joins them one after the other into
+``renders/demo.mp4`` and returns both records for the printed comparison.
+:func:`run_demo` keeps the first-look clip: the UGV on a fixed command while the
+UAV takes off and hovers, both cameras side by side.
 """
 
 from __future__ import annotations
@@ -20,6 +23,47 @@ log = logging.getLogger(__name__)
 
 DEMO_SCENARIO = paths.SCENARIOS / "fig1_blocked.xml"
 HOVER_HEIGHT = 1.5  # m, the UAV's working altitude
+
+
+HEADLINE = ("proposed", "ugv_alone")
+
+
+def run_headline(
+    out: Path = paths.RENDERS / "demo.mp4",
+    fps: int = 15,
+    size: tuple[int, int] = (640, 480),
+    seed: int = 0,
+):
+    """Film Proposed, then UGV Alone, on fig1; one video at ``out``; return both results."""
+    import tempfile
+
+    import imageio_ffmpeg
+
+    from sos_mj.experiments.record import run_recorded
+    from sos_mj.render.recorder import VideoOptions
+
+    options = VideoOptions(view="overview", fps=fps, size=size)
+    results = []
+    with tempfile.TemporaryDirectory(prefix="sos_mj_demo_") as tmp:
+        clips = []
+        for name in HEADLINE:
+            clip = Path(tmp) / f"{name}.mp4"
+            result, _ = run_recorded(DEMO_SCENARIO, name, seed, video=clip, video_options=options)
+            results.append(result)
+            clips.append(clip)
+        sink = video.VideoSink(out, size, fps)
+        try:
+            for clip in clips:
+                frames = imageio_ffmpeg.read_frames(str(clip))
+                meta = next(frames)
+                width, height = meta["size"]
+                for raw in frames:
+                    sink.add(np.frombuffer(raw, np.uint8).reshape(height, width, 3))
+        except BaseException:
+            sink.abort()
+            raise
+        sink.close()
+    return out, results
 
 
 def run_demo(
