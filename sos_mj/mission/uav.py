@@ -353,15 +353,18 @@ class Proposed:
         self._along = along
 
     def _fly_to_meet(self, ctx: MissionContext) -> None:
+        """Fly to where the UGV is predicted now, or straight at it once the camera sees it."""
         uav = self.uav
-        traj_xy, traj_t = self.predictor.trajectory()
-        k = int(np.clip(np.searchsorted(traj_t, ctx.world.time), 0, len(traj_xy) - 1))
-        predicted_now = traj_xy[k]
         ugv_xy = ctx.world.ugv_pose()[:2]
         if uav.radio.in_range(uav.xy(ctx), ugv_xy):
             self._meet(ctx)
             return
-        uav.fly(ctx, predicted_now)
+        if np.linalg.norm(ugv_xy - uav.xy(ctx)) <= self.params.uav.sensor_range:
+            uav.fly(ctx, ugv_xy)  # the UGV is in the camera's footprint: track it by sight
+            return
+        traj_xy, traj_t = self.predictor.trajectory()
+        k = int(np.clip(np.searchsorted(traj_t, ctx.world.time), 0, len(traj_xy) - 1))
+        uav.fly(ctx, traj_xy[k])
 
     def _meet(self, ctx: MissionContext) -> None:
         uav = self.uav
