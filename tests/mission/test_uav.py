@@ -86,3 +86,13 @@ def test_fig10_hazard_is_predicted_and_the_ugv_is_rerouted_dry(seed):
 def test_fig10_never_enters_water_over_seeds(seed):
     result, _ = mission("fig10_hazard", Proposed(), seed)
     assert result.hazard_entries == 0 and result.outcome == "reached"
+
+
+@pytest.mark.slow
+def test_fork_split_is_detected_before_the_ugv_reaches_the_fork():
+    result, _ = mission("fork", Proposed())
+    split = next(e.t for e in result.events if e.kind == "particle_split")
+    traj = result.trajectory
+    at_fork = traj[np.argmax(traj[:, 1] >= -1.0 - 0.3), 0]  # block's west face less a margin
+    assert split < at_fork
+    assert result.outcome == "reached" and result.hazard_entries == 0
