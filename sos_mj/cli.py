@@ -129,7 +129,10 @@ def _cmd_survey(args: argparse.Namespace) -> int:
     except RenderUnavailable as err:
         raise UsageError(str(err)) from None
     if args.json:
-        _write_atomically(Path(args.json), json.dumps(report, indent=2) + "\n")
+        from sos_mj.experiments.files import write_text_atomic
+
+        _check_parent(Path(args.json))
+        write_text_atomic(Path(args.json), json.dumps(report, indent=2) + "\n")
     if args.png:
         _check_parent(Path(args.png))
         save_png(estimate, truth, args.png)
@@ -145,21 +148,6 @@ def _cmd_survey(args: argparse.Namespace) -> int:
 def _check_parent(path: Path) -> None:
     if not path.parent.is_dir():
         raise UsageError(f"{path}: directory {path.parent} does not exist")
-
-
-def _write_atomically(path: Path, text: str) -> None:
-    import tempfile
-
-    _check_parent(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:

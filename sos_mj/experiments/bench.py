@@ -27,7 +27,6 @@ import dataclasses
 import io
 import logging
 import math
-import os
 import tempfile
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
@@ -37,6 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from sos_mj.experiments import plots
+from sos_mj.experiments.files import write_text_atomic
 from sos_mj.experiments.run import RunError, check_strategy
 from sos_mj.mission.runner import MissionConfig, run
 from sos_mj.mission.strategies import STRATEGIES
@@ -294,19 +294,7 @@ def _write_csv(path: Path, rows: Iterable[dict]) -> None:
     writer = csv.DictWriter(buf, fieldnames=COLUMNS)
     writer.writeheader()
     writer.writerows(rows)
-    _write_atomically(path, buf.getvalue())
-
-
-def _write_atomically(path: Path, text: str) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", newline="") as f:
-            f.write(text)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    write_text_atomic(path, buf.getvalue())
 
 
 def sort_rows(rows: Iterable[dict]) -> list[dict]:
@@ -359,7 +347,7 @@ def run_campaign(
     _write_csv(results, everything)
     mine = [r for r in everything if _row_key(r) in wanted]
     summary = out_dir / "summary.md"
-    _write_atomically(summary, summary_markdown(mine, strategies))
+    write_text_atomic(summary, summary_markdown(mine, strategies))
     figure = plots.plot_fig8(mine, strategies, out_dir / "fig8.png")
     return CampaignReport(len(todo), len(tasks) - len(todo), tuple(mine), results, summary, figure)
 
