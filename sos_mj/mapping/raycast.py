@@ -10,6 +10,7 @@ the cost of ray casting its heightfield in MuJoCo (0.8 s against a few ms for
 from __future__ import annotations
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from sos_mj.planning.grid import GridSpec
 
@@ -42,3 +43,48 @@ def first_hits(
     hit = blocked.any(axis=-1)
     first = np.argmax(blocked, axis=-1)
     return points[hit, first[hit]]
+
+
+def beams_facing(
+    origins: np.ndarray,
+    beam_angles: np.ndarray,
+    targets: np.ndarray,
+    target_radius: float,
+    max_range: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The (sensor, beam) pairs whose beam can pass within ``target_radius`` of a target.
+
+    origins: (n, 2) m; beam_angles: (n, b) world-frame angles of b evenly spaced
+    beams (beam j at ``beam_angles[:, 0] + 2πj/b``), rad; targets: (m, 2) m,
+    e.g. cell centres with ``target_radius`` their circumradius. A beam that
+    reaches a target's disc within ``max_range`` lies inside the disc's angular
+    extent as seen from the sensor, so casting only these pairs finds every hit
+    on a target. Returns sensor indices (k,) and beam indices (k,), sorted.
+    """
+    origins = np.asarray(origins, dtype=float)
+    n, b = np.shape(beam_angles)
+    if len(targets) == 0 or n == 0:
+        return np.zeros(0, dtype=int), np.zeros(0, dtype=int)
+    tree = cKDTree(targets)
+    pairs = tree.query_ball_point(origins, max_range + target_radius)
+    sensor = np.repeat(np.arange(n), [len(p) for p in pairs])
+    if len(sensor) == 0:
+        return sensor, sensor.copy()
+    target = np.concatenate([np.asarray(p, dtype=int) for p in pairs])
+    offset = np.asarray(targets)[target] - origins[sensor]
+    dist = np.hypot(offset[:, 0], offset[:, 1])
+    spacing = 2.0 * np.pi / b
+    # half the disc's angular extent, plus a beam spacing against rounding
+    half = np.arcsin(np.clip(target_radius / np.maximum(dist, 1e-12), 0.0, 1.0)) + 1e-9
+    half = np.where(dist <= target_radius, np.pi, half)
+    rel = (np.arctan2(offset[:, 1], offset[:, 0]) - np.asarray(beam_angles)[sensor, 0]) / spacing
+    lo = np.ceil(rel - half / spacing).astype(int)
+    hi = np.floor(rel + half / spacing).astype(int)
+    hi = np.minimum(hi, lo + b - 1)  # a disc around the sensor covers every beam once
+    width = hi - lo + 1
+    keep = width > 0
+    sensor, lo, width = sensor[keep], lo[keep], width[keep]
+    start = np.repeat(np.cumsum(width) - width, width)
+    beam = np.repeat(lo, width) + (np.arange(width.sum()) - start)
+    key = np.unique(np.repeat(sensor, width) * b + np.mod(beam, b))
+    return key // b, key % b

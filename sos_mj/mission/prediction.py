@@ -19,7 +19,7 @@ import numpy as np
 
 from sos_mj.agents.particle_policy import ParticlePolicy
 from sos_mj.agents.ugv import UgvParams
-from sos_mj.mapping.raycast import first_hits
+from sos_mj.mapping.raycast import beams_facing, first_hits
 from sos_mj.planning.grid import GridSpec
 from sos_mj.sensing.lidar import LidarParams
 from sos_mj.sim.particles import ParticleEngine, ParticleParams
@@ -55,6 +55,7 @@ class ParticlePredictor:
         self.t0 = 0.0
         self.times: list[float] = []
         self.history: list[np.ndarray] = []  # positions (n, 2) per period
+        self._means: list[np.ndarray] = []  # their means (2,), V_g
 
     def set_belief(self, occupied: np.ndarray, ct: np.ndarray) -> None:
         """The UAV's mapped obstacles (ny, nx) and terrain C_t (ny, nx)."""
@@ -78,6 +79,7 @@ class ParticlePredictor:
         self.t0 = time
         self.times = [time]
         self.history = [self.engine.positions()]
+        self._means = [self.history[0].mean(axis=0)]
         self._sense()
 
     def step(self) -> np.ndarray:
@@ -85,15 +87,41 @@ class ParticlePredictor:
         positions = self.engine.advance(self.policy)
         self.times.append(self.t0 + self.engine.time)
         self.history.append(positions)
+        self._means.append(positions.mean(axis=0))
         if (len(self.history) - 1) % self._scan_every == 0:
             self._sense()
         return positions
 
     def _sense(self) -> None:
+        """Scan the belief with every particle's LiDAR, casting only beams that matter.
+
+        A hit on a cell the policy already holds changes nothing, so only beams
+        that point at a mapped obstacle cell the policy lacks are cast
+        (:func:`beams_facing`): the same map as casting all of them, for a
+        fraction of the work.
+        """
+        unseen = self._belief & ~self.policy.obstacles
+        if not unseen.any():
+            return
         poses = self.engine.poses()
-        angles = poses[:, 2:3] + self.params.lidar.local_angles()[None]
+        lidar = self.params.lidar
+        angles = poses[:, 2:3] + lidar.local_angles()[None]
+        targets = self.spec.cell_to_world(np.argwhere(unseen))
+        sensor, beam = beams_facing(
+            poses[:, :2],
+            angles,
+            targets,
+            self.spec.res / np.sqrt(2.0),
+            lidar.max_range + self.spec.res,
+        )
+        if len(sensor) == 0:
+            return
         hits = first_hits(
-            self._belief, self.spec, poses[:, :2], angles, self.params.lidar.max_range
+            self._belief,
+            self.spec,
+            poses[sensor, :2],
+            angles[sensor, beam][:, None],
+            lidar.max_range,
         )
         if len(hits):
             self.policy.sense(hits)
@@ -101,8 +129,8 @@ class ParticlePredictor:
     @property
     def front(self) -> np.ndarray:
         """x̂_g(N_k): the mean position of the newest period (2,) m."""
-        return self.history[-1].mean(axis=0)
+        return self._means[-1]
 
     def trajectory(self) -> tuple[np.ndarray, np.ndarray]:
         """V_g: mean positions (k, 2) m and their times t_p (k,) s."""
-        return np.array([p.mean(axis=0) for p in self.history]), np.array(self.times)
+        return np.array(self._means), np.array(self.times)

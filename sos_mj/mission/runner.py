@@ -102,6 +102,8 @@ class MissionContext:
     cycle: int = 0
     end_request: tuple[Outcome, str] | None = None
     overlay: OverlayFrame | None = None  # what a video shows of the strategy; set each cycle
+    # whether anyone watches (a video): strategies build ``overlay`` only then
+    overlay_wanted: bool = False
     # time series a strategy records for the JSON and the plots, name -> rows [t, ...]
     series: dict[str, list[list[float]]] = dataclasses.field(default_factory=dict)
     hold_ugv: bool = False  # a strategy keeps the UGV standing (UAV Explore's wait)
@@ -221,6 +223,7 @@ def run(
     goal = np.asarray(scen.info.goal)
     ctx.log_event("start", f"strategy {strategy.name}, timeout {timeout:.0f} s")
     if observer is not None:
+        ctx.overlay_wanted = True
         observer.start(ctx)
 
     poses: list[np.ndarray] = []

@@ -220,7 +220,8 @@ class Proposed:
             uav.fly(ctx, uav.xy(ctx))
         else:
             self._scout(ctx)
-        self._overlay(ctx)
+        if ctx.overlay_wanted:
+            self._overlay(ctx)
         uav.record_path(ctx)
 
     # ------------------------------------------------------------------ scouting
@@ -453,12 +454,13 @@ class UavExplore:
                 uav.set_state(ctx, UavState.DONE, "route handed over")
         uav.fly(ctx, self.target if uav.state is not UavState.DONE else uav.xy(ctx))
         uav.record_path(ctx)
-        ctx.overlay = OverlayFrame(
-            astar=self.route,
-            uav_state=uav.state.value,
-            known_map=uav.map.terrain(),
-            map_spec=uav.spec,
-        )
+        if ctx.overlay_wanted:
+            ctx.overlay = OverlayFrame(
+                astar=self.route,
+                uav_state=uav.state.value,
+                known_map=uav.map.terrain(),
+                map_spec=uav.spec,
+            )
 
     def _explore(self, ctx: MissionContext) -> None:
         uav = self.uav

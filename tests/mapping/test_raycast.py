@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from sos_mj.mapping.raycast import first_hits
+from sos_mj.mapping.raycast import beams_facing, first_hits
 from sos_mj.planning.grid import GridSpec
 
 
@@ -34,3 +34,35 @@ def test_hit_points_lie_in_occupied_cells_and_nothing_occupied_lies_before_them(
             cells = spec.world_to_cell(before)
             cells = cells[spec.in_bounds(cells)]
             assert not occupied[cells[:, 0], cells[:, 1]].any()
+
+
+def _cells_hit(occupied, spec, origins, angles, max_range):
+    hits = first_hits(occupied, spec, origins, angles, max_range)
+    return {tuple(c) for c in spec.world_to_cell(hits)} if len(hits) else set()
+
+
+def test_beams_facing_unseen_cells_find_every_unseen_cell_a_full_scan_finds():
+    """Fast path against the slow reference: cast only the beams facing unseen cells."""
+    rng = np.random.default_rng(3)
+    spec = GridSpec(origin=(-3.0, -3.0), res=0.1, shape=(60, 60))
+    for trial in range(10):
+        occupied = rng.random(spec.shape) < 0.03
+        occupied[:, 45 + trial] = True
+        unseen = occupied & (rng.random(spec.shape) < 0.5)
+        origins = rng.uniform(-2.5, 2.5, (16, 2))
+        beams = 90
+        angles = rng.uniform(-np.pi, np.pi, (16, 1)) + 2 * np.pi * np.arange(beams) / beams
+        full = _cells_hit(occupied, spec, origins, angles, 2.0)
+        targets = spec.cell_to_world(np.argwhere(unseen))
+        sensor, beam = beams_facing(origins, angles, targets, spec.res / np.sqrt(2), 2.0 + spec.res)
+        assert len(sensor) < 16 * beams  # it does skip beams
+        fast = _cells_hit(occupied, spec, origins[sensor], angles[sensor, beam][:, None], 2.0)
+        unseen_set = {tuple(c) for c in np.argwhere(unseen)}
+        assert full & unseen_set == fast & unseen_set
+        assert fast <= full
+
+
+def test_a_sensor_inside_a_target_disc_casts_every_beam():
+    angles = np.linspace(0, 2 * np.pi, 8, endpoint=False)[None]
+    sensor, beam = beams_facing(np.zeros((1, 2)), angles, np.array([[0.05, 0.0]]), 0.1, 2.0)
+    assert beam.tolist() == list(range(8)) and set(sensor.tolist()) == {0}
