@@ -49,9 +49,33 @@ def travel_time(path_cost: float, cruise: float) -> float:
     return path_cost / cruise
 
 
-def delta_x(predicted_time: float, optimal_cost: float, cruise: float) -> float:
-    """Δ_X = S_X(X̂) − S_X(X*) (eq. 13), in seconds."""
-    return predicted_time - travel_time(optimal_cost, cruise)
+def delta_x(predicted_cost: float, optimal_cost: float, cruise: float) -> float:
+    """Δ_X = S_X(X̂) − S_X(X*) (eq. 13), in seconds, from both routes' costs (m of floor).
+
+    Both routes are scored by the same utility, their terrain-weighted length at
+    cruise speed: the predicted route's simulated *time* would also count the
+    turns and accelerations that X*'s length leaves out, and that bias alone
+    would trigger reroutes onto routes no better than the UGV's own.
+    """
+    return travel_time(predicted_cost, cruise) - travel_time(optimal_cost, cruise)
+
+
+def polyline_cost(xy: np.ndarray, ct: np.ndarray, spec: GridSpec) -> float:
+    """Terrain-weighted length (m of plain floor) of a densely sampled polyline (k, 2) m.
+
+    Each piece costs its length over the C_t (ny, nx) of the cell under its
+    midpoint (1 off the grid); meant for the predicted mean path V_g, whose
+    points lie a few centimetres apart.
+    """
+    xy = np.asarray(xy, dtype=float)
+    if len(xy) < 2:
+        return 0.0
+    lengths = np.linalg.norm(np.diff(xy, axis=0), axis=1)
+    cells = spec.world_to_cell(0.5 * (xy[1:] + xy[:-1]))
+    inside = spec.in_bounds(cells)
+    c = np.ones(len(cells))
+    c[inside] = ct[cells[inside, 0], cells[inside, 1]]
+    return float((lengths / c).sum())
 
 
 def particles_in_hazard(positions: np.ndarray, hazard: np.ndarray, spec: GridSpec) -> np.ndarray:

@@ -92,6 +92,17 @@ class UgvParams:
         """m, obstacle inflation of the route planner: radius plus clearance."""
         return self.radius + self.clearance
 
+    @property
+    def terrain_reach(self) -> float:
+        """m, how far from a route a planner that knows the terrain looks for worse ground.
+
+        Radius plus clearance: the wheels reach the half width, and the robot
+        strays about the clearance from a straight line where one wheel drags
+        in mud. The UGV itself never senses terrain; the UAV and the ideal
+        baseline plan with this.
+        """
+        return self.radius + self.clearance
+
 
 @dataclasses.dataclass(frozen=True)
 class UgvCommand:

@@ -229,16 +229,21 @@ class OccupancyMap:
         unknown_cost: float = 1.0,
         water_impassable: bool = True,
         water_inflate: float = 0.0,
+        terrain_reach: float = 0.0,
     ) -> np.ndarray:
         """Cost per metre travelled (ny, nx) float, in metres of plain floor per metre.
 
-        1 / C_t on known ground (1 on plain floor, more on mud); ``unknown_cost``
-        on unknown cells (1.0: plan optimistically through the unknown); inf on
-        obstacles grown by ``inflate`` m and, if ``water_impassable``, on water
-        grown by ``water_inflate`` m. Travel time over a cell is its cost times
-        the distance over the UGV's top speed.
+        1 / C_t on known ground (1 on plain floor, more on mud), taken as the
+        worst within ``terrain_reach`` m of the cell (the robot is as slow as
+        its slowest wheel, so a route along a mud edge pays for the mud under
+        its outer wheel); ``unknown_cost`` on unknown cells (1.0: plan
+        optimistically through the unknown); inf on obstacles grown by
+        ``inflate`` m and, if ``water_impassable``, on water grown by
+        ``water_inflate`` m. Travel time over a cell is its cost times the
+        distance over the UGV's top speed.
         """
-        cost = np.where(self.occupancy == UNKNOWN, unknown_cost, 1.0 / self.ct)
+        terrain = _worst_within(1.0 / self.ct, terrain_reach, self.spec.res)
+        cost = np.where(self.occupancy == UNKNOWN, unknown_cost, terrain)
         cost[self.obstacle_mask(inflate)] = np.inf
         if water_impassable:
             cost[self.hazard_mask(water_inflate)] = np.inf
@@ -320,3 +325,13 @@ def _inflate(mask: np.ndarray, radius: float, res: float) -> np.ndarray:
     dist = ndimage.distance_transform_edt(~mask, sampling=res)
     # The slack keeps cells at exactly ``radius`` in despite rounding in the transform.
     return dist <= radius + 1e-9 * res
+
+
+def _worst_within(values: np.ndarray, radius: float, res: float) -> np.ndarray:
+    """Each cell's largest value over the cells whose centres lie within ``radius`` m."""
+    r = int(np.floor(radius / res + 1e-9))
+    if r < 1:
+        return values.copy()
+    i, j = np.mgrid[-r : r + 1, -r : r + 1]
+    disc = (i * i + j * j) * res * res <= radius * radius + 1e-9 * res
+    return ndimage.grey_dilation(values, footprint=disc, mode="nearest")

@@ -2,7 +2,8 @@
 
 ``ugv_alone``  the UGV with only its own LiDAR and frontier navigation (Fig. 1(a)).
 ``ideal``      the UGV handed, at the start, waypoints of the best route on the
-               ground-truth map: A* with cost 1/C_t on mud, water impassable,
+               ground-truth map: A* with cost 1/C_t on mud (the worst within
+               the UGV's terrain reach of each cell), water impassable,
                obstacles inflated, the eq. 12 heuristic, then line-of-sight
                smoothing to a few waypoints (the lower bound the paper compares with).
 
@@ -73,7 +74,10 @@ class Ideal:
         info, spec = ctx.scenario.info, ctx.ugv.map.spec
         inflate = rosbot.RADIUS + self.params.clearance
         cost = rasterise(info, spec).cost_map(
-            inflate=inflate, water_impassable=True, water_inflate=inflate
+            inflate=inflate,
+            water_impassable=True,
+            water_inflate=inflate,
+            terrain_reach=ctx.config.ugv.terrain_reach,
         )
         start, goal = np.asarray(info.start[:2]), np.asarray(info.goal)
         path = astar.plan(cost, spec, start, goal, snap_radius=self.params.snap_radius)

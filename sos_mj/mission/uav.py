@@ -36,6 +36,7 @@ from sos_mj.agents.uav import (
     delta_x,
     first_unknown,
     particles_in_hazard,
+    polyline_cost,
 )
 from sos_mj.agents.ugv import steer
 from sos_mj.mapping.grid import OCCUPIED, OccupancyMap
@@ -62,7 +63,9 @@ class ProposedParams:
     camera_backend: str = "ray"  # GL-free and deterministic; "render" uses EGL
     mppi: mppi.MPPIParams = mppi.MPPIParams(n_samples=64, n_iter=2, sigma=0.15)
     mppi_horizon: float = 4.0  # s, T_H
-    mppi_budget_s: float = 2.0  # s of wall time for one refinement
+    # s of wall time for one refinement; None runs all n_iter iterations, which keeps
+    # a mission bit-identical per seed on any machine (a wall-clock cut would not)
+    mppi_budget_s: float | None = None
 
 
 class Radio:
@@ -99,6 +102,7 @@ class _Uav:
         self.state = UavState.PARTICLE_FOLLOW
         self._frame_every = max(1, int(round(ctx.config.control_rate / params.camera.rate)))
         self.inflate = ctx.config.ugv.inflate + params.uav.clearance
+        self.terrain_reach = ctx.config.ugv.terrain_reach
         self.delivered: np.ndarray | None = None
 
     # -- flying and seeing
@@ -124,10 +128,12 @@ class _Uav:
 
     # -- routes on the UAV's map
     def cost(self, unknown_cost: float = 1.0) -> np.ndarray:
-        cost = self.map.cost_map(
-            inflate=self.inflate, unknown_cost=unknown_cost, water_inflate=self.inflate
+        return self.map.cost_map(
+            inflate=self.inflate,
+            unknown_cost=unknown_cost,
+            water_inflate=self.inflate,
+            terrain_reach=self.terrain_reach,
         )
-        return cost
 
     def route(self, start, goal, unknown_cost: float = 1.0) -> tuple[np.ndarray, float] | None:
         """Smoothed route (k, 2) from ``start`` to ``goal`` and its cost (m of floor)."""
@@ -306,7 +312,9 @@ class Proposed:
         if planned is None:
             return
         self.optimal, cost = planned
-        dx = delta_x(traj_t[-1] - r.time, cost, ctx.config.ugv.cruise_speed)
+        ahead = traj_xy[np.searchsorted(traj_t, r.time) :]
+        predicted = polyline_cost(np.vstack([r.point, ahead]), uav.map.ct, uav.spec)
+        dx = delta_x(predicted, cost, ctx.config.ugv.cruise_speed)
         ctx.series.setdefault("delta_x", []).append([ctx.world.time, dx])
         fired = self.trigger.update(dx)
         if fired:
@@ -384,9 +392,7 @@ class Proposed:
     def _refine(self, ctx: MissionContext, route: np.ndarray) -> np.ndarray:
         """MPPI (eq. 16–21) on MuJoCo rollouts of the UGV tracking perturbed waypoints."""
         state = (*ctx.world.ugv_state(), ctx.world.command)  # read within r_c
-        self.mppi_route = self.refiner.refine(
-            self.uav.map, state, route, self.params.mppi_budget_s
-        )
+        self.mppi_route = self.refiner.refine(self.uav.map, state, route, self.params.mppi_budget_s)
         return self.mppi_route
 
     def _reseed(self, ctx: MissionContext) -> None:

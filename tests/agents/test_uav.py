@@ -1,0 +1,29 @@
+"""The UAV's pure decisions: the utility S_X and the improvement Δ_X of eq. 13."""
+
+import numpy as np
+
+from sos_mj.agents.uav import delta_x, polyline_cost
+from sos_mj.planning.grid import GridSpec
+
+SPEC = GridSpec(origin=(0.0, 0.0), res=0.1, shape=(20, 40))
+
+
+def test_polyline_cost_is_length_on_floor_and_length_over_ct_on_mud():
+    ct = np.ones(SPEC.shape)
+    ct[:, 20:] = 0.5  # mud for x >= 2 m
+    line = np.column_stack([np.linspace(0.05, 3.95, 391), np.full(391, 1.0)])
+    # 1.95 m of floor and 1.95 m of mud at C_t = 0.5 (midpoints decide the cell)
+    assert np.isclose(polyline_cost(line, ct, SPEC), 1.95 + 1.95 / 0.5, atol=0.02)
+    assert polyline_cost(line[:1], ct, SPEC) == 0.0
+
+
+def test_delta_x_is_zero_for_the_same_route_and_the_saved_seconds_otherwise():
+    ct = np.ones(SPEC.shape)
+    straight = np.column_stack([np.linspace(0.5, 3.5, 61), np.full(61, 1.0)])
+    detour = np.vstack([straight[:1], [[2.0, 1.9]], straight[-1:]])
+    dense = np.vstack([np.linspace(a, b, 30) for a, b in zip(detour[:-1], detour[1:], strict=True)])
+    cost_straight = polyline_cost(straight, ct, SPEC)
+    assert delta_x(cost_straight, 3.0, 0.5) == np.float64(cost_straight - 3.0) / 0.5
+    assert abs(delta_x(cost_straight, 3.0, 0.5)) < 1e-9
+    gain = delta_x(polyline_cost(dense, ct, SPEC), 3.0, 0.5)
+    assert np.isclose(gain, (2 * np.hypot(1.5, 0.9) - 3.0) / 0.5, atol=1e-6)
