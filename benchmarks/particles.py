@@ -114,8 +114,14 @@ def main() -> None:
     print(f"ratio engine / rollout    {ratio:10.2f}    target >= 0.9: {_verdict(ratio >= 0.9)}")
     ms = mppi_refinement_ms()
     print(f"MPPI 256 x 2 s, 1 iter    {ms:10.0f} ms     target <= 150 ms: {_verdict(ms <= 150)}")
+    # what the same 256 x 400 steps cost at the raw rollout rate: the physics alone
+    floor = 256 * int(round(2.0 / engine.params.timestep)) / raw * 1e3
+    print(f"  its MuJoCo steps alone  {floor:10.0f} ms     MPPI / steps alone: {ms / floor:.2f}")
     rtf = run_mission(FIG1, "proposed", seed=0).realtime_factor
     print(f"proposed on fig1 RTF      {rtf:10.2f} x    target >= 10x: {_verdict(rtf >= 10)}")
+    # the same world and UGV without the UAV's brain: a ceiling for any UAV strategy
+    alone = run_mission(FIG1, "ugv_alone", seed=0).realtime_factor
+    print(f"  ugv_alone on fig1 RTF   {alone:10.2f} x    (the world and UGV only)")
 
 
 def _verdict(met: bool) -> str:

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import ndimage
 
-from sos_mj.agents.ugv import UgvParams, _edge_band, steer
+from sos_mj.agents.ugv import UgvParams, _edge_band, blocks_waypoints, drop_reach, steer
 from sos_mj.mapping.grid import OCCUPIED, OccupancyMap
 from sos_mj.planning.grid import GridSpec
 from sos_mj.planning.navfield import cost_to_go, descent_paths
@@ -49,17 +49,35 @@ class ParticlePolicy:
         self._cost_now: np.ndarray | None = None
         self._edge = _edge_band(spec, params.inflate)
 
-    def sense(self, hits_xy: np.ndarray) -> bool:
-        """Add LiDAR hit points (k, 2) m of any particle; True if the map changed."""
+    def sense(self, hits_xy: np.ndarray, xy: np.ndarray | None = None) -> bool:
+        """Add LiDAR hit points (k, 2) m of any particle; True if the map changed.
+
+        xy: every particle's position (n, 2) m; when given, particles whose
+        waypoint path the new cells cross give up their waypoints for the goal,
+        as the UGV does (:meth:`UgvAgent.observe_scan`).
+        """
         cells = self.spec.world_to_cell(np.asarray(hits_xy, dtype=float).reshape(-1, 2))
         cells = cells[self.spec.in_bounds(cells)]
-        new = cells[~self.obstacles[cells[:, 0], cells[:, 1]]]
+        new = np.unique(cells[~self.obstacles[cells[:, 0], cells[:, 1]]], axis=0)
         if len(new) == 0:
             return False
         self.obstacles[new[:, 0], new[:, 1]] = True
         self._fields.clear()
         self._cost_now = None
+        if xy is not None:
+            self._drop_blocked(self.spec.cell_to_world(new), np.asarray(xy, dtype=float))
         return True
+
+    def _drop_blocked(self, centres: np.ndarray, xy: np.ndarray) -> None:
+        """The UGV's rule (:func:`blocks_waypoints`), per particle still tracking waypoints."""
+        targets = self._targets(xy)
+        if self.waypoints is None or len(self.waypoints) == 0:
+            return
+        reach = drop_reach(self.params, self.spec.res)
+        for i in np.flatnonzero(targets >= 0):
+            left = self.waypoints[targets[i] :]
+            if blocks_waypoints(centres, xy[i], left, self.goal, reach, self.params):
+                self._dropped[i] = True
 
     def __call__(self, poses: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         targets = self._targets(poses[:, :2])
@@ -98,6 +116,7 @@ class ParticlePolicy:
             return np.full(len(xy), -1)
         if self._next is None or len(self._next) != len(xy):
             self._next = np.zeros(len(xy), dtype=int)
+            self._dropped = np.zeros(len(xy), dtype=bool)
         last = len(self.waypoints) - 1
         for _ in range(len(self.waypoints)):
             at = self.waypoints[np.minimum(self._next, last)]
@@ -107,7 +126,7 @@ class ParticlePolicy:
             if not passed.any():
                 break
             self._next = self._next + passed
-        return np.where(self._next >= last, -1, self._next)
+        return np.where((self._next >= last) | self._dropped, -1, self._next)
 
     def _field(self, key: int) -> np.ndarray:
         if key not in self._fields:

@@ -11,6 +11,7 @@ import enum
 
 import numpy as np
 
+from sos_mj.agents.ugv import distance_to_polyline
 from sos_mj.planning.grid import GridSpec
 
 
@@ -42,6 +43,16 @@ class UavParams:
     horizon: float = 60.0  # s, longest prediction ahead of the UGV
     max_waypoints: int = 32  # what one message may carry
     clearance: float = 0.1  # m, extra margin of delivered routes from obstacles and water
+    # Optimal Path Check before a rendezvous: fly over the unmapped cells within the
+    # first path_check_reach m of the route about to be handed over, for path_check_s at most
+    path_check_reach: float = 6.0  # m, two camera footprints
+    path_check_s: float = 4.0  # s
+    # s: at a fork the check ends this long before the UAV could no longer reach x_c
+    # ahead of the UGV (speeding up, turning, finding it by sight)
+    meet_margin_s: float = 2.0
+    # s between predictions replayed from the last meeting (a replay costs every period
+    # since then; the camera maps a wall across the waypoints over several frames)
+    replay_every: float = 2.0
 
 
 def travel_time(path_cost: float, cruise: float) -> float:
@@ -87,8 +98,13 @@ def particles_in_hazard(positions: np.ndarray, hazard: np.ndarray, spec: GridSpe
     return out
 
 
-def first_unknown(path_xy: np.ndarray, known: np.ndarray, spec: GridSpec) -> np.ndarray | None:
-    """The first point (2,) of a polyline (k, 2) over an unobserved cell, or None."""
+def first_unknown(
+    path_xy: np.ndarray, known: np.ndarray, spec: GridSpec, within: float = np.inf
+) -> np.ndarray | None:
+    """The first point (2,) of a polyline (k, 2) over an unobserved cell, or None.
+
+    Only the first ``within`` m along the polyline are searched.
+    """
     path_xy = np.asarray(path_xy, dtype=float)
     if len(path_xy) < 2:
         return None
@@ -102,11 +118,27 @@ def first_unknown(path_xy: np.ndarray, known: np.ndarray, spec: GridSpec) -> np.
         ]
         + [path_xy[-1:]]
     )
+    along = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))])
+    points = points[along <= within]
     cells = spec.world_to_cell(points)
     inside = spec.in_bounds(cells)
     unknown = np.zeros(len(points), dtype=bool)
     unknown[inside] = ~known[cells[inside, 0], cells[inside, 1]]
     return points[np.argmax(unknown)] if unknown.any() else None
+
+
+def keeps_clearance(
+    obstacles: np.ndarray, candidate: np.ndarray, reference: np.ndarray, need: float
+) -> bool:
+    """Whether a polyline (k, 2) m stays ``need`` m from obstacle points (n, 2) m.
+
+    Where the ``reference`` polyline already runs closer, matching its
+    clearance is enough: a refinement may not make a route tighter.
+    """
+    if len(obstacles) == 0:
+        return True
+    need = min(need, float(distance_to_polyline(obstacles, reference).min()))
+    return bool(distance_to_polyline(obstacles, candidate).min() >= need)
 
 
 def cap_waypoints(waypoints: np.ndarray, limit: int) -> np.ndarray:

@@ -217,16 +217,10 @@ class UgvAgent:
             self._route = None
 
     def _crosses_waypoints(self, xy, cells: np.ndarray) -> bool:
-        """Whether obstacle cells (k, 2) lie within the robot's radius of the remaining waypoints.
-
-        The radius, not the planner's inflation: the waypoints come from a map
-        the UGV does not have, and an obstacle only "crosses" the path if the
-        robot would hit it there; half a cell allows for the cells' size.
-        """
-        polyline = np.vstack([np.asarray(xy, dtype=float)[None, :2], self.waypoints])
+        """Whether obstacle cells (k, 2) block the waypoints left (:func:`blocks_waypoints`)."""
         centres = self.map.spec.cell_to_world(cells)
-        reach = self.params.radius + 0.5 * self.map.spec.res
-        return bool((_distance_to_polyline(centres, polyline) < reach).any())
+        reach = drop_reach(self.params, self.map.spec.res)
+        return blocks_waypoints(centres, xy, self.waypoints, self.goal, reach, self.params)
 
     # ------------------------------------------------------------------ route planning
 
@@ -386,7 +380,35 @@ def _points_along(route: np.ndarray, xy: np.ndarray, lookahead: float, n: int) -
     return np.stack([x, y], axis=-1)
 
 
-def _distance_to_polyline(points: np.ndarray, polyline: np.ndarray) -> np.ndarray:
+def drop_reach(params: UgvParams, res: float) -> float:
+    """m: how near the waypoint path an obstacle cell's centre blocks it.
+
+    The radius, not the planner's inflation: the waypoints come from a map the
+    UGV does not have, and an obstacle only "crosses" the path if the robot
+    would hit it there; half a cell allows for the cells' size.
+    """
+    return params.radius + 0.5 * res
+
+
+def blocks_waypoints(
+    centres: np.ndarray, xy, waypoints: np.ndarray, goal: np.ndarray, reach: float, params
+) -> bool:
+    """Whether obstacle points (k, 2) m lie within ``reach`` of the path xy → waypoints (m, 2).
+
+    The UGV's rule for giving up its waypoints. The leg into x_d is left out:
+    driving it is what the *Final Goal* state does anyway, so an obstacle there
+    is no reason to give up the waypoints before it.
+    """
+    waypoints = np.asarray(waypoints, dtype=float).reshape(-1, 2)
+    if len(waypoints) and np.linalg.norm(waypoints[-1] - goal) <= params.goal_tolerance:
+        waypoints = waypoints[:-1]
+    if len(waypoints) == 0 or len(centres) == 0:
+        return False
+    polyline = np.vstack([np.asarray(xy, dtype=float)[None, :2], waypoints])
+    return bool((distance_to_polyline(centres, polyline) < reach).any())
+
+
+def distance_to_polyline(points: np.ndarray, polyline: np.ndarray) -> np.ndarray:
     """Distance (n,) m from each point (n, 2) to the polyline (k, 2)."""
     if len(polyline) == 1:
         return np.linalg.norm(points - polyline[0], axis=1)

@@ -72,6 +72,8 @@ class ParticlePredictor:
         waypoints: np.ndarray | None = None,
     ) -> None:
         """Restart from the UGV's true state, map and waypoints at simulated ``time``."""
+        self._seed = (time, qpos.copy(), qvel.copy(), np.array(command), ugv_obstacles, waypoints)
+        self.waypoints = None if waypoints is None else np.asarray(waypoints, dtype=float)
         self.engine.reseed(qpos, qvel, command)
         self.policy = ParticlePolicy(
             self.spec, ugv_obstacles, self.goal, waypoints, self.ugv_params
@@ -81,6 +83,16 @@ class ParticlePredictor:
         self.history = [self.engine.positions()]
         self._means = [self.history[0].mean(axis=0)]
         self._sense()
+
+    def replay(self, until: float) -> None:
+        """Predict again from the last reseed, in today's belief, up to simulated ``until``.
+
+        For when the belief has gained something the particles drove past
+        before it was mapped (an obstacle across the waypoints they track).
+        """
+        self.reseed(*self._seed)
+        while self.times[-1] < until - 1e-9:
+            self.step()
 
     def step(self) -> np.ndarray:
         """Advance one control period; positions (n, 2)."""
@@ -124,7 +136,7 @@ class ParticlePredictor:
             lidar.max_range,
         )
         if len(hits):
-            self.policy.sense(hits)
+            self.policy.sense(hits, self.engine.positions())
 
     @property
     def front(self) -> np.ndarray:

@@ -35,10 +35,11 @@ from sos_mj.agents.uav import (
     cap_waypoints,
     delta_x,
     first_unknown,
+    keeps_clearance,
     particles_in_hazard,
     polyline_cost,
 )
-from sos_mj.agents.ugv import steer
+from sos_mj.agents.ugv import blocks_waypoints, drop_reach, steer
 from sos_mj.mapping.grid import OCCUPIED, OccupancyMap
 from sos_mj.mission.overlay import OverlayFrame
 from sos_mj.mission.prediction import ParticlePredictor, PredictionParams
@@ -142,8 +143,12 @@ class _Uav:
         if path is None:
             return None
         xy = smoothing.smooth_path(cost, self.spec, path.xy)
+        # A* may snap either end onto a passable cell: the stubs to the true ends
+        # count as plain floor, where a segment into an inflated cell would cost inf
+        total = smoothing.path_cost_world(cost, self.spec, xy)
+        total += np.linalg.norm(xy[0] - start) + np.linalg.norm(xy[-1] - goal)
         xy[0], xy[-1] = start, goal
-        return xy, smoothing.path_cost_world(cost, self.spec, xy)
+        return xy, float(total)
 
     def known(self) -> np.ndarray:
         return self.map.observed
@@ -205,10 +210,14 @@ class Proposed:
             p.mppi_horizon,
             np.random.default_rng(ctx.rng.integers(2**32)),
         )
+        self._occupied = np.zeros(self.uav.spec.shape, dtype=bool)  # mapped obstacles so far
+        self._replay_due, self._last_replay = False, -np.inf
         self.trigger = SelfTrigger(TriggerParams(p.uav.delta_x, p.uav.delta_m, p.uav.delta_t))
         self.checkpoint: np.ndarray | None = None
         self.hazard_seen = False
         self.split_seen = False
+        self.fork_judged = False  # the current split was weighed (event trigger or harmless)
+        self._meet_after_check: str | None = None  # why the UAV will meet the UGV after a check
         self.pending: np.ndarray | None = None  # X* waiting to be delivered
         self.mppi_route: np.ndarray | None = None
         self.rendezvous = None
@@ -219,9 +228,21 @@ class Proposed:
         uav = self.uav
         changed = uav.look(ctx)
         if changed:
-            self.predictor.set_belief(uav.map.occupancy == OCCUPIED, uav.map.ct)
+            occupied = uav.map.occupancy == OCCUPIED
+            fresh = occupied & ~self._occupied
+            self._occupied = occupied
+            self.predictor.set_belief(occupied, uav.map.ct)
+            if fresh.any() and self._crosses_prediction_waypoints(fresh, ctx.config.ugv):
+                self._replay_due = True
+        if self._replay_due and ctx.world.time >= self._last_replay + self.params.uav.replay_every:
+            ctx.log_event("replay", "a newly mapped obstacle crosses the UGV's waypoints")
+            self.predictor.replay(ctx.world.time)
+            self._checked = 0
+            self._replay_due, self._last_replay = False, ctx.world.time
         if uav.state is UavState.RENDEZVOUS:
             self._fly_to_meet(ctx)
+        elif self._meet_after_check:
+            self._check_then_meet(ctx)
         elif uav.state is UavState.DONE:
             uav.fly(ctx, uav.xy(ctx))
         else:
@@ -308,13 +329,16 @@ class Proposed:
         if ctx.cycle % up.compare_every:
             return
         r = self.rendezvous
-        planned = uav.route(r.point, traj_xy[-1])
-        if planned is None:
+        best, onward = uav.route(r.point, uav.goal), uav.route(traj_xy[-1], uav.goal)
+        if best is None or onward is None:
             return
-        self.optimal, cost = planned
+        self.optimal = best[0]
+        # S_X(X̂): the predicted path from x_r, then the best way on from its front;
+        # S_X(X*): the best route from x_r. Scoring both to x_d, not to the front,
+        # also counts a prediction that heads the wrong way (into a dead end).
         ahead = traj_xy[np.searchsorted(traj_t, r.time) :]
         predicted = polyline_cost(np.vstack([r.point, ahead]), uav.map.ct, uav.spec)
-        dx = delta_x(predicted, cost, ctx.config.ugv.cruise_speed)
+        dx = delta_x(predicted + onward[1], best[1], ctx.config.ugv.cruise_speed)
         ctx.series.setdefault("delta_x", []).append([ctx.world.time, dx])
         fired = self.trigger.update(dx)
         if fired:
@@ -322,11 +346,48 @@ class Proposed:
                 "self_trigger", f"ΔX = {dx:.1f} s below its peak {self.trigger.delta_max:.1f} s"
             )
             self._prepare(ctx, "self trigger")
-        elif self.split_seen and np.linalg.norm(self.checkpoint - r.point) < up.delta_t:
-            ctx.log_event("event_trigger", f"‖x_c − x_r‖ < δ_t at a fork ({_fmt(r.point)})")
-            self._prepare(ctx, "event trigger (fork)", along=traj_xy)
+        elif (
+            self.split_seen
+            and not self.fork_judged
+            and np.linalg.norm(self.checkpoint - r.point) < up.delta_t
+        ):
+            self._judge_fork(ctx, traj_t, labels)
         elif self._predicted_reaches_goal(traj_xy) and dx <= up.delta_x:
             uav.set_state(ctx, UavState.DONE, "the UGV is on a safe, efficient route")
+
+    def _judge_fork(self, ctx: MissionContext, traj_t, labels) -> None:
+        """Event trigger at a fork, unless every branch is about as good as X*.
+
+        Particles part around any obstacle, and most such forks rejoin. The
+        UGV's expected travel over the branches (each branch's mean path from
+        x_r, then the UAV's best route on from its end, weighted by the share of
+        particles on it) is compared with X* from x_r to the goal: only a fork
+        that may cost the UGV more than δ_X is worth a rendezvous. A split of
+        particles that track the UAV's own waypoints always is: some of them
+        left the route it vouched for.
+        """
+        uav, r = self.uav, self.rendezvous
+        self.fork_judged = True
+        if self.predictor.waypoints is not None:
+            ctx.log_event("event_trigger", f"‖x_c − x_r‖ < δ_t at a fork ({_fmt(r.point)})")
+            self._prepare(ctx, "event trigger (fork off the delivered route)")
+            return
+        best = uav.route(r.point, uav.goal)
+        k0 = int(np.searchsorted(traj_t, r.time))
+        history = np.stack(self.predictor.history[k0:])  # (K, n, 2)
+        expected = 0.0
+        for label in np.unique(labels):
+            mine = labels == label
+            branch = history[:, mine].mean(axis=1)
+            on = uav.route(branch[-1], uav.goal)
+            leg = polyline_cost(np.vstack([r.point, branch]), uav.map.ct, uav.spec)
+            expected += mine.mean() * (leg + (np.inf if on is None else on[1]))
+        gain = np.inf if best is None else delta_x(expected, best[1], ctx.config.ugv.cruise_speed)
+        if best is not None and gain <= self.params.uav.delta_x:
+            ctx.log_event("fork_harmless", f"branches within δ_X of X* (ΔX = {gain:.1f} s)")
+            return
+        ctx.log_event("event_trigger", f"‖x_c − x_r‖ < δ_t at a fork ({_fmt(r.point)})")
+        self._prepare(ctx, "event trigger (fork)")
 
     def _predicted_reaches_goal(self, traj_xy) -> bool:
         return bool(np.linalg.norm(traj_xy[-1] - self.uav.goal) < 0.5)
@@ -353,13 +414,51 @@ class Proposed:
                 uav.fly(ctx, self.checkpoint)
         if np.linalg.norm(self.checkpoint - self.rendezvous.point) < up.delta_t:
             ctx.log_event("event_trigger", f"‖x_c − x_r‖ < δ_t at {_fmt(self.rendezvous.point)}")
-            self._prepare(ctx, "event trigger (hazard)")
+            self._prepare(ctx, "event trigger (hazard)", check=False)
 
     # ------------------------------------------------------------------ rendezvous
 
-    def _prepare(self, ctx: MissionContext, why: str, along: np.ndarray | None = None) -> None:
-        self.uav.set_state(ctx, UavState.RENDEZVOUS, why)
-        self._along = along
+    def _prepare(self, ctx: MissionContext, why: str, check: bool = True) -> None:
+        """Triggered: Optimal Path Check of the route to hand over, then UGV Rendezvous.
+
+        A hazard's safe route is checked before its event trigger fires, and the
+        UGV is closing on the hazard then: it goes straight to the rendezvous.
+        """
+        self._meet_after_check = why
+        self._check_until = ctx.world.time + (self.params.uav.path_check_s if check else 0.0)
+        self._meet_at = self.checkpoint if self.split_seen and check else None
+        self._check_then_meet(ctx)
+
+    def _check_then_meet(self, ctx: MissionContext) -> None:
+        """Fly over the first unmapped point near the start of the route the UGV will get.
+
+        The route runs from where the UGV is predicted now to the goal; once its
+        first ``path_check_reach`` m are mapped (or the check's time is up) the
+        UAV goes to meet the UGV.
+        """
+        uav, up = self.uav, self.params.uav
+        traj_xy, traj_t = self.predictor.trajectory()
+        k = int(np.clip(np.searchsorted(traj_t, ctx.world.time), 0, len(traj_xy) - 1))
+        planned = uav.route(traj_xy[k], uav.goal)
+        gap = None
+        if planned is not None and ctx.world.time < self._check_until and self._can_wait(ctx):
+            gap = first_unknown(planned[0], uav.known(), uav.spec, up.path_check_reach)
+        if gap is not None:
+            uav.set_state(ctx, UavState.OPTIMAL_PATH_CHECK, f"unknown cells at {_fmt(gap)}")
+            uav.fly(ctx, gap)
+            return
+        uav.set_state(ctx, UavState.RENDEZVOUS, self._meet_after_check)
+        self._meet_after_check = None
+
+    def _can_wait(self, ctx: MissionContext) -> bool:
+        """At a fork: whether the UAV could still reach x_c before the UGV is predicted there."""
+        if self._meet_at is None:
+            return True
+        traj_xy, traj_t = self.predictor.trajectory()
+        near = np.linalg.norm(traj_xy - self._meet_at, axis=1) < self.params.uav.comm_radius
+        arrival = traj_t[np.argmax(near)] if near.any() else traj_t[-1]
+        flight = np.linalg.norm(self.uav.xy(ctx) - self._meet_at) / self.params.uav.speed
+        return bool(ctx.world.time + flight + self.params.uav.meet_margin_s < arrival)
 
     def _fly_to_meet(self, ctx: MissionContext) -> None:
         """Fly to where the UGV is predicted now, or straight at it once the camera sees it."""
@@ -386,7 +485,7 @@ class Proposed:
                 ctx.log_event("delivery", f"{len(uav.delivered)} waypoints within r_c")
         self._reseed(ctx)
         self.trigger.reset()
-        self.hazard_seen = self.split_seen = False
+        self.hazard_seen = self.split_seen = self.fork_judged = False
         uav.set_state(ctx, UavState.PARTICLE_FOLLOW, "waypoints delivered")
 
     def _refine(self, ctx: MissionContext, route: np.ndarray) -> np.ndarray:
@@ -394,6 +493,20 @@ class Proposed:
         state = (*ctx.world.ugv_state(), ctx.world.command)  # read within r_c
         self.mppi_route = self.refiner.refine(self.uav.map, state, route, self.params.mppi_budget_s)
         return self.mppi_route
+
+    def _crosses_prediction_waypoints(self, fresh: np.ndarray, ugv_params) -> bool:
+        """Whether new obstacle cells (ny, nx) lie where the UGV would drop its waypoints."""
+        waypoints = self.predictor.waypoints
+        if waypoints is None:
+            return False
+        return blocks_waypoints(
+            self.uav.spec.cell_to_world(np.argwhere(fresh)),
+            self.predictor.history[0].mean(axis=0),  # where the UGV was when it got them
+            waypoints,
+            self.uav.goal,
+            drop_reach(ugv_params, self.uav.spec.res),
+            ugv_params,
+        )
 
     def _reseed(self, ctx: MissionContext) -> None:
         world = ctx.world
@@ -530,7 +643,9 @@ class MppiRefiner:
     def cost(self, uav_map: OccupancyMap) -> mppi.WaypointCost:
         half_width = rosbot.FOOTPRINT_HALF[1]
         return mppi.WaypointCost.from_params(
-            _grid_lookup(uav_map.obstacle_mask(inflate=self.ugv_params.radius), self.spec),
+            # a rollout collides where the UGV's own planner would not go: within the
+            # radius plus its clearance of a mapped obstacle
+            _grid_lookup(uav_map.obstacle_mask(inflate=self.ugv_params.inflate), self.spec),
             _grid_lookup(uav_map.hazard_mask(inflate=half_width), self.spec),
             _grid_lookup(uav_map.ct, self.spec, fill=1.0),
             self.params,
@@ -541,7 +656,7 @@ class MppiRefiner:
         self.engine.set_belief(uav_map.occupancy == OCCUPIED, uav_map.ct)
         movable = mppi.horizon_mask(route, self.horizon * self.ugv_params.cruise_speed)
         movable[0] = movable[-1] = False  # the UGV's own position and x_d stay
-        return mppi.refine_waypoints(
+        refined = mppi.refine_waypoints(
             route,
             lambda sets: self.rollouts(sets, state),
             self.cost(uav_map),
@@ -550,6 +665,19 @@ class MppiRefiner:
             time_budget_s=budget,
             movable=movable,
         )
+        return refined if self._keeps_clear(uav_map, refined, route) else route
+
+    def _keeps_clear(self, uav_map: OccupancyMap, refined: np.ndarray, route: np.ndarray) -> bool:
+        """Whether the refined waypoints keep the clearance the UGV checks them against.
+
+        The UGV drops waypoints whose path passes within its drop reach of an
+        obstacle it sees (:func:`blocks_waypoints`); its LiDAR cells may lie a
+        cell beyond the camera's, so a refinement may not bring the path closer
+        than radius + one cell to a mapped obstacle, unless X* itself runs closer.
+        """
+        centres = self.spec.cell_to_world(np.argwhere(uav_map.occupancy == OCCUPIED))
+        need = self.ugv_params.radius + self.spec.res
+        return keeps_clearance(centres, refined, route, need)
 
 
 class _WaypointTracker:

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from sos_mj.agents.uav import delta_x, polyline_cost
+from sos_mj.agents.uav import delta_x, first_unknown, keeps_clearance, polyline_cost
 from sos_mj.planning.grid import GridSpec
 
 SPEC = GridSpec(origin=(0.0, 0.0), res=0.1, shape=(20, 40))
@@ -27,3 +27,23 @@ def test_delta_x_is_zero_for_the_same_route_and_the_saved_seconds_otherwise():
     assert abs(delta_x(cost_straight, 3.0, 0.5)) < 1e-9
     gain = delta_x(polyline_cost(dense, ct, SPEC), 3.0, 0.5)
     assert np.isclose(gain, (2 * np.hypot(1.5, 0.9) - 3.0) / 0.5, atol=1e-6)
+
+
+def test_first_unknown_searches_only_within_the_given_length():
+    known = np.ones(SPEC.shape, bool)
+    known[:, 30:] = False  # unmapped from x = 3 m
+    line = np.array([[0.5, 1.0], [3.95, 1.0]])
+    gap = first_unknown(line, known, SPEC)
+    assert gap is not None and 3.0 <= gap[0] < 3.05
+    assert first_unknown(line, known, SPEC, within=2.0) is None
+    assert first_unknown(line, known, SPEC, within=2.6) is not None
+
+
+def test_a_refinement_may_not_run_closer_to_an_obstacle_than_needed_or_than_x_star():
+    rock = np.array([[2.0, 1.0]])
+    route = np.array([[0.0, 0.5], [4.0, 0.5]])  # 0.5 m from the rock
+    assert keeps_clearance(rock, np.array([[0.0, 0.5], [2.0, 0.7], [4.0, 0.5]]), route, 0.25)
+    assert not keeps_clearance(rock, np.array([[0.0, 0.5], [2.0, 0.8], [4.0, 0.5]]), route, 0.25)
+    tight = np.array([[0.0, 0.9], [4.0, 0.9]])  # X* itself only 0.1 m off
+    assert keeps_clearance(rock, tight, tight, 0.25)
+    assert keeps_clearance(np.zeros((0, 2)), tight, route, 0.25)

@@ -168,6 +168,19 @@ def test_waypoints_then_new_obstacle_on_them_returns_to_final_goal():
     assert kinds.count("state") == 2 and "waypoints" in kinds and "detection" in kinds
 
 
+def test_an_obstacle_on_the_leg_into_the_goal_keeps_the_waypoints_before_it():
+    agent = agent_with(np.full(SPEC.shape, UNKNOWN, dtype=np.int8), goal=(4.0, 0.0))
+    origin = np.array([1.0, 2.0])
+    agent.receive_waypoints([[2.0, 2.0], [4.0, 0.0]])
+    # on the leg (2, 2) -> x_d, which Final Goal would drive just the same
+    agent.observe_scan(origin, *scan_with_hit_at(origin, [3.0, 1.0]), max_range=2.0)
+    assert agent.state is UgvState.WAYPOINT_TRACKING
+    np.testing.assert_allclose(agent.target(), [2.0, 2.0])
+    # on the leg towards (2, 2) it still counts
+    agent.observe_scan(origin, *scan_with_hit_at(origin, [1.5, 2.05]), max_range=2.0)
+    assert agent.state is UgvState.FINAL_GOAL
+
+
 def test_waypoints_are_passed_in_order():
     agent = agent_with(np.full(SPEC.shape, FREE, dtype=np.int8), goal=(4.0, 0.0))
     agent.receive_waypoints([[-2.0, 0.0], [0.0, 1.0], [4.0, 0.0]])

@@ -244,3 +244,19 @@ def test_spec_for_bounds_snaps_outward_to_the_lattice():
     assert spec.origin == pytest.approx((-1.1, 0.2))
     assert spec.shape == (8, 31)
     assert spec_for_bounds((0.0, 0.3, 0.0, 0.7), 0.1).shape == (7, 3)  # 0.3 / 0.1 rounds off
+
+
+def test_terrain_reach_charges_each_cell_the_worst_ct_within_reach():
+    """A route along a mud edge pays for the mud under its outer wheel."""
+    spec = GridSpec(origin=(0.0, 0.0), res=RES, shape=(9, 9))
+    m = OccupancyMap(spec)
+    every = np.argwhere(np.ones(spec.shape, bool))
+    m.integrate_classes(every, [Terrain.FREE] * len(every))
+    m.integrate_classes(np.array([[4, 4]]), [Terrain.MUD], ct=[0.5])
+    plain = m.cost_map()
+    assert plain[4, 5] == 1.0 and plain[4, 4] == 2.0
+    reach = m.cost_map(terrain_reach=2 * RES)
+    near = np.hypot(*(np.argwhere(reach == 2.0) - [4, 4]).T)
+    assert near.max() <= 2 + 1e-9 and (reach == 2.0).sum() == 13  # the cells of a radius-2 disc
+    assert reach[4, 7] == 1.0 and reach[2, 2] == 1.0  # 3 and 2√2 cells away
+    assert np.array_equal(m.cost_map(terrain_reach=0.05), plain)  # under a cell: no reach
