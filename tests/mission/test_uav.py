@@ -96,3 +96,11 @@ def test_fork_split_is_detected_before_the_ugv_reaches_the_fork():
     at_fork = traj[np.argmax(traj[:, 1] >= -1.0 - 0.3), 0]  # block's west face less a margin
     assert split < at_fork
     assert result.outcome == "reached" and result.hazard_entries == 0
+
+
+def test_proposed_same_seed_same_json_apart_from_wall_time():
+    """Particles, MPPI, triggers and replays draw only on the mission's seed."""
+    runs = [mission("fig10_hazard", Proposed(), seed=4)[0].to_json_dict() for _ in range(2)]
+    for d in runs:
+        del d["wall_time_s"], d["realtime_factor"]
+    assert runs[0] == runs[1]
