@@ -101,7 +101,7 @@ class UgvParams:
         in mud. The UGV itself never senses terrain; the UAV and the ideal
         baseline plan with this.
         """
-        return self.radius + self.clearance
+        return self.inflate
 
 
 @dataclasses.dataclass(frozen=True)

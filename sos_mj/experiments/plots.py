@@ -134,29 +134,11 @@ def plot_paths(result, info: ScenarioInfo, out: str | Path) -> Path:
         ax.plot(uav[:, 1], uav[:, 2], color="#17becf", lw=1.2, ls="--", label="UAV")
     reroutes = event_times(result, ("waypoints",)).get("waypoints", [])
     if reroutes:
-        pts = _ugv_at(traj, reroutes)
-        ax.scatter(
-            pts[:, 0],
-            pts[:, 1],
-            marker="D",
-            s=40,
-            color="#2ca02c",
-            zorder=5,
-            edgecolor="k",
-            label="reroute",
-        )
+        style = dict(marker="D", s=40, color="#2ca02c", zorder=5, label="reroute")
+        _mark_ugv_at(ax, traj, reroutes, **style)
     for kind, times in event_times(result, TRIGGER_EVENTS).items():
-        pts = _ugv_at(traj, times)
-        ax.scatter(
-            pts[:, 0],
-            pts[:, 1],
-            marker="*",
-            s=90,
-            color="#d62728",
-            zorder=6,
-            edgecolor="k",
-            label=kind.replace("_", " "),
-        )
+        label = kind.replace("_", " ")
+        _mark_ugv_at(ax, traj, times, marker="*", s=90, color="#d62728", zorder=6, label=label)
     ax.scatter(
         *info.start[:2], marker="o", s=60, color="#1f77b4", edgecolor="k", label="start", zorder=7
     )
@@ -172,6 +154,12 @@ def plot_paths(result, info: ScenarioInfo, out: str | Path) -> Path:
     )
     ax.legend(loc="upper left", fontsize=8, ncols=4, framealpha=0.8)
     return _save(fig, out)
+
+
+def _mark_ugv_at(ax, traj: np.ndarray, times: Sequence[float], **style) -> None:
+    """Markers where the UGV was at ``times`` (s) along the trajectory (n, 4)."""
+    pts = _ugv_at(traj, times)
+    ax.scatter(pts[:, 0], pts[:, 1], edgecolor="k", **style)
 
 
 def _ugv_at(traj: np.ndarray, times: Sequence[float]) -> np.ndarray:

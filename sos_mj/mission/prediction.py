@@ -57,10 +57,16 @@ class ParticlePredictor:
         self.history: list[np.ndarray] = []  # positions (n, 2) per period
         self._means: list[np.ndarray] = []  # their means (2,), V_g
 
-    def set_belief(self, occupied: np.ndarray, ct: np.ndarray) -> None:
-        """The UAV's mapped obstacles (ny, nx) and terrain C_t (ny, nx)."""
-        self._belief = np.asarray(occupied, dtype=bool).copy()
+    def set_belief(self, occupied: np.ndarray, ct: np.ndarray) -> np.ndarray:
+        """The UAV's mapped obstacles (ny, nx) and terrain C_t (ny, nx).
+
+        Returns the cells (ny, nx) bool that are obstacles now and were not before.
+        """
+        occupied = np.asarray(occupied, dtype=bool).copy()
+        fresh = occupied & ~self._belief
+        self._belief = occupied
         self.engine.set_belief(occupied, ct)
+        return fresh
 
     def reseed(
         self,

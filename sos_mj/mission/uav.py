@@ -210,7 +210,6 @@ class Proposed:
             p.mppi_horizon,
             np.random.default_rng(ctx.rng.integers(2**32)),
         )
-        self._occupied = np.zeros(self.uav.spec.shape, dtype=bool)  # mapped obstacles so far
         self._replay_due, self._last_replay = False, -np.inf
         self.trigger = SelfTrigger(TriggerParams(p.uav.delta_x, p.uav.delta_m, p.uav.delta_t))
         self.checkpoint: np.ndarray | None = None
@@ -218,7 +217,6 @@ class Proposed:
         self.split_seen = False
         self.fork_judged = False  # the current split was weighed (event trigger or harmless)
         self._meet_after_check: str | None = None  # why the UAV will meet the UGV after a check
-        self.pending: np.ndarray | None = None  # X* waiting to be delivered
         self.mppi_route: np.ndarray | None = None
         self.rendezvous = None
         self.optimal: np.ndarray | None = None
@@ -228,10 +226,7 @@ class Proposed:
         uav = self.uav
         changed = uav.look(ctx)
         if changed:
-            occupied = uav.map.occupancy == OCCUPIED
-            fresh = occupied & ~self._occupied
-            self._occupied = occupied
-            self.predictor.set_belief(occupied, uav.map.ct)
+            fresh = self.predictor.set_belief(uav.map.occupancy == OCCUPIED, uav.map.ct)
             if fresh.any() and self._crosses_prediction_waypoints(fresh, ctx.config.ugv):
                 self._replay_due = True
         if self._replay_due and ctx.world.time >= self._last_replay + self.params.uav.replay_every:
@@ -351,11 +346,11 @@ class Proposed:
             and not self.fork_judged
             and np.linalg.norm(self.checkpoint - r.point) < up.delta_t
         ):
-            self._judge_fork(ctx, traj_t, labels)
+            self._judge_fork(ctx, traj_t, labels, best)
         elif self._predicted_reaches_goal(traj_xy) and dx <= up.delta_x:
             uav.set_state(ctx, UavState.DONE, "the UGV is on a safe, efficient route")
 
-    def _judge_fork(self, ctx: MissionContext, traj_t, labels) -> None:
+    def _judge_fork(self, ctx: MissionContext, traj_t, labels, best) -> None:
         """Event trigger at a fork, unless every branch is about as good as X*.
 
         Particles part around any obstacle, and most such forks rejoin. The
@@ -364,7 +359,7 @@ class Proposed:
         particles on it) is compared with X* from x_r to the goal: only a fork
         that may cost the UGV more than δ_X is worth a rendezvous. A split of
         particles that track the UAV's own waypoints always is: some of them
-        left the route it vouched for.
+        left the route it vouched for. ``best``: X* and its cost.
         """
         uav, r = self.uav, self.rendezvous
         self.fork_judged = True
@@ -372,7 +367,6 @@ class Proposed:
             ctx.log_event("event_trigger", f"‖x_c − x_r‖ < δ_t at a fork ({_fmt(r.point)})")
             self._prepare(ctx, "event trigger (fork off the delivered route)")
             return
-        best = uav.route(r.point, uav.goal)
         k0 = int(np.searchsorted(traj_t, r.time))
         history = np.stack(self.predictor.history[k0:])  # (K, n, 2)
         expected = 0.0
@@ -382,8 +376,8 @@ class Proposed:
             on = uav.route(branch[-1], uav.goal)
             leg = polyline_cost(np.vstack([r.point, branch]), uav.map.ct, uav.spec)
             expected += mine.mean() * (leg + (np.inf if on is None else on[1]))
-        gain = np.inf if best is None else delta_x(expected, best[1], ctx.config.ugv.cruise_speed)
-        if best is not None and gain <= self.params.uav.delta_x:
+        gain = delta_x(expected, best[1], ctx.config.ugv.cruise_speed)
+        if gain <= self.params.uav.delta_x:
             ctx.log_event("fork_harmless", f"branches within δ_X of X* (ΔX = {gain:.1f} s)")
             return
         ctx.log_event("event_trigger", f"‖x_c − x_r‖ < δ_t at a fork ({_fmt(r.point)})")
@@ -437,9 +431,7 @@ class Proposed:
         UAV goes to meet the UGV.
         """
         uav, up = self.uav, self.params.uav
-        traj_xy, traj_t = self.predictor.trajectory()
-        k = int(np.clip(np.searchsorted(traj_t, ctx.world.time), 0, len(traj_xy) - 1))
-        planned = uav.route(traj_xy[k], uav.goal)
+        planned = uav.route(self._predicted_now(ctx), uav.goal)
         gap = None
         if planned is not None and ctx.world.time < self._check_until and self._can_wait(ctx):
             gap = first_unknown(planned[0], uav.known(), uav.spec, up.path_check_reach)
@@ -470,9 +462,13 @@ class Proposed:
         if np.linalg.norm(ugv_xy - uav.xy(ctx)) <= self.params.uav.sensor_range:
             uav.fly(ctx, ugv_xy)  # the UGV is in the camera's footprint: track it by sight
             return
+        uav.fly(ctx, self._predicted_now(ctx))
+
+    def _predicted_now(self, ctx: MissionContext) -> np.ndarray:
+        """V_g at the current time (its last point if the prediction ends sooner), (2,) m."""
         traj_xy, traj_t = self.predictor.trajectory()
         k = int(np.clip(np.searchsorted(traj_t, ctx.world.time), 0, len(traj_xy) - 1))
-        uav.fly(ctx, traj_xy[k])
+        return traj_xy[k]
 
     def _meet(self, ctx: MissionContext) -> None:
         uav = self.uav
