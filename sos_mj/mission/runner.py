@@ -22,6 +22,7 @@ from __future__ import annotations
 import dataclasses
 import logging
 import time
+from collections.abc import Callable
 from typing import Literal, Protocol
 
 import numpy as np
@@ -118,6 +119,10 @@ class MissionContext:
     # the faults' own stream (radio losses), apart from ``rng`` so that a mission without
     # faults draws exactly what it drew before
     faults_rng: np.random.Generator | None = None
+    # rehearse(other, limit_s): a whole mission of another strategy from this one's start,
+    # same seed and config, cut off at limit_s simulated seconds (None: the timeout); the
+    # ideal strategy's rehearsal of its plans (full knowledge includes the dynamics)
+    rehearse: Callable[[Strategy, float | None], MissionResult] | None = None
 
     def uav_lost(self) -> bool:
         """Whether the UAV is gone (``config.uav_fail_at`` has passed)."""
@@ -242,6 +247,9 @@ def run(
     ugv = UgvAgent(scen.info.goal, grid_spec_for(scen.info, config.map_res), config.ugv)
     ctx = MissionContext(scen, world, ugv, config, rng)
     ctx.faults_rng = np.random.default_rng([seed, _FAULTS_STREAM])
+    ctx.rehearse = lambda other, limit_s=None: run(
+        scen, other, seed, config if limit_s is None else _cut_off(config, scen, limit_s)
+    )
     timeout = config.timeout_for(scen)
     goal = np.asarray(scen.info.goal)
     ctx.log_event("start", f"strategy {strategy.name}, timeout {timeout:.0f} s")
@@ -301,6 +309,11 @@ def run(
 
 _FAULTS_STREAM = 0xFA17  # second word of the faults generator's seed: [seed, this]
 _LIDAR_STREAM = 0x11DA  # second word of the UGV LiDAR noise generator's seed
+
+
+def _cut_off(config: MissionConfig, scen: Scenario, limit_s: float) -> MissionConfig:
+    """``config`` ending at ``limit_s`` (or its own timeout): the same run until then."""
+    return dataclasses.replace(config, timeout_s=min(limit_s, config.timeout_for(scen)))
 
 
 def _scan(lidar: Lidar, world: World, ugv: UgvAgent) -> None:

@@ -1,12 +1,14 @@
 """Whole missions in MuJoCo: each scenario runs once per module and the tests read the results."""
 
+import dataclasses
 import json
 
 import numpy as np
 import pytest
 
 from sos_mj.experiments.run import RunError, run_mission, write_json
-from sos_mj.mission.runner import OUTCOMES, MissionConfig
+from sos_mj.mission.runner import OUTCOMES, MissionConfig, run
+from sos_mj.mission.strategies import FixedRoute, Ideal, IdealParams, UgvAlone
 from sos_mj.sensing.lidar import LidarParams
 from sos_mj.sim import paths
 from sos_mj.sim.scenario import load_scenario
@@ -112,6 +114,43 @@ def test_ideal_reaches_every_shipped_scenario_dry(ideal_runs, name):
     r = ideal_runs[name]
     assert r.outcome == "reached" and r.hazard_entries == 0, r.summary()
     assert r.reroutes == 1
+
+
+def test_ideal_delivers_the_plan_whose_rehearsal_is_fastest_and_repeats_it_exactly(fig1):
+    """T*_f is the fastest of the rehearsed plans, and the mission is that rehearsal again."""
+    path = paths.SCENARIOS / "fig1_blocked.xml"
+    scen, config = load_scenario(path), MissionConfig()
+    probe = _start_context(scen, config)
+    plans = Ideal().plans(probe)
+    assert len(plans) >= 2  # the cautious plan and a closer one differ on fig1
+    times = [run(scen, FixedRoute(w), 0, config).mission_time_s for w in plans]
+    assert fig1["ideal"].mission_time_s == pytest.approx(min(times), abs=1e-9)
+    cautious = run(scen, Ideal(IdealParams(alternatives=())), 0, config)
+    assert cautious.mission_time_s == pytest.approx(times[0], abs=1e-9)
+    assert fig1["ideal"].mission_time_s <= cautious.mission_time_s
+
+
+def test_a_rehearsal_cut_off_early_is_the_same_run_until_then(fig1):
+    """The cut-off rehearsal drives exactly as the full one: only its end moves."""
+    path = paths.SCENARIOS / "fig1_blocked.xml"
+    scen, config = load_scenario(path), MissionConfig()
+    full = run(scen, UgvAlone(), 0, config)
+    cut = run(scen, UgvAlone(), 0, dataclasses.replace(config, timeout_s=10.0))
+    assert cut.outcome == "timeout" and cut.mission_time_s == pytest.approx(10.0)
+    n = len(cut.trajectory)
+    np.testing.assert_array_equal(cut.trajectory, full.trajectory[:n])
+
+
+def _start_context(scen, config):
+    """A mission context as the ideal strategy sees it at the start (no rehearsals)."""
+    from sos_mj.agents.ugv import UgvAgent
+    from sos_mj.mapping.truth import grid_spec_for
+    from sos_mj.mission.runner import MissionContext
+    from sos_mj.sim.world import World
+
+    ugv = UgvAgent(scen.info.goal, grid_spec_for(scen.info, config.map_res), config.ugv)
+    world = World(scen, with_uav=False, control_period=config.control_period)
+    return MissionContext(scen, world, ugv, config, np.random.default_rng(0))
 
 
 @pytest.mark.slow
