@@ -17,9 +17,10 @@ from scipy import ndimage
 
 from sos_mj.agents.ugv import UgvParams, _edge_band, blocks_waypoints, drop_reach, steer
 from sos_mj.mapping.grid import OCCUPIED, OccupancyMap
+from sos_mj.planning.astar import edge_costs
 from sos_mj.planning.grid import GridSpec
 from sos_mj.planning.navfield import cost_to_go, descent_paths
-from sos_mj.planning.smoothing import segment_costs
+from sos_mj.planning.smoothing import segments_clear
 
 SIGHT = 2.0  # m of each descent path searched for the farthest point in straight sight
 
@@ -47,6 +48,7 @@ class ParticlePolicy:
         self._next = None  # (n,) index of each particle's next waypoint
         self._fields: dict[int, np.ndarray] = {}
         self._cost_now: np.ndarray | None = None
+        self._edges_now: np.ndarray | None = None
         self._edge = _edge_band(spec, params.inflate)
 
     def sense(self, hits_xy: np.ndarray, xy: np.ndarray | None = None) -> bool:
@@ -63,7 +65,7 @@ class ParticlePolicy:
             return False
         self.obstacles[new[:, 0], new[:, 1]] = True
         self._fields.clear()
-        self._cost_now = None
+        self._cost_now = self._edges_now = None
         if xy is not None:
             self._drop_blocked(self.spec.cell_to_world(new), np.asarray(xy, dtype=float))
         return True
@@ -96,13 +98,11 @@ class ParticlePolicy:
         steps = int(round(SIGHT / self.spec.res))
         toward = self.goal if key < 0 else self.waypoints[key]
         paths = descent_paths(
-            self._field(key), self._cost(), self.spec, xy, steps, toward
+            self._field(key), self._cost(), self.spec, xy, steps, toward, self._edges()
         )  # (n, K, 2)
         n, k, _ = paths.shape
         starts = np.repeat(xy, k, axis=0)
-        clear = np.isfinite(
-            segment_costs(self._cost(), self.spec, starts, paths.reshape(-1, 2))
-        ).reshape(n, k)
+        clear = segments_clear(self._cost(), self.spec, starts, paths.reshape(-1, 2)).reshape(n, k)
         clear[:, 0] = True
         farthest = paths[np.arange(n), k - 1 - np.argmax(clear[:, ::-1], axis=1)]
         offset = farthest - xy
@@ -143,6 +143,12 @@ class ParticlePolicy:
             cost[self._edge] = np.inf
             self._cost_now = cost
         return self._cost_now
+
+    def _edges(self) -> np.ndarray:
+        """edge_costs of :meth:`_cost` (8, ny, nx), kept until the obstacles change."""
+        if self._edges_now is None:
+            self._edges_now = edge_costs(self._cost(), self.spec.res)
+        return self._edges_now
 
     def _target_cell(self, point: np.ndarray) -> tuple[int, int]:
         """The target's cell, or the nearest passable one when inflation covers it."""

@@ -316,8 +316,7 @@ class UgvAgent:
         """Farthest point up to ``lookahead`` along the route reachable over known free cells."""
         p, spec = self.params, self.map.spec
         candidates = _points_along(self._route, xy, p.lookahead, n=6)
-        costs = smoothing.segment_costs(self.known_cost(), spec, xy, candidates)
-        clear = np.isfinite(costs)
+        clear = smoothing.segments_clear(self.known_cost(), spec, xy, candidates)
         # Candidates run from far to near; the nearest is the fallback when none is clear.
         return candidates[int(np.argmax(clear))] if clear.any() else candidates[-1]
 

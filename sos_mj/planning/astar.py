@@ -15,6 +15,7 @@ import dataclasses
 import heapq
 import logging
 
+import numba
 import numpy as np
 
 from sos_mj.planning.grid import GridSpec
@@ -102,6 +103,32 @@ def astar(
     if not (_passable(cost, start) and _passable(cost, goal)):
         return None, np.inf
 
+    steps = np.ascontiguousarray(edge_costs(cost, res).reshape(len(NEIGHBOUR_STEPS), -1).T)
+    h = heuristic(cost, goal, res).ravel()
+    offsets = np.array([diy * nx + dix for diy, dix in NEIGHBOUR_STEPS], dtype=np.int64)
+    start_i, goal_i = start[0] * nx + start[1], goal[0] * nx + goal[1]
+    parent, g = _search(steps, h, offsets, start_i, goal_i)
+    if not np.isfinite(g):
+        return None, np.inf
+    chain = [goal_i]
+    while parent[chain[-1]] != -1:
+        chain.append(int(parent[chain[-1]]))
+    flat = np.array(chain[::-1], dtype=np.int64)
+    return np.stack([flat // nx, flat % nx], axis=-1), g
+
+
+def astar_reference(
+    cost: np.ndarray, start: tuple[int, int], goal: tuple[int, int], res: float = 1.0
+) -> tuple[np.ndarray | None, float]:
+    """:func:`astar` in plain Python (heapq and dicts): the reference its compiled search
+    is tested against, step for step (same heap order, same ties, same path)."""
+    cost = validate_cost(cost)
+    ny, nx = cost.shape
+    start = (int(start[0]), int(start[1]))
+    goal = (int(goal[0]), int(goal[1]))
+    if not (_passable(cost, start) and _passable(cost, goal)):
+        return None, np.inf
+
     steps = edge_costs(cost, res).reshape(len(NEIGHBOUR_STEPS), -1).T.tolist()
     h = heuristic(cost, goal, res).ravel().tolist()
     offsets = [diy * nx + dix for diy, dix in NEIGHBOUR_STEPS]
@@ -125,6 +152,37 @@ def astar(
                 parent[nbr] = node
                 heapq.heappush(heap, (g_new + h[nbr], g_new, nbr))
     return None, np.inf
+
+
+@numba.njit(cache=True)
+def _search(steps, h, offsets, start_i, goal_i):  # pragma: no cover - compiled
+    """The search of :func:`astar_reference` over flat cell indices; (parent (N,), cost).
+
+    Same heap entries (f, g, node), so the same pops, ties and path; cost inf when
+    the goal is not reached.
+    """
+    n = h.shape[0]
+    g_best = np.full(n, np.inf)
+    parent = np.full(n, -1, dtype=np.int64)
+    g_best[start_i] = 0.0
+    heap = [(h[start_i], 0.0, np.int64(start_i))]
+    while len(heap) > 0:
+        _, g, node = heapq.heappop(heap)
+        if node == goal_i:
+            return parent, g
+        if g > g_best[node]:
+            continue
+        for d in range(offsets.shape[0]):
+            step_cost = steps[node, d]
+            if step_cost == np.inf:
+                continue
+            nbr = node + offsets[d]
+            g_new = g + step_cost
+            if g_new < g_best[nbr]:
+                g_best[nbr] = g_new
+                parent[nbr] = node
+                heapq.heappush(heap, (g_new + h[nbr], g_new, nbr))
+    return parent, np.inf
 
 
 def plan(

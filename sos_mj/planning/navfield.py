@@ -11,6 +11,7 @@ different ways: that is how a fork splits them.
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
@@ -19,6 +20,7 @@ from sos_mj.planning.astar import NEIGHBOUR_STEPS, edge_costs
 from sos_mj.planning.grid import GridSpec
 
 _STEPS = np.array(NEIGHBOUR_STEPS)  # (8, 2) [diy, dix]
+_STEPS_NB = _STEPS.astype(np.int64)  # the same, as the compiled descent reads it
 TIE_BREAK = 1e-7  # cost units; far below any real cost difference (0.1 m × 4e-6)
 
 
@@ -64,6 +66,7 @@ def descent_paths(
     xy: np.ndarray,
     steps: int,
     toward: np.ndarray | None = None,
+    edges: np.ndarray | None = None,
 ) -> np.ndarray:
     """Cell centres (n, steps + 1, 2) m of the optimal routes from ``xy`` (n, 2).
 
@@ -75,8 +78,42 @@ def descent_paths(
     On open floor many 8-connected routes cost the same; with ``toward`` (2,) m
     (the target) ties go to the move that stays nearest the straight line from
     the start point to it, so the cells straddle that line as a
-    line-of-sight-smoothed A* route does.
+    line-of-sight-smoothed A* route does. edges: ``edge_costs(cost, spec.res)``
+    when the caller keeps it. Compiled; :func:`descent_paths_reference` is the
+    numpy reference it is tested equal to.
     """
+    ny, nx = field.shape
+    xy = np.asarray(xy, dtype=float)
+    use_line = toward is not None
+    line = np.zeros_like(xy)
+    if use_line:
+        line = np.asarray(toward, dtype=float) - xy
+        line /= np.maximum(np.linalg.norm(line, axis=1, keepdims=True), 1e-12)
+    cells = np.clip(spec.world_to_cell(xy), 0, [ny - 1, nx - 1]).astype(np.int64)
+    visited = _descend(
+        np.ascontiguousarray(field, dtype=float),
+        np.ascontiguousarray(edge_costs(cost, spec.res) if edges is None else edges),
+        np.ascontiguousarray(cells),
+        np.ascontiguousarray(xy),
+        np.ascontiguousarray(line),
+        use_line,
+        float(spec.origin[0]),
+        float(spec.origin[1]),
+        float(spec.res),
+        int(steps),
+    )
+    return spec.cell_to_world(visited)
+
+
+def descent_paths_reference(
+    field: np.ndarray,
+    cost: np.ndarray,
+    spec: GridSpec,
+    xy: np.ndarray,
+    steps: int,
+    toward: np.ndarray | None = None,
+) -> np.ndarray:
+    """:func:`descent_paths` in numpy, all points a move at a time (the reference)."""
     ny, nx = field.shape
     xy = np.asarray(xy, dtype=float)
     if toward is not None:
@@ -101,3 +138,31 @@ def descent_paths(
         cells = np.where(lower[:, None], around[rows, best], cells)
         visited.append(cells)
     return spec.cell_to_world(np.stack(visited, axis=1))
+
+
+@numba.njit(cache=True)
+def _descend(field, steps_cost, cells, xy, line, use_line, ox, oy, res, steps):  # pragma: no cover
+    """The moves of :func:`descent_paths_reference`, one point at a time; cells (n, steps+1, 2)."""
+    ny, nx = field.shape
+    n = cells.shape[0]
+    visited = np.empty((n, steps + 1, 2), dtype=np.int64)
+    for i in range(n):
+        cy, cx = cells[i, 0], cells[i, 1]
+        visited[i, 0, 0], visited[i, 0, 1] = cy, cx
+        for k in range(steps):
+            best, best_value, best_ahead = 0, np.inf, np.inf
+            for d in range(8):
+                y, x = cy + _STEPS_NB[d, 0], cx + _STEPS_NB[d, 1]
+                ahead = field[y, x] if 0 <= y < ny and 0 <= x < nx else np.inf
+                value = ahead + steps_cost[d, cy, cx]
+                if use_line:
+                    rel_x = (ox + (x + 0.5) * res) - xy[i, 0]
+                    rel_y = (oy + (y + 0.5) * res) - xy[i, 1]
+                    off_line = abs(rel_x * line[i, 1] - rel_y * line[i, 0])
+                    value = value + TIE_BREAK * off_line / res
+                if d == 0 or value < best_value:
+                    best, best_value, best_ahead = d, value, ahead
+            if best_ahead < field[cy, cx]:
+                cy, cx = cy + _STEPS_NB[best, 0], cx + _STEPS_NB[best, 1]
+            visited[i, k + 1, 0], visited[i, k + 1, 1] = cy, cx
+    return visited

@@ -16,6 +16,7 @@ cross water or obstacles.
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 
 from sos_mj.planning.grid import GridSpec
@@ -55,6 +56,28 @@ def segment_costs(
     piece_cost = np.where(charge, _lookup(padded, trav.piece_cells), 0.0)
     total = (trav.piece_lengths * piece_cost).sum(axis=1)
     return np.where(blocked, np.inf, total)
+
+
+def segments_clear(
+    cost: np.ndarray, spec: GridSpec, starts: np.ndarray, ends: np.ndarray
+) -> np.ndarray:
+    """Whether each segment touches only passable cells, (n,) bool.
+
+    The same as ``np.isfinite(segment_costs(...))`` (the reference; tested
+    equal), compiled: the particles' policy asks it of thousands of segments
+    every control period and needs no cost integral.
+    """
+    starts, ends = np.broadcast_arrays(np.atleast_2d(starts), np.atleast_2d(ends))
+    passable = np.ascontiguousarray(np.isfinite(np.asarray(cost, dtype=float)))
+    ox, oy = (float(v) for v in spec.origin)
+    return ~_segments_blocked(
+        passable,
+        ox,
+        oy,
+        float(spec.res),
+        np.ascontiguousarray(starts, dtype=float),
+        np.ascontiguousarray(ends, dtype=float),
+    )
 
 
 def segment_cost(cost: np.ndarray, spec: GridSpec, a: np.ndarray, b: np.ndarray) -> float:
@@ -185,6 +208,67 @@ def _breakpoints(ua: np.ndarray, d: np.ndarray) -> np.ndarray:
         merged = np.diff(ts, axis=1) <= T_MERGE
     ts[:, 1:][merged] = np.inf
     return np.sort(ts, axis=1)
+
+
+@numba.njit(cache=True)
+def _segments_blocked(passable, ox, oy, res, starts, ends):  # pragma: no cover - compiled
+    """Per segment, whether a piece or a breakpoint neighbourhood meets an impassable cell.
+
+    Mirrors :class:`_Traversal` and :func:`_breakpoints` operation for operation
+    (same breakpoints, merges, midpoints and vertex offsets), one segment at a time.
+    """
+    n = starts.shape[0]
+    blocked = np.zeros(n, dtype=np.bool_)
+    for i in range(n):
+        uax, uay = (starts[i, 0] - ox) / res, (starts[i, 1] - oy) / res
+        dx, dy = (ends[i, 0] - ox) / res - uax, (ends[i, 1] - oy) / res - uay
+        fx = np.floor(min(uax, uax + dx)) + 1.0
+        fy = np.floor(min(uay, uay + dy)) + 1.0
+        cx = max(np.int64(np.ceil(max(uax, uax + dx)) - fx), 0)
+        cy = max(np.int64(np.ceil(max(uay, uay + dy)) - fy), 0)
+        ts = np.empty(2 + cx + cy)
+        ts[0], ts[1] = 0.0, 1.0
+        for k in range(cx):
+            ts[2 + k] = (fx + k - uax) / dx
+        for k in range(cy):
+            ts[2 + cx + k] = (fy + k - uay) / dy
+        ts.sort()
+        previous = ts[0]
+        kept = 1
+        for j in range(1, len(ts)):
+            # a breakpoint within T_MERGE of the one before it (sorted order) is dropped
+            if ts[j] - previous > T_MERGE:
+                ts[kept] = ts[j]
+                kept += 1
+            previous = ts[j]
+        blocked[i] = _any_impassable(passable, uax, uay, dx, dy, ts[:kept])
+    return blocked
+
+
+@numba.njit(cache=True)
+def _any_impassable(passable, uax, uay, dx, dy, ts):  # pragma: no cover - compiled
+    """Pieces between breakpoints ``ts`` and the cells round each breakpoint, checked."""
+    for j in range(len(ts)):
+        if j + 1 < len(ts):
+            mid = 0.5 * (ts[j] + ts[j + 1])
+            if not _passable_at(passable, uax + dx * mid, uay + dy * mid):
+                return True
+        px, py = uax + dx * ts[j], uay + dy * ts[j]
+        for sx in (-TOUCH_EPS, TOUCH_EPS):
+            for sy in (-TOUCH_EPS, TOUCH_EPS):
+                if not _passable_at(passable, px + sx, py + sy):
+                    return True
+    return False
+
+
+@numba.njit(cache=True)
+def _passable_at(passable, gx, gy):  # pragma: no cover - compiled
+    """Whether the cell under grid point (gx, gy) is on the grid and passable."""
+    ix, iy = np.floor(gx), np.floor(gy)
+    ny, nx = passable.shape
+    if ix < 0 or iy < 0 or ix >= nx or iy >= ny:
+        return False
+    return passable[int(iy), int(ix)]
 
 
 def _cells_at(grid_xy: np.ndarray) -> np.ndarray:

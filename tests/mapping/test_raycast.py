@@ -66,3 +66,18 @@ def test_a_sensor_inside_a_target_disc_casts_every_beam():
     angles = np.linspace(0, 2 * np.pi, 8, endpoint=False)[None]
     sensor, beam = beams_facing(np.zeros((1, 2)), angles, np.array([[0.05, 0.0]]), 0.1, 2.0)
     assert beam.tolist() == list(range(8)) and set(sensor.tolist()) == {0}
+
+
+def test_compiled_first_hits_are_the_reference_points_exactly():
+    """The early-stopping march returns the reference's points, in its order."""
+    from sos_mj.mapping.raycast import first_hits_reference
+
+    spec = GridSpec(origin=(-4.0, -2.5), res=0.1, shape=(50, 80))
+    rng = np.random.default_rng(11)
+    for density in (0.0, 0.01, 0.05, 0.3):
+        occupied = rng.random(spec.shape) < density
+        origins = rng.uniform(-5.0, 5.0, size=(16, 2))  # some off the grid
+        angles = rng.uniform(-np.pi, np.pi, size=(16, 45))
+        fast = first_hits(occupied, spec, origins, angles, 2.0)
+        reference = first_hits_reference(occupied, spec, origins, angles, 2.0)
+        np.testing.assert_array_equal(fast, reference)

@@ -179,3 +179,23 @@ def test_snap_picks_nearest_passable_centre():
     cost[1, 1] = np.inf
     # (1.9, 1.5) lies in blocked [1, 1]; the nearest passable centre is [1, 2] at (2.5, 1.5).
     assert snap_to_passable(cost, spec, np.array([1.9, 1.5]), 1.5) == (1, 2)
+
+
+def test_compiled_astar_is_the_python_reference_path_for_path():
+    """Same heap order and ties: the same cells and the same cost on random mazes."""
+    from sos_mj.planning.astar import astar_reference
+
+    rng = np.random.default_rng(7)
+    for _ in range(40):
+        ny, nx = rng.integers(3, 60, size=2)
+        walls = rng.random((ny, nx)) < rng.uniform(0.0, 0.35)
+        cost = np.where(walls, np.inf, rng.choice([1.0, 1.0, 2.0, 1 / 0.3], size=(ny, nx)))
+        start = (int(rng.integers(ny)), int(rng.integers(nx)))
+        goal = (int(rng.integers(ny)), int(rng.integers(nx)))
+        cells, total = astar(cost, start, goal, 0.1)
+        ref_cells, ref_total = astar_reference(cost, start, goal, 0.1)
+        assert total == ref_total
+        if ref_cells is None:
+            assert cells is None
+        else:
+            np.testing.assert_array_equal(cells, ref_cells)

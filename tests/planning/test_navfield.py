@@ -86,3 +86,21 @@ def test_ties_go_to_the_cells_nearest_the_straight_line_to_the_target():
     assert off.max() < spec.res  # within a cell of the line all the way
     walked = np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1))
     assert walked == pytest.approx(field[10, 5], rel=1e-9)  # and still optimal
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_compiled_descent_is_the_numpy_reference_move_for_move(seed):
+    """With and without the tie-break line, from points on, off and beside the grid."""
+    from sos_mj.planning.navfield import descent_paths_reference
+
+    rng = np.random.default_rng(seed)
+    cost = random_cost(rng)
+    spec = GridSpec(origin=(-2.0, -1.5), res=0.1, shape=cost.shape)
+    target = (int(rng.integers(cost.shape[0])), int(rng.integers(cost.shape[1])))
+    cost[target] = 1.0
+    field = cost_to_go(cost, target, spec.res)
+    xy = rng.uniform(-2.5, 2.5, size=(50, 2))
+    toward = spec.cell_to_world(np.array(target))
+    for line in (None, toward):
+        reference = descent_paths_reference(field, cost, spec, xy, 25, line)
+        np.testing.assert_array_equal(descent_paths(field, cost, spec, xy, 25, line), reference)

@@ -1,5 +1,8 @@
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from hypothesis.extra import numpy as hnp
 from scipy import ndimage
 
 from sos_mj.planning.astar import plan
@@ -9,6 +12,7 @@ from sos_mj.planning.smoothing import (
     segment_cost,
     segment_costs,
     segment_pieces,
+    segments_clear,
     smooth_path,
     touched_cells,
 )
@@ -128,3 +132,26 @@ def test_batched_segment_costs_equal_one_at_a_time():
     single = [segment_cost(cost, spec, a, b) for a, b in zip(starts, ends, strict=True)]
     np.testing.assert_allclose(batched, single, rtol=1e-12)
     assert np.isinf(batched).any() and np.isfinite(batched).any()
+
+
+FAST_SPEC = GridSpec(origin=(-1.0, -0.5), res=0.1, shape=(12, 20))
+# world coordinates on and off the grid; two thirds of them on grid lines or cell centres,
+# where segments run through vertices and along edges (the reference's hard cases)
+coordinate = st.one_of(
+    st.floats(-1.3, 1.3, allow_nan=False),
+    st.integers(-13, 13).map(lambda k: k * 0.1),
+    st.integers(-13, 12).map(lambda k: (k + 0.5) * 0.1),
+)
+
+
+@settings(max_examples=150, deadline=None, database=None)
+@given(
+    blocked=hnp.arrays(bool, FAST_SPEC.shape, elements=st.sampled_from([False] * 5 + [True])),
+    ends=st.lists(st.tuples(*[coordinate] * 4), min_size=1, max_size=30),
+)
+def test_compiled_segments_clear_is_the_reference_exactly(blocked, ends):
+    cost = np.where(blocked, np.inf, 1.0)
+    seg = np.array(ends, dtype=float)
+    a, b = seg[:, :2], seg[:, 2:]
+    expected = np.isfinite(segment_costs(cost, FAST_SPEC, a, b))
+    np.testing.assert_array_equal(segments_clear(cost, FAST_SPEC, a, b), expected)
