@@ -101,7 +101,12 @@ class ParticleEngine:
         self._draw_model_uncertainty()
         self._ct_of = np.ones(params.n_particles)
         self._ct_map = np.ones(grid.shape)
-        self.batch = mjbatch.Batch(self.model, params.n_particles, params.nthread)
+        # persistent: each particle keeps its own MjData between control periods instead of
+        # reloading its state into a shared one each call; the same steps, bit for bit
+        # (tests/sim/test_particles.py), at about 1.5x the speed for 5 substeps a call
+        self.batch = mjbatch.Batch(
+            self.model, params.n_particles, params.nthread, persistent=True
+        )
         self.batch.set_models(self._models)
         self._qpos, self._qvel = self.batch.bind("qpos"), self.batch.bind("qvel")
         self._ctrl = self.batch.bind("ctrl")

@@ -101,3 +101,25 @@ def test_same_seed_gives_identical_particles(field):
     first = run_both(field, engine_for(field, n_particles=8), seconds=2.0)[1]
     second = run_both(field, engine_for(field, n_particles=8), seconds=2.0)[1]
     assert first.tobytes() == second.tobytes()
+
+
+def test_batched_particles_step_exactly_as_each_one_alone_in_mujoco(field):
+    """The batch (persistent MjData, C++ threads) is plain mj_step per particle, bit for bit."""
+    engine = engine_for(field, n_particles=4)
+    world = World(field, with_uav=False)
+    qpos, qvel = world.ugv_state()
+    engine.reseed(qpos, qvel, np.zeros(2))
+    turning = lambda poses: (np.full(len(poses), 0.4), 0.5 * np.sin(poses[:, 0]))  # noqa: E731
+    controls, positions = [], []
+    for _ in range(15):
+        positions.append(engine.advance(turning))
+        controls.append(engine._ctrl.copy())  # the wheel targets of the period just stepped
+    for i in range(engine.n):
+        data = mujoco.MjData(engine._models[i])
+        data.qpos[:], data.qvel[:] = qpos, qvel
+        mujoco.mj_forward(engine._models[i], data)
+        for ctrl, expected in zip(controls, positions, strict=True):
+            data.ctrl[:] = ctrl[i]
+            for _ in range(engine._substeps):
+                mujoco.mj_step(engine._models[i], data)
+            assert data.qpos[:2].tobytes() == expected[i].tobytes()
