@@ -9,10 +9,12 @@
    ``mujoco.rollout`` of the same 256 × 2 s on the world's UGV model (the 2 ms fidelity
    model, same threads; target ≤ 0.15).
 3. Real-time factor of a ``proposed`` mission on fig1_blocked, headless, against UGV Alone
-   in the same world (target ≥ 0.5).
+   in the same world (target ≥ 0.5), and the same on a 30 × 20 m arena drawn by the
+   generator (seed 1: 24 obstacles, 5 mud patches, 4 pools).
 
 ``--json OUT`` writes the figures: engine_over_rollout, mppi_ms, world_rollout_ms,
-mppi_over_world_rollout, proposed_rtf, ugv_alone_rtf, proposed_over_ugv_alone.
+mppi_over_world_rollout, proposed_rtf, ugv_alone_rtf, proposed_over_ugv_alone (fig1), and
+large_proposed_rtf, large_ugv_alone_rtf, large_proposed_over_ugv_alone (30 × 20 m).
 """
 
 from __future__ import annotations
@@ -20,7 +22,9 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import tempfile
 import time
+from pathlib import Path
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
@@ -28,6 +32,7 @@ import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 from mujoco import rollout  # noqa: E402
 
+from sos_mj.experiments.generate import generate_scenario  # noqa: E402
 from sos_mj.experiments.run import run_mission  # noqa: E402
 from sos_mj.mapping.truth import grid_spec_for, rasterise  # noqa: E402
 from sos_mj.planning import mppi  # noqa: E402
@@ -148,14 +153,11 @@ def main(argv=None) -> dict:
         f"  raw rollout, world UGV  {world_ms:10.0f} ms     MPPI / that: {over:.3f}"
         f"    target <= 0.15: {_verdict(over <= 0.15)}"
     )
-    rtf = run_mission(FIG1, "proposed", seed=0).realtime_factor
-    # the same world and UGV without the UAV's brain: a ceiling for any UAV strategy
-    alone = run_mission(FIG1, "ugv_alone", seed=0).realtime_factor
-    print(f"proposed on fig1 RTF      {rtf:10.2f} x")
-    print(
-        f"  ugv_alone on fig1 RTF   {alone:10.2f} x    proposed / ugv_alone: {rtf / alone:.2f}"
-        f"    target >= 0.5: {_verdict(rtf / alone >= 0.5)}"
-    )
+    rtf, alone = realtime_factors(FIG1, "fig1")
+    with tempfile.TemporaryDirectory() as folder:
+        large = Path(folder) / "arena_30x20.xml"
+        large.write_text(large_arena_text())
+        large_rtf, large_alone = realtime_factors(large, "30x20")
     figures = {
         "engine_over_rollout": ratio,
         "mppi_ms": ms,
@@ -164,12 +166,35 @@ def main(argv=None) -> dict:
         "proposed_rtf": rtf,
         "ugv_alone_rtf": alone,
         "proposed_over_ugv_alone": rtf / alone,
+        "large_proposed_rtf": large_rtf,
+        "large_ugv_alone_rtf": large_alone,
+        "large_proposed_over_ugv_alone": large_rtf / large_alone,
     }
     if args.json:
         with open(args.json, "w") as f:
             json.dump(figures, f, indent=2)
             f.write("\n")
     return figures
+
+
+def large_arena_text() -> str:
+    """The 30 × 20 m arena: always the same text for seed 1 (the generator is seeded)."""
+    return generate_scenario(
+        1, size=(30.0, 20.0), n_obstacles=24, n_mud=5, n_water=4, name="arena_30x20"
+    )
+
+
+def realtime_factors(path, label: str) -> tuple[float, float]:
+    """Real-time factors of proposed and of ugv_alone (the world without the UAV's brain:
+    a ceiling for any UAV strategy) on the scenario at ``path``, seed 0."""
+    rtf = run_mission(path, "proposed", seed=0).realtime_factor
+    alone = run_mission(path, "ugv_alone", seed=0).realtime_factor
+    print(f"proposed on {label:6s} RTF   {rtf:10.2f} x")
+    print(
+        f"  ugv_alone on {label:6s} RTF {alone:8.2f} x    proposed / ugv_alone: {rtf / alone:.2f}"
+        f"    target >= 0.5: {_verdict(rtf / alone >= 0.5)}"
+    )
+    return rtf, alone
 
 
 def _verdict(met: bool) -> str:
