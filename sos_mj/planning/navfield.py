@@ -11,6 +11,8 @@ different ways: that is how a fork splits them.
 
 from __future__ import annotations
 
+import heapq
+
 import numba
 import numpy as np
 from scipy.sparse import csr_matrix
@@ -29,8 +31,18 @@ def cost_to_go(cost: np.ndarray, target: tuple[int, int], res: float) -> np.ndar
 
     cost: per-metre traversal cost (ny, nx), ``np.inf`` impassable, as for A*;
     target: cell [iy, ix]; res: cell side, m. Edge costs are symmetric, so the
-    sweep runs from the target.
+    sweep runs from the target. Compiled Dijkstra on the grid itself; equal, cell
+    for cell, to scipy's on the same graph (:func:`cost_to_go_reference`).
     """
+    ny, nx = cost.shape
+    if not np.isfinite(cost[target]):
+        return np.full((ny, nx), np.inf)
+    edges = np.ascontiguousarray(edge_costs(cost, res))  # (8, ny, nx)
+    return _dijkstra(edges, int(target[0]), int(target[1]), _STEPS_NB)
+
+
+def cost_to_go_reference(cost: np.ndarray, target: tuple[int, int], res: float) -> np.ndarray:
+    """:func:`cost_to_go` through ``scipy.sparse.csgraph.dijkstra`` (the reference)."""
     ny, nx = cost.shape
     edges = edge_costs(cost, res)  # (8, ny, nx)
     src = np.broadcast_to(np.arange(ny * nx).reshape(ny, nx), (len(_STEPS), ny, nx))
@@ -45,6 +57,32 @@ def cost_to_go(cost: np.ndarray, target: tuple[int, int], res: float) -> np.ndar
         return np.full((ny, nx), np.inf)
     field = dijkstra(graph, directed=True, indices=target[0] * nx + target[1])
     return field.reshape(ny, nx)
+
+
+@numba.njit(cache=True)
+def _dijkstra(edges, ty, tx, steps):  # pragma: no cover - compiled
+    """Least cost (ny, nx) from (ty, tx) along the finite ``edges`` (8, ny, nx) out of cells."""
+    ny, nx = edges.shape[1], edges.shape[2]
+    dist = np.full((ny, nx), np.inf)
+    done = np.zeros((ny, nx), dtype=np.bool_)
+    dist[ty, tx] = 0.0
+    heap = [(0.0, np.int64(ty * nx + tx))]
+    while len(heap) > 0:
+        d, node = heapq.heappop(heap)
+        y, x = node // nx, node % nx
+        if done[y, x]:
+            continue
+        done[y, x] = True
+        for k in range(8):
+            w = edges[k, y, x]
+            if w == np.inf:
+                continue
+            v_y, v_x = y + steps[k, 0], x + steps[k, 1]
+            new = d + w
+            if new < dist[v_y, v_x]:
+                dist[v_y, v_x] = new
+                heapq.heappush(heap, (new, np.int64(v_y * nx + v_x)))
+    return dist
 
 
 def descend(

@@ -92,9 +92,12 @@ def control(
 
 def _attitude_error(rd, r) -> tuple[float, float, float]:
     """vee(R_dᵀR − RᵀR_d) / 2 for row-major 3×3 nested sequences."""
-    # e = R_dᵀR − (R_dᵀR)ᵀ, so only m = R_dᵀR is needed
-    m = [[sum(rd[k][i] * r[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
-    return (0.5 * (m[2][1] - m[1][2]), 0.5 * (m[0][2] - m[2][0]), 0.5 * (m[1][0] - m[0][1]))
+    # e = R_dᵀR − (R_dᵀR)ᵀ, so only the off-diagonal entries of m = R_dᵀR are needed
+
+    def m(i: int, j: int) -> float:
+        return 0.0 + rd[0][i] * r[0][j] + rd[1][i] * r[1][j] + rd[2][i] * r[2][j]
+
+    return (0.5 * (m(2, 1) - m(1, 2)), 0.5 * (m(0, 2) - m(2, 0)), 0.5 * (m(1, 0) - m(0, 1)))
 
 
 def _desired_rotation(force, yaw: float):

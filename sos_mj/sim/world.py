@@ -182,8 +182,10 @@ class _Uav:
         self.act = np.array([model.actuator(f"crazyflie/{n}").id for n in names])
 
     def control(self, data: mujoco.MjData, setpoint: quadrotor.Setpoint) -> np.ndarray:
-        q = data.qpos[self.qadr : self.qadr + 7]
-        v = data.qvel[self.vadr : self.vadr + 6]
+        # Python floats: the controller's scalar arithmetic is the same on them as on numpy
+        # scalars, and several times faster
+        q = data.qpos[self.qadr : self.qadr + 7].tolist()
+        v = data.qvel[self.vadr : self.vadr + 6].tolist()
         # free-joint angular velocity is in the body frame, as a gyro reads it
         return quadrotor.control(q[:3], v[:3], q[3:7], v[3:6], setpoint)
 

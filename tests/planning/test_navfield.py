@@ -104,3 +104,14 @@ def test_compiled_descent_is_the_numpy_reference_move_for_move(seed):
     for line in (None, toward):
         reference = descent_paths_reference(field, cost, spec, xy, 25, line)
         np.testing.assert_array_equal(descent_paths(field, cost, spec, xy, 25, line), reference)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_compiled_field_is_scipys_dijkstra_cell_for_cell(seed):
+    from sos_mj.planning.navfield import cost_to_go_reference
+
+    rng = np.random.default_rng(seed)
+    cost = random_cost(rng, shape=(int(rng.integers(2, 50)), int(rng.integers(2, 70))))
+    target = (int(rng.integers(cost.shape[0])), int(rng.integers(cost.shape[1])))
+    expected = cost_to_go_reference(cost, target, 0.1)  # inf everywhere if target is blocked
+    np.testing.assert_array_equal(cost_to_go(cost, target, 0.1), expected)
