@@ -100,7 +100,13 @@ def _cmd_run(args: argparse.Namespace) -> int:
         _output(args.video, ".mp4")
     if args.plot:
         _output_dir(args.plot)
+    if args.bag:
+        _output(args.bag, ".mcap")
+    if args.port is not None and not args.foxglove:
+        raise UsageError("--port needs --foxglove")
     try:
+        if args.bag or args.foxglove:
+            return _run_with_topics(args, config)
         if args.video or args.plot:
             from sos_mj.experiments.record import run_recorded
             from sos_mj.render.recorder import VideoOptions
@@ -117,6 +123,39 @@ def _cmd_run(args: argparse.Namespace) -> int:
             )
         else:
             result = run_mission(args.path, args.strategy, args.seed, config)
+        if args.json:
+            write_json(result, args.json)
+    except RunError as err:
+        raise UsageError(str(err)) from None
+    print(result.summary())
+    for path in written:
+        print(f"wrote {path}")
+    return 0
+
+
+def _run_with_topics(args: argparse.Namespace, config) -> int:
+    """``run`` with ``--bag`` and/or ``--foxglove`` (and the video and plots if asked)."""
+    from sos_mj.experiments.run import RunError, write_json
+    from sos_mj.interop.live import DEFAULT_PORT
+    from sos_mj.interop.record import run_with_topics
+    from sos_mj.render.recorder import VideoOptions
+
+    def announce(server) -> None:
+        print(f"streaming to Foxglove at {server.url} (Ctrl-C to stop)", flush=True)
+
+    try:
+        result, written, _ = run_with_topics(
+            args.path,
+            args.strategy,
+            args.seed,
+            config,
+            bag=args.bag,
+            live_port=(DEFAULT_PORT if args.port is None else args.port) if args.foxglove else None,
+            on_live=announce,
+            video=args.video,
+            video_options=VideoOptions(view=args.view, fps=args.fps, size=args.size),
+            plot_dir=args.plot,
+        )
         if args.json:
             write_json(result, args.json)
     except RunError as err:
@@ -360,6 +399,19 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         metavar="T",
         help="lose the UAV at T s of simulated time; the UGV goes on with what it has",
+    )
+    p.add_argument(
+        "--bag",
+        metavar="OUT.mcap",
+        help="write the mission's ROS 2 topics into this bag (MCAP storage)",
+    )
+    p.add_argument(
+        "--foxglove",
+        action="store_true",
+        help="stream the same topics live to Foxglove on 127.0.0.1, at real time",
+    )
+    p.add_argument(
+        "--port", type=_port, default=None, help="port of the --foxglove server (8765; 0: any)"
     )
     p.set_defaults(func=_cmd_run)
 

@@ -10,7 +10,8 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / "sos_mj"
 
-# models → sim → sensing → mapping → planning → agents → mission → render/experiments → cli
+# models → sim → sensing → mapping → planning → agents → mission → render/experiments/interop
+# → cli
 LAYERS = ["sim", "sensing", "mapping", "planning", "agents", "mission", "render", "experiments"]
 # what each layer must never import (everything downstream of it, and for the pure
 # layers the simulator itself)
@@ -21,7 +22,12 @@ FORBIDDEN = {
     "planning": {"sim", "sensing", "mapping", "agents", "mission", "render", "experiments", "cli"},
     "agents": {"sim", "mission", "render", "experiments", "cli"},
     "mission": {"render", "experiments", "cli"},
+    # bags, Foxglove and calibration sit beside render/experiments, fed by a mission observer
+    "render": {"interop", "cli"},
+    "interop": {"cli"},
 }
+for _layer in ("sim", "sensing", "mapping", "planning", "agents", "mission"):
+    FORBIDDEN[_layer] = FORBIDDEN[_layer] | {"interop"}
 # the pure layers may not touch MuJoCo at all (sim.semantics is plain data)
 NO_MUJOCO = {"mapping", "planning", "agents"}
 

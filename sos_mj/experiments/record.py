@@ -15,7 +15,7 @@ from pathlib import Path
 
 from sos_mj.experiments import plots
 from sos_mj.experiments.run import RunError, run_mission
-from sos_mj.mission.runner import MissionConfig, MissionResult
+from sos_mj.mission.runner import MissionConfig, MissionObserver, MissionResult, Strategy
 from sos_mj.render.recorder import MissionRecorder, VideoOptions
 from sos_mj.sim.scenario import load_scenario
 
@@ -24,26 +24,32 @@ log = logging.getLogger(__name__)
 
 def run_recorded(
     path: str | Path,
-    strategy: str,
+    strategy: str | Strategy,
     seed: int = 0,
     config: MissionConfig | None = None,
     video: str | Path | None = None,
     video_options: VideoOptions = VideoOptions(),
     plot_dir: str | Path | None = None,
     progress=None,
+    observer: MissionObserver | None = None,
 ) -> tuple[MissionResult, list[Path]]:
     """Run the mission; return its result and the files written (video first, then plots).
 
-    ``progress(t)`` hears the simulated time of every video frame taken.
+    ``progress(t)`` hears the simulated time of every video frame taken; ``observer``
+    (e.g. a ROS bag's :class:`~sos_mj.interop.tap.MissionTap`) watches beside the video.
     """
     for target in (video, plot_dir):
         if target is not None and not Path(target).parent.is_dir():
             raise RunError(f"{target}: directory {Path(target).parent} does not exist")
     recorder = None
     if video is not None:
-        recorder = MissionRecorder(video, video_options, strategy, progress)
+        name = strategy if isinstance(strategy, str) else strategy.name
+        recorder = MissionRecorder(video, video_options, name, progress)
+    watchers = [o for o in (recorder, observer) if o is not None]
     try:
-        result = run_mission(path, strategy, seed, config, observer=recorder)
+        result = run_mission(
+            path, strategy, seed, config, observer=_Both(*watchers) if watchers else None
+        )
     except BaseException:
         if recorder is not None:
             recorder.abort()
@@ -58,6 +64,21 @@ def run_recorded(
     if plot_dir is not None:
         written += write_plots(result, path, plot_dir)
     return result, written
+
+
+class _Both:
+    """Several observers watching one mission, in order."""
+
+    def __init__(self, *observers: MissionObserver):
+        self.observers = observers
+
+    def start(self, ctx) -> None:
+        for o in self.observers:
+            o.start(ctx)
+
+    def __call__(self, world) -> None:
+        for o in self.observers:
+            o(world)
 
 
 def write_plots(

@@ -14,7 +14,7 @@ import numbers
 from pathlib import Path
 
 from sos_mj.experiments.files import OutputError, write_text_atomic
-from sos_mj.mission.runner import MissionConfig, MissionObserver, MissionResult, run
+from sos_mj.mission.runner import MissionConfig, MissionObserver, MissionResult, Strategy, run
 from sos_mj.mission.strategies import STRATEGIES
 from sos_mj.sim.scenario import ScenarioError, load_scenario
 
@@ -27,23 +27,28 @@ class RunError(ValueError):
 
 def run_mission(
     path: str | Path,
-    strategy: str,
+    strategy: str | Strategy,
     seed: int = 0,
     config: MissionConfig | None = None,
     observer: MissionObserver | None = None,
 ) -> MissionResult:
     """Run ``strategy`` on the scenario at ``path`` with ``seed``; raise RunError on bad input.
 
+    ``strategy``: a name of :data:`STRATEGIES`, or one made from it (an observer that
+    reads the strategy, such as a ROS bag's radio topic, needs the instance).
     ``observer`` (a video recorder, :mod:`sos_mj.experiments.record`) watches the mission.
     """
-    check_strategy(strategy)
+    name = strategy if isinstance(strategy, str) else strategy.name
+    check_strategy(name)
     seed = _check_seed(seed)
     try:
         scen = load_scenario(path)
     except ScenarioError as err:
         raise RunError(str(err)) from None
-    log.info("running %s on %s with seed %d", strategy, scen.info.name, seed)
-    return run(scen, STRATEGIES[strategy](), seed, config or MissionConfig(), observer=observer)
+    log.info("running %s on %s with seed %d", name, scen.info.name, seed)
+    if isinstance(strategy, str):
+        strategy = STRATEGIES[name]()
+    return run(scen, strategy, seed, config or MissionConfig(), observer=observer)
 
 
 def check_strategy(name: str) -> str:

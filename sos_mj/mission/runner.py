@@ -29,7 +29,7 @@ import numpy as np
 from sos_mj.agents.ugv import UgvAgent, UgvCommand, UgvParams, UgvStatus
 from sos_mj.mapping.truth import grid_spec_for
 from sos_mj.mission.overlay import OverlayFrame
-from sos_mj.sensing.lidar import Lidar, LidarParams
+from sos_mj.sensing.lidar import Lidar, LidarParams, Scan
 from sos_mj.sim import rosbot
 from sos_mj.sim.scenario import Scenario
 from sos_mj.sim.world import World
@@ -118,6 +118,8 @@ class MissionContext:
     # the faults' own stream (radio losses), apart from ``rng`` so that a mission without
     # faults draws exactly what it drew before
     faults_rng: np.random.Generator | None = None
+    # (t, scan) of the UGV's latest LiDAR scan, for observers (a ROS bag's /ugv/scan)
+    last_scan: tuple[float, Scan] | None = None
 
     def uav_lost(self) -> bool:
         """Whether the UAV is gone (``config.uav_fail_at`` has passed)."""
@@ -257,7 +259,7 @@ def run(
         pose = world.ugv_pose()
         poses.append(np.concatenate([[world.time], pose]))
         if ctx.cycle % config.lidar_every == 0:
-            _scan(lidar, world, ugv)
+            ctx.last_scan = (world.time, _scan(lidar, world, ugv))
         if ctx.cycle == 0:
             strategy.start(ctx)
         strategy.cycle(ctx)
@@ -303,9 +305,10 @@ _FAULTS_STREAM = 0xFA17  # second word of the faults generator's seed: [seed, th
 _LIDAR_STREAM = 0x11DA  # second word of the UGV LiDAR noise generator's seed
 
 
-def _scan(lidar: Lidar, world: World, ugv: UgvAgent) -> None:
+def _scan(lidar: Lidar, world: World, ugv: UgvAgent) -> Scan:
     scan = lidar.scan(world.data)
     ugv.observe_scan(scan.origin[:2], scan.angles, scan.ranges, scan.hit, lidar.params.max_range)
+    return scan
 
 
 def _take_agent_events(ctx: MissionContext) -> None:
