@@ -18,7 +18,7 @@ from sos_mj.experiments.record import run_recorded
 from sos_mj.experiments.run import check_strategy
 from sos_mj.interop.bag import BagWriter
 from sos_mj.interop.live import LiveServer
-from sos_mj.interop.tap import MissionTap, TapRates, radio_records
+from sos_mj.interop.tap import MissionTap, TapRates, radio_records, topics_for
 from sos_mj.mission.runner import MissionConfig, MissionResult
 from sos_mj.mission.strategies import STRATEGIES
 from sos_mj.render.recorder import VideoOptions
@@ -52,7 +52,7 @@ def run_with_topics(
             writer = BagWriter(bag)
             sinks.append(writer)
         if live_port is not None:
-            server = LiveServer(live_port, pace)
+            server = LiveServer(topics_for(instance.with_uav), live_port, pace)
             sinks.append(server)
             if on_live is not None:
                 on_live(server)

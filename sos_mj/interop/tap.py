@@ -104,6 +104,11 @@ class TapRates:
             raise ValueError("rates must be positive")
 
 
+def topics_for(with_uav: bool) -> dict[str, str]:
+    """topic → message type of a mission's topics (the UAV's only with a UAV)."""
+    return dict(UGV_TOPICS) | (dict(UAV_TOPICS) if with_uav else {})
+
+
 def radio_records(strategy) -> list[RadioRecord]:
     """Every message the strategy's radio carried or lost so far, in the order sent.
 
@@ -162,7 +167,7 @@ class MissionTap:
     def start(self, ctx: MissionContext) -> None:
         self._ctx = ctx
         world = ctx.world
-        self.topics = dict(UGV_TOPICS) | (dict(UAV_TOPICS) if world.with_uav else {})
+        self.topics = topics_for(world.with_uav)
         for topic, typename in self.topics.items():
             self.counts[topic] = 0
             for sink in self.sinks:
