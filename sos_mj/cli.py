@@ -166,6 +166,30 @@ def _run_with_topics(args: argparse.Namespace, config) -> int:
     return 0
 
 
+def _cmd_calibrate(args: argparse.Namespace) -> int:
+    from sos_mj.interop.calibrate import CalibrationError, write_calibration
+    from sos_mj.sim.scenario import ScenarioError
+
+    bag = Path(args.bag)
+    if not bag.is_file():
+        raise UsageError(f"{bag}: no such file")
+    out = _output_dir(args.out)
+    for name in ("calibration.json",):
+        if (out / name).exists():
+            _output(out / name)
+    try:
+        cal, written = write_calibration(bag, args.scenario, out)
+    except (CalibrationError, ScenarioError) as err:
+        raise UsageError(str(err)) from None
+    for p in cal.patches:
+        print(f"{p.name}: C_t = {p.value:.4f} [{p.low:.4f}, {p.high:.4f}] from {p.windows} windows")
+    if cal.unobserved:
+        print(f"not crossed in the log (kept as in the scenario): {', '.join(cal.unobserved)}")
+    for path in written:
+        print(f"wrote {path}")
+    return 0
+
+
 def _cmd_bench(args: argparse.Namespace) -> int:
     from sos_mj.experiments.bench import CampaignOptions, run_campaign
     from sos_mj.experiments.run import RunError
@@ -414,6 +438,18 @@ def build_parser() -> argparse.ArgumentParser:
         "--port", type=_port, default=None, help="port of the --foxglove server (8765; 0: any)"
     )
     p.set_defaults(func=_cmd_run)
+
+    p = sub.add_parser(
+        "calibrate", help="fit each mud patch's C_t from a ROS 2 bag's commands and odometry"
+    )
+    p.add_argument("bag", help="ROS 2 bag (MCAP) with odometry and velocity commands")
+    p.add_argument("--scenario", required=True, help="the scenario file the log was driven on")
+    p.add_argument(
+        "--out",
+        default="calibration",
+        help="output folder (default ./calibration): calibration.json, fitted scenario, sysid/",
+    )
+    p.set_defaults(func=_cmd_calibrate)
 
     p = sub.add_parser("bench", help="run a campaign: every scenario x strategy x seed (Fig. 8)")
     p.add_argument(
