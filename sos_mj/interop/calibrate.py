@@ -1,8 +1,8 @@
 """``sos-mj calibrate BAG --scenario PATH [--out DIR]``: each mud patch's C_t from a log.
 
 The bag's commands (``/ugv/cmd_vel``, or a real ROSbot's ``/cmd_vel``) and odometry
-(``/ugv/odom`` or ``/odom``) are fitted with ``mujoco.sysid`` on the scenario's own
-MuJoCo world (:func:`sos_mj.sim.scenario.build_world`, without the UAV, which touches
+(the first of :data:`ODOM_TOPICS` it holds) are fitted with ``mujoco.sysid`` on the
+scenario's own MuJoCo world (:func:`sos_mj.sim.scenario.build_world`, without the UAV, which touches
 the UGV only while perched at the start), one sysid Parameter per mud patch whose
 modifier writes that geom's contact (:func:`sos_mj.sim.mud.contact_for`, the calibrated
 K(C_t) of :mod:`sos_mj.sim.mud`).
@@ -49,7 +49,10 @@ from sos_mj.sim.scenario import Scenario
 
 log = logging.getLogger(__name__)
 
-ODOM_TOPICS = ("/ugv/odom", "/odom")  # sos_mj's, then Husarion's ROSbot 2R
+# sos_mj's; a pose source that sees the ground (SLAM, visual odometry, motion capture) on
+# /odom; then a ROSbot 2R's own under Husarion's rosbot_ros (ROS 2): the EKF's, the drive
+# controller's (both from the wheels, which slip on mud)
+ODOM_TOPICS = ("/ugv/odom", "/odom", "/odometry/filtered", "/rosbot_base_controller/odom")
 CMD_TOPICS = ("/ugv/cmd_vel", "/cmd_vel")
 _SCALES = np.array([0.02, 0.02, 0.05, 0.2])  # m, m, m/s, rad/s: residual units
 

@@ -77,13 +77,14 @@ def test_cli_recovers_each_ct_within_5_percent(recorded, capsys):
 
 
 def test_a_real_robots_odom_frame_log_calibrates_the_same(recorded, tmp_path):
-    """A ROSbot 2R's bag: /odom in its own ``odom`` frame (origin at the start), /cmd_vel."""
+    """A ROSbot 2R's bag (Husarion's names): /odometry/filtered in its ``odom`` frame (origin
+    at the start), /cmd_vel, /scan."""
     folder, bag, truth = recorded
     unknown = scenario.load_scenario(_bands(tmp_path, "unknown", **UNKNOWN))
     sx, sy, syaw = unknown.info.start
     real = tmp_path / "rosbot.mcap"
     writer = BagWriter(real)
-    writer.add_channel("/odom", "nav_msgs/msg/Odometry")
+    writer.add_channel("/odometry/filtered", "nav_msgs/msg/Odometry")
     writer.add_channel("/cmd_vel", "geometry_msgs/msg/Twist")
     writer.add_channel("/scan", "sensor_msgs/msg/LaserScan")  # present, not used
     c, s = np.cos(-syaw), np.sin(-syaw)
@@ -103,7 +104,7 @@ def test_a_real_robots_odom_frame_log_calibrates_the_same(recorded, tmp_path):
                 (m.twist.twist.linear.x, m.twist.twist.linear.y, 0.0),
                 (0.0, 0.0, m.twist.twist.angular.z),
             )
-            writer.write("/odom", t, msg.serialize(odom))
+            writer.write("/odometry/filtered", t, msg.serialize(odom))
         else:
             writer.write("/cmd_vel", t, msg.serialize(m))
     writer.close()
