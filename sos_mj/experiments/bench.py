@@ -44,7 +44,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sos_mj.experiments import plots
+from sos_mj.experiments import plots, stats
 from sos_mj.experiments.files import write_text_atomic
 from sos_mj.experiments.run import RunError, check_strategy
 from sos_mj.mission.runner import MissionConfig, run
@@ -494,6 +494,14 @@ class Cell:
 
     time: float  # s, mean mission time over the seeds
     failures: tuple[str, ...]  # outcomes other than reached
+    # s, seed -> mission time of each run that reached the goal (pairs strategies by seed)
+    reached_times: dict[int, float] = dataclasses.field(default_factory=dict)
+    runs: int = 0  # runs made (error rows aside)
+
+    @property
+    def interval(self) -> stats.Interval:
+        """Mean time with its 95 % interval over the seeds that reached the goal."""
+        return stats.mean_interval(list(self.reached_times.values()))
 
     @property
     def reached(self) -> bool:
@@ -514,6 +522,8 @@ def cells(rows: Sequence[dict]) -> dict[tuple[str, str], Cell]:
         key: Cell(
             _mean_time([r for r in rs if r["outcome"] != ERROR]),
             tuple(r["outcome"] for r in rs if r["outcome"] != "reached"),
+            {int(r["seed"]): float(r["mission_time_s"]) for r in rs if r["outcome"] == "reached"},
+            sum(r["outcome"] != ERROR for r in rs),
         )
         for key, rs in groups.items()
     }
@@ -542,25 +552,47 @@ def bound_and_gap(
     return holds, gap
 
 
+def gap_interval(ideal: Cell | None, proposed: Cell | None, alone: Cell | None) -> stats.Interval:
+    """G with its paired-bootstrap interval over the seeds all three reached (nan if none)."""
+    if ideal is None or proposed is None or alone is None:
+        return stats.Interval(math.nan, math.nan, math.nan, 0)
+    seeds = sorted(
+        set(ideal.reached_times) & set(proposed.reached_times) & set(alone.reached_times)
+    )
+    if not seeds:
+        return stats.Interval(math.nan, math.nan, math.nan, 0)
+    return stats.gap_closure_interval(
+        *[[c.reached_times[k] for k in seeds] for c in (ideal, proposed, alone)]
+    )
+
+
 def summary_markdown(rows: Sequence[dict], strategies: Sequence[str]) -> str:
     """The campaign summary table (Markdown), one line per environment, then the totals."""
     table = cells(rows)
     envs = sorted({r["scenario"] for r in rows})
     seeds = sorted({int(r["seed"]) for r in rows})
     head = ["environment", *[f"{s} (s)" for s in strategies], "T* ≤ T_f ≤ T̂", "G"]
+    spread = (
+        " With two or more seeds a time is the mean ± the half width of its 95 % t interval "
+        "over the seeds that reached the goal, and G carries its 95 % interval [low, high] "
+        "(a paired bootstrap over the seeds all three strategies reached)."
+        if len(seeds) >= 2
+        else ""
+    )
     lines = [
         "# Campaign summary",
         "",
         f"{len(envs)} environments × {len(strategies)} strategies × {len(seeds)} seeds "
         f"({len(rows)} runs). Times are means over the seeds; a failed seed is marked "
         "H (hazard), T (timeout), U (unreachable) or E (error: see below). T* = ideal, "
-        "T̂ = ugv_alone, T_f = proposed; G = (T̂ − T_f) / (T̂ − T*).",
+        "T̂ = ugv_alone, T_f = proposed; G = (T̂ − T_f) / (T̂ − T*)." + spread,
         "",
         "| " + " | ".join(head) + " |",
         "|" + "---|" * len(head),
     ]
     holds_count, gaps = {"yes": 0, "no": 0, "n/a": 0}, []
     failures = {s: 0 for s in strategies}
+    made = {s: 0 for s in strategies}
     for env in envs:
         row = [env]
         for s in strategies:
@@ -569,24 +601,41 @@ def summary_markdown(rows: Sequence[dict], strategies: Sequence[str]) -> str:
                 row.append("–")
                 continue
             failures[s] += len(cell.failures)
-            marks = "".join(_MARKS.get(o) or plots.FAILURE_MARKS.get(o, "?") for o in cell.failures)
-            time = f"{cell.time:.1f}" if math.isfinite(cell.time) else "–"
-            row.append(time + (f" {marks}" if marks else ""))
-        holds, gap = bound_and_gap(
-            table.get((env, "ideal")), table.get((env, "proposed")), table.get((env, "ugv_alone"))
-        )
+            made[s] += cell.runs
+            row.append(_time_cell(cell))
+        trio = tuple(table.get((env, s)) for s in ("ideal", "proposed", "ugv_alone"))
+        holds, gap = bound_and_gap(*trio)
         holds_count[holds] += 1
         if gap is not None:
             gaps.append(gap)
-        row += [holds, "–" if gap is None else f"{gap:.2f}"]
+        shown = "–" if gap is None else f"{gap:.2f}"
+        if gap is not None and len(seeds) >= 2:
+            shown = gap_interval(*trio).bracket()
+        row += [holds, shown]
         lines.append("| " + " | ".join(row) + " |")
     lines += ["", "Failed runs: " + ", ".join(f"{s} {n}" for s, n in failures.items()) + "."]
+    lines.append(
+        "Success rate: "
+        + ", ".join(
+            f"{s} {made[s] - failures[s]}/{made[s]} ({_percent(made[s] - failures[s], made[s])})"
+            for s in strategies
+        )
+        + "."
+    )
     lines.append(
         f"Bound T* ≤ T_f ≤ T̂ holds in {holds_count['yes']} environments, fails in "
         f"{holds_count['no']}, not applicable in {holds_count['n/a']}."
     )
     if gaps:
-        lines.append(f"Mean gap closure G = {np.mean(gaps):.2f} over {len(gaps)} environments.")
+        mean_g = stats.mean_interval(gaps)
+        interval = (
+            f" (95 % interval over the environments {mean_g.low:.2f} to {mean_g.high:.2f})"
+            if len(gaps) >= 2
+            else ""
+        )
+        lines.append(
+            f"Mean gap closure G = {mean_g.value:.2f} over {len(gaps)} environments{interval}."
+        )
     errors = [r for r in rows if r["outcome"] == ERROR]
     if errors:
         lines += ["", f"## Errors ({len(errors)} runs)", ""]
@@ -595,6 +644,21 @@ def summary_markdown(rows: Sequence[dict], strategies: Sequence[str]) -> str:
             reason = str(r.get("reason", "")).replace("|", "\\|")
             lines.append(f"| {r['scenario']} | {r['strategy']} | {r['seed']} | {reason} |")
     return "\n".join(lines) + "\n"
+
+
+def _time_cell(cell: Cell) -> str:
+    marks = "".join(_MARKS.get(o) or plots.FAILURE_MARKS.get(o, "?") for o in cell.failures)
+    if not math.isfinite(cell.time):
+        time = "–"
+    elif len(cell.reached_times) >= 2:
+        time = cell.interval.plus_minus()
+    else:
+        time = f"{cell.time:.1f}"
+    return time + (f" {marks}" if marks else "")
+
+
+def _percent(part: int, whole: int) -> str:
+    return f"{100.0 * part / whole:.0f} %" if whole else "–"
 
 
 _MARKS = {ERROR: "E"}

@@ -27,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
+from sos_mj.experiments import stats
 from sos_mj.experiments.files import write_bytes_atomic
 from sos_mj.mapping.truth import grid_spec_for, terrain_truth
 from sos_mj.sim.semantics import ScenarioInfo
@@ -252,8 +253,8 @@ def fig8_figure(rows: Sequence[Mapping], strategies: Sequence[str]):
     """Fig. 8: mission time per environment, one bar per strategy, about 2:1.
 
     rows: results.csv rows (scenario, strategy, outcome, mission_time_s). A bar
-    is the mean time of the runs that reached the goal, with the standard
-    deviation over seeds as an error bar where there are two or more. A failed
+    is the mean time of the runs that reached the goal, with the half width of its
+    95 % t interval over the seeds as an error bar where there are two or more. A failed
     run is no bar: a red cross on the axis in its strategy's slot, labelled H
     (hazard), T (timeout) or U (unreachable), one letter per failed seed.
     """
@@ -271,7 +272,7 @@ def fig8_figure(rows: Sequence[Mapping], strategies: Sequence[str]):
             x = i - 0.4 + width * (j + 0.5)
             times = [float(r["mission_time_s"]) for r in runs if r["outcome"] == "reached"]
             if times:
-                err = float(np.std(times, ddof=1)) if len(times) >= 2 else None
+                err = stats.mean_interval(times).half_width if len(times) >= 2 else None
                 ax.bar(
                     x,
                     float(np.mean(times)),

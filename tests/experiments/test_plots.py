@@ -6,6 +6,7 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
+from scipy import stats as scipy_stats
 
 from sos_mj.experiments import plots
 from sos_mj.mission.runner import Event
@@ -123,9 +124,11 @@ def test_fig8_has_error_bars_once_seeds_exist():
     assert error_bars(plots.fig8_figure(fig8_rows(1), ("ugv_alone", "ideal")).axes[0]) == []
     bars = error_bars(plots.fig8_figure(fig8_rows(3), ("ugv_alone", "ideal")).axes[0])
     assert len(bars) == 5  # every successful slot; the hazard slot has none
+    # 20, 22, 24 s: std 2 s, so the 95 % t interval of the mean is ± t(0.975, 2) · 2/√3 s
+    half = scipy_stats.t.ppf(0.975, 2) * 2.0 / np.sqrt(3.0)
     for bar in bars:
         (segment,) = bar.lines[2][0].get_segments()
-        assert segment[1, 1] - segment[0, 1] == pytest.approx(4.0)  # ±1 std of 20, 22, 24 s
+        assert segment[1, 1] - segment[0, 1] == pytest.approx(2 * half)
 
 
 def test_delta_x_plot_spans_the_mission_with_units_and_the_legend_outside():
