@@ -15,6 +15,9 @@
 ``--json OUT`` writes the figures: engine_over_rollout, mppi_ms, world_rollout_ms,
 mppi_over_world_rollout, proposed_rtf, ugv_alone_rtf, proposed_over_ugv_alone (fig1), and
 large_proposed_rtf, large_ugv_alone_rtf, large_proposed_over_ugv_alone (30 × 20 m).
+``--markdown`` prints the README's benchmark rows made from the figures
+(:func:`table_rows`); ``benchmarks/particles.json`` holds the run the README quotes, and
+``tests/test_readme.py`` checks that the README's rows are the ones it gives.
 """
 
 from __future__ import annotations
@@ -137,6 +140,9 @@ def world_rollout_ms(samples: int = 256, horizon: float = 2.0) -> float:
 def main(argv=None) -> dict:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", help="write the figures to this JSON file")
+    parser.add_argument(
+        "--markdown", action="store_true", help="print the README's table rows of the figures"
+    )
     args = parser.parse_args(argv)
     engine, qpos, qvel = engine_and_state()
     ours = particle_steps_per_second(engine, qpos, qvel)
@@ -174,7 +180,49 @@ def main(argv=None) -> dict:
         with open(args.json, "w") as f:
             json.dump(figures, f, indent=2)
             f.write("\n")
+    if args.markdown:
+        print("\n".join(table_rows(figures)))
     return figures
+
+
+def table_rows(figures: dict) -> list[str]:
+    """The README's benchmark table rows (Markdown) of one run's figures, each with its
+    target and whether it is met."""
+    f = figures
+
+    def row(what: str, figure: str, target: str, met: bool) -> str:
+        return f"| {what} | {figure} | {target}, {_verdict(met)} |"
+
+    return [
+        row(
+            "`benchmarks/particles.py` particle engine ÷ raw `mujoco.rollout`, 64 sims, 2 threads",
+            f"{f['engine_over_rollout']:.2f}",
+            "≥ 0.9",
+            f["engine_over_rollout"] >= 0.9,
+        ),
+        row(
+            "`benchmarks/particles.py` one MPPI refinement, 256 samples × 2 s ÷ a raw rollout "
+            "of the same on the world's UGV model",
+            f"{f['mppi_over_world_rollout']:.3f} ({f['mppi_ms']:.0f} ms ÷ "
+            f"{f['world_rollout_ms']:.0f} ms)",
+            "≤ 0.15",
+            f["mppi_over_world_rollout"] <= 0.15,
+        ),
+        row(
+            "`benchmarks/particles.py` `proposed` ÷ `ugv_alone` real-time factor, fig1",
+            f"{f['proposed_over_ugv_alone']:.2f} ({f['proposed_rtf']:.1f}× ÷ "
+            f"{f['ugv_alone_rtf']:.1f}×)",
+            "≥ 0.5",
+            f["proposed_over_ugv_alone"] >= 0.5,
+        ),
+        row(
+            "`benchmarks/particles.py` `proposed` ÷ `ugv_alone` real-time factor, 30 × 20 m arena",
+            f"{f['large_proposed_over_ugv_alone']:.2f} ({f['large_proposed_rtf']:.1f}× ÷ "
+            f"{f['large_ugv_alone_rtf']:.1f}×)",
+            "≥ 0.5",
+            f["large_proposed_over_ugv_alone"] >= 0.5,
+        ),
+    ]
 
 
 def large_arena_text() -> str:
@@ -198,7 +246,7 @@ def realtime_factors(path, label: str) -> tuple[float, float]:
 
 
 def _verdict(met: bool) -> str:
-    return "met" if met else "NOT met"
+    return "met" if met else "not met"
 
 
 if __name__ == "__main__":
