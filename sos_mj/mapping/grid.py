@@ -108,6 +108,10 @@ class OccupancyMap:
         self.water = np.zeros(spec.shape, dtype=bool)
         self.observed = np.zeros(spec.shape, dtype=bool)
         self._score = np.zeros(spec.shape, dtype=np.int16)
+        # derived layers (inflated obstacles and water, worst terrain within a reach), each
+        # kept with the layer it came from and made again only when that layer has changed:
+        # the planners ask for them every cycle, while obstacles and terrain change rarely
+        self._derived: dict[tuple[str, float], tuple[np.ndarray, np.ndarray]] = {}
 
     def copy(self) -> OccupancyMap:
         other = OccupancyMap(self.spec, self.scan_model)
@@ -216,12 +220,34 @@ class OccupancyMap:
         return out
 
     def obstacle_mask(self, inflate: float = 0.0) -> np.ndarray:
-        """Cells (ny, nx) bool with centres within ``inflate`` m of an occupied cell's centre."""
-        return _inflate(self.occupancy == OCCUPIED, inflate, self.spec.res)
+        """Cells (ny, nx) bool with centres within ``inflate`` m of an occupied cell's centre.
+
+        Read-only: it may be the one made for an earlier call with the same obstacles.
+        """
+        return self._remembered(
+            ("obstacles", inflate),
+            self.occupancy == OCCUPIED,
+            lambda occupied: _inflate(occupied, inflate, self.spec.res),
+        )
 
     def hazard_mask(self, inflate: float = 0.0) -> np.ndarray:
-        """Cells (ny, nx) bool whose centre lies within ``inflate`` m of a water cell's centre."""
-        return _inflate(self.water, inflate, self.spec.res)
+        """Cells (ny, nx) bool whose centre lies within ``inflate`` m of a water cell's centre.
+
+        Read-only, like :meth:`obstacle_mask`.
+        """
+        return self._remembered(
+            ("water", inflate), self.water, lambda water: _inflate(water, inflate, self.spec.res)
+        )
+
+    def _remembered(self, key: tuple[str, float], layer: np.ndarray, make) -> np.ndarray:
+        """``make(layer)``, made again only when ``layer`` differs from the last one's."""
+        kept = self._derived.get(key)
+        if kept is not None and np.array_equal(kept[0], layer):
+            return kept[1]
+        out = make(layer)
+        out.flags.writeable = False
+        self._derived[key] = (layer.copy(), out)
+        return out
 
     def cost_map(
         self,
@@ -242,7 +268,11 @@ class OccupancyMap:
         ``water_inflate`` m. Travel time over a cell is its cost times the
         distance over the UGV's top speed.
         """
-        terrain = _worst_within(1.0 / self.ct, terrain_reach, self.spec.res)
+        terrain = self._remembered(
+            ("terrain", terrain_reach),
+            self.ct,
+            lambda ct: _worst_within(1.0 / ct, terrain_reach, self.spec.res),
+        )
         cost = np.where(self.occupancy == UNKNOWN, unknown_cost, terrain)
         cost[self.obstacle_mask(inflate)] = np.inf
         if water_impassable:

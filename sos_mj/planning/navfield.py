@@ -11,8 +11,6 @@ different ways: that is how a fork splits them.
 
 from __future__ import annotations
 
-import heapq
-
 import numba
 import numpy as np
 from scipy.sparse import csr_matrix
@@ -61,14 +59,23 @@ def cost_to_go_reference(cost: np.ndarray, target: tuple[int, int], res: float) 
 
 @numba.njit(cache=True)
 def _dijkstra(edges, ty, tx, steps):  # pragma: no cover - compiled
-    """Least cost (ny, nx) from (ty, tx) along the finite ``edges`` (8, ny, nx) out of cells."""
+    """Least cost (ny, nx) from (ty, tx) along the finite ``edges`` (8, ny, nx) out of cells.
+
+    A binary heap of (cost, cell) in two flat arrays, with stale entries skipped
+    when popped. The order in which equal costs pop cannot change a cost: a cell's
+    is the least of its neighbours' final costs plus the step, whichever came first.
+    """
     ny, nx = edges.shape[1], edges.shape[2]
     dist = np.full((ny, nx), np.inf)
     done = np.zeros((ny, nx), dtype=np.bool_)
+    keys = np.empty(8 * ny * nx + 1)
+    cells = np.empty(8 * ny * nx + 1, dtype=np.int64)
     dist[ty, tx] = 0.0
-    heap = [(0.0, np.int64(ty * nx + tx))]
-    while len(heap) > 0:
-        d, node = heapq.heappop(heap)
+    keys[0], cells[0], size = 0.0, ty * nx + tx, 1
+    while size > 0:
+        d, node = keys[0], cells[0]
+        size -= 1
+        _sift_down(keys, cells, size)
         y, x = node // nx, node % nx
         if done[y, x]:
             continue
@@ -81,8 +88,42 @@ def _dijkstra(edges, ty, tx, steps):  # pragma: no cover - compiled
             new = d + w
             if new < dist[v_y, v_x]:
                 dist[v_y, v_x] = new
-                heapq.heappush(heap, (new, np.int64(v_y * nx + v_x)))
+                _push(keys, cells, size, new, v_y * nx + v_x)
+                size += 1
     return dist
+
+
+@numba.njit(cache=True)
+def _push(keys, cells, size, key, cell):  # pragma: no cover - compiled
+    """Add (key, cell) to the heap of ``size`` entries."""
+    i = size
+    while i > 0:
+        parent = (i - 1) // 2
+        if keys[parent] <= key:
+            break
+        keys[i], cells[i] = keys[parent], cells[parent]
+        i = parent
+    keys[i], cells[i] = key, cell
+
+
+@numba.njit(cache=True)
+def _sift_down(keys, cells, size):  # pragma: no cover - compiled
+    """Remove the root of a heap that held ``size + 1`` entries: its last one goes down."""
+    if size == 0:
+        return
+    key, cell = keys[size], cells[size]
+    i = 0
+    while True:
+        child = 2 * i + 1
+        if child >= size:
+            break
+        if child + 1 < size and keys[child + 1] < keys[child]:
+            child += 1
+        if keys[child] >= key:
+            break
+        keys[i], cells[i] = keys[child], cells[child]
+        i = child
+    keys[i], cells[i] = key, cell
 
 
 def descend(
