@@ -22,7 +22,9 @@ import tempfile
 import time
 from pathlib import Path
 
-os.environ.setdefault("MUJOCO_GL", "egl")
+from sos_mj.gl import choose_backend  # noqa: E402
+
+choose_backend()
 
 from sos_mj.experiments import bench  # noqa: E402
 

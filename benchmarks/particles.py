@@ -19,10 +19,11 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import time
 
-os.environ.setdefault("MUJOCO_GL", "egl")
+from sos_mj.gl import choose_backend  # noqa: E402
+
+choose_backend()
 
 import mujoco  # noqa: E402
 import numpy as np  # noqa: E402

@@ -13,12 +13,13 @@ The GL renderer is named, since a software one (llvmpipe) is far slower than a G
 from __future__ import annotations
 
 import argparse
-import os
 import statistics
 import sys
 import time
 
-os.environ.setdefault("MUJOCO_GL", "egl")
+from sos_mj.gl import choose_backend  # noqa: E402
+
+choose_backend()
 
 import numpy as np  # noqa: E402
 

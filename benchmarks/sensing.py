@@ -11,12 +11,13 @@ working altitude over the middle of the arena, the UGV stands at the start.
 from __future__ import annotations
 
 import argparse
-import os
 import statistics
 import sys
 import time
 
-os.environ.setdefault("MUJOCO_GL", "egl")
+from sos_mj.gl import choose_backend  # noqa: E402
+
+choose_backend()
 
 import mujoco  # noqa: E402
 from mujoco import batch as mjbatch  # noqa: E402

@@ -2,21 +2,21 @@
 
 Every user error ends as one line ``error: …`` on stderr and exit code 2, I/O
 failures included; every output is checked before the work starts (see
-:mod:`sos_mj.experiments.files`). Ctrl-C prints one line saying what was kept
+:mod:`sos_mj.files`). Ctrl-C prints one line saying what was kept
 and exits 130.
 """
 
 from __future__ import annotations
 
-import os
+from sos_mj.gl import choose_backend
 
-# before anything imports mujoco: offscreen rendering goes through EGL unless the user chose
-os.environ.setdefault("MUJOCO_GL", "egl")
+choose_backend()  # before anything imports mujoco
 
 import argparse  # noqa: E402
 import io  # noqa: E402
 import json  # noqa: E402
 import logging  # noqa: E402
+import os  # noqa: E402
 import sys  # noqa: E402
 from collections.abc import Sequence  # noqa: E402
 from pathlib import Path  # noqa: E402
@@ -36,7 +36,7 @@ MAX_PIXELS = (1920, 1080)  # one view of a video; the worlds' offscreen buffer
 
 def _output(path, suffix: str | None = None) -> Path:
     """Check an output file before the work: UsageError (one line) if it cannot be written."""
-    from sos_mj.experiments.files import OutputError, check_output
+    from sos_mj.files import OutputError, check_output
 
     try:
         return check_output(path, suffix)
@@ -45,7 +45,7 @@ def _output(path, suffix: str | None = None) -> Path:
 
 
 def _output_dir(path, create: bool = True) -> Path:
-    from sos_mj.experiments.files import OutputError, check_output_dir
+    from sos_mj.files import OutputError, check_output_dir
 
     try:
         return check_output_dir(path, create=create)
@@ -179,7 +179,7 @@ def _cmd_survey(args: argparse.Namespace) -> int:
         raise UsageError(str(err)) from None
     except RenderUnavailable as err:
         raise UsageError(str(err)) from None
-    from sos_mj.experiments.files import write_bytes_atomic, write_text_atomic
+    from sos_mj.files import write_bytes_atomic, write_text_atomic
 
     if args.json:
         write_text_atomic(Path(args.json), json.dumps(report, indent=2) + "\n")
@@ -573,11 +573,10 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def _main(argv: Sequence[str] | None) -> int:
     # imported here, not at the top: a Ctrl-C while MuJoCo loads is one line too
-    from sos_mj.experiments.files import OutputError
+    from sos_mj.files import OutputError
     from sos_mj.render import video
     from sos_mj.sim.world import SimulationDiverged
 
-    video.ensure_egl()
     parser = build_parser()
     args = parser.parse_args(argv)
     logging.basicConfig(

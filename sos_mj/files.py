@@ -3,8 +3,9 @@
 :func:`check_output` (and :func:`check_output_dir`) run before any work: a
 target must be absent or a regular file (never a directory, a device, a FIFO
 or a socket), and its folder must exist and take a new file. The writers
-(:func:`write_text_atomic`, :func:`write_bytes_atomic`) go through a temporary
-file beside the target and one rename; they check the target again, so a
+(:func:`write_text_atomic`, :func:`write_bytes_atomic`, and the video writer
+through :class:`PendingFile`) go through a temporary file beside the target and
+one rename; they check the target again, so a
 device put there meanwhile is still never replaced. Every failure is an
 :class:`OutputError` with one line that starts with the path.
 """
@@ -86,31 +87,68 @@ def check_output_dir(path: str | os.PathLike, create: bool = False) -> Path:
     return path
 
 
+class PendingFile:
+    """A temporary file beside ``path`` that becomes ``path`` in one rename, or vanishes.
+
+    The one atomic writer of the package: :func:`write_bytes_atomic` writes
+    through it, and so does the video writer, whose encoder writes ``tmp`` itself.
+    :meth:`commit` checks the target again (still absent or a regular file) and
+    renames; :meth:`discard` removes the temporary file. As a context manager it
+    commits when the block ends normally and discards on an exception.
+    """
+
+    def __init__(self, path: str | os.PathLike, suffix: str = ".tmp"):
+        self.path = Path(path)
+        _check_target(self.path)
+        try:
+            fd, tmp = tempfile.mkstemp(
+                dir=self.path.parent, prefix=f".{self.path.name}.", suffix=suffix
+            )
+        except OSError as err:
+            raise OutputError(f"{self.path}: cannot write: {err.strerror or err}") from None
+        os.close(fd)
+        self.tmp = tmp
+
+    def commit(self) -> Path:
+        try:
+            os.chmod(self.tmp, 0o644)
+            _check_target(self.path)  # still a regular file or nothing: replace it
+            os.replace(self.tmp, self.path)
+        except OSError as err:
+            raise OutputError(f"{self.path}: cannot write: {err.strerror or err}") from None
+        finally:
+            self.discard()
+        return self.path
+
+    def discard(self) -> None:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(self.tmp)
+
+    def __enter__(self) -> PendingFile:
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        if exc_type is None:
+            self.commit()
+        else:
+            self.discard()
+
+
 def write_bytes_atomic(path: str | os.PathLike, content: bytes) -> Path:
     """Write ``content`` to ``path`` through a temporary file beside it and one rename.
 
     A failure (unwritable, full, a directory or device in the way) leaves any
     previous file untouched and never a partial one; it raises OutputError.
     """
-    path = Path(path)
-    _check_target(path)
-    try:
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    except OSError as err:
-        raise OutputError(f"{path}: cannot write: {err.strerror or err}") from None
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(content)
-            f.flush()
-        os.chmod(tmp, 0o644)
-        _check_target(path)  # still a regular file or nothing: replace it
-        os.replace(tmp, path)
-    except OSError as err:
-        raise OutputError(f"{path}: cannot write: {err.strerror or err}") from None
-    finally:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-    return path
+    with PendingFile(path) as pending:
+        try:
+            with open(pending.tmp, "wb") as f:
+                f.write(content)
+                f.flush()
+                os.fsync(f.fileno())
+        except OSError as err:
+            raise OutputError(f"{pending.path}: cannot write: {err.strerror or err}") from None
+    return pending.path
 
 
 def write_text_atomic(path: str | os.PathLike, text: str) -> Path:

@@ -7,7 +7,9 @@ import shutil
 import tempfile
 from pathlib import Path
 
-os.environ.setdefault("MUJOCO_GL", "egl")
+from sos_mj.gl import choose_backend  # noqa: E402
+
+choose_backend()
 
 # One folder in the system temp folder for what libraries would keep in the home folder or
 # /tmp: Ray's sessions (RAY_TMPDIR) and its auth token (else ~/.ray/auth_token), and

@@ -7,8 +7,8 @@ import tempfile
 
 import pytest
 
-from sos_mj.experiments import files
-from sos_mj.experiments.files import (
+from sos_mj import files
+from sos_mj.files import (
     OutputError,
     check_output,
     check_output_dir,

@@ -45,8 +45,8 @@ from pathlib import Path
 import numpy as np
 
 from sos_mj.experiments import plots
-from sos_mj.experiments.files import write_text_atomic
 from sos_mj.experiments.run import RunError, check_strategy
+from sos_mj.files import write_text_atomic
 from sos_mj.mission.runner import MissionConfig, run
 from sos_mj.mission.strategies import STRATEGIES
 from sos_mj.sim import paths

@@ -23,7 +23,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from sos_mj.experiments.files import write_text_atomic
+from sos_mj.files import write_text_atomic
 from sos_mj.mapping.truth import grid_spec_for, rasterise
 from sos_mj.sim import mud, paths, quadrotor, rosbot, scenario
 from sos_mj.sim.particles import ParticleEngine, ParticleParams

@@ -35,7 +35,6 @@ Otherwise the layout is drawn again from the same generator, up to
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import math
 import os
@@ -46,6 +45,7 @@ from typing import Literal
 
 import numpy as np
 
+from sos_mj.files import write_text_atomic
 from sos_mj.mapping.truth import cell_centres, grid_spec_for, rasterise
 from sos_mj.planning.astar import GridPath, plan
 from sos_mj.sim import rosbot
@@ -530,30 +530,9 @@ def generate_scenario(
 
 
 def write_scenario(text: str, path: str | os.PathLike) -> Path:
-    """Write scenario text to ``path`` atomically; return the path.
-
-    The text goes to a temporary file beside ``path`` that replaces it in one
-    step (:func:`os.replace`), so a failure leaves any previous file untouched
-    and never a partial one. The directory must exist, and ``path`` be absent or a regular
-    file (:class:`~sos_mj.experiments.files.OutputError` otherwise).
-    """
+    """Write scenario text (UTF-8) to ``path`` atomically (:func:`sos_mj.files.write_text_atomic`);
+    return the path. The directory must exist, and ``path`` be absent or a regular file
+    (:class:`~sos_mj.files.OutputError` otherwise)."""
     if not isinstance(text, str):
         raise TypeError(f"text must be str, got {type(text).__name__}")
-    from sos_mj.experiments.files import check_output
-
-    path = Path(path)
-    if os.path.lexists(path):
-        check_output(path)  # OutputError unless a regular file
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
-    return path
+    return write_text_atomic(path, text)

@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sos_mj.experiments.files import write_bytes_atomic
+from sos_mj.files import write_bytes_atomic
 from sos_mj.mapping.truth import grid_spec_for, terrain_truth
 from sos_mj.sim.semantics import ScenarioInfo
 

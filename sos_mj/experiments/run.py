@@ -13,7 +13,7 @@ import logging
 import numbers
 from pathlib import Path
 
-from sos_mj.experiments.files import OutputError, write_text_atomic
+from sos_mj.files import OutputError, write_text_atomic
 from sos_mj.mission.runner import MissionConfig, MissionObserver, MissionResult, run
 from sos_mj.mission.strategies import STRATEGIES
 from sos_mj.sim.scenario import ScenarioError, load_scenario

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sos_mj.experiments.files import write_bytes_atomic
+from sos_mj.files import write_bytes_atomic
 from sos_mj.render.recorder import FrameRenderer, VideoOptions
 from sos_mj.sim.semantics import ScenarioInfo
 from sos_mj.sim.world import World

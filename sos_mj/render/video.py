@@ -1,7 +1,6 @@
 """Offscreen video through EGL: frames from named cameras, written with mediapy.
 
-``MUJOCO_GL`` must be ``egl`` before mujoco is imported; :func:`ensure_egl` sets
-it when the user has not chosen another backend, and the CLI calls it first.
+The OpenGL backend is chosen once, in :mod:`sos_mj.gl`, before mujoco is imported.
 """
 
 from __future__ import annotations
@@ -9,20 +8,17 @@ from __future__ import annotations
 import contextlib
 import logging
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
+
+from sos_mj.files import PendingFile
 
 log = logging.getLogger(__name__)
 
 
 class RenderUnavailable(RuntimeError):
     """No OpenGL context could be made (EGL missing); the message is one line."""
-
-
-def ensure_egl() -> None:
-    os.environ.setdefault("MUJOCO_GL", "egl")
 
 
 class Camera:
@@ -116,14 +112,8 @@ def write_video(frames: list[np.ndarray] | np.ndarray, path: str | Path, fps: fl
 
     _use_bundled_ffmpeg()
     path = Path(path)
-    tmp = _partial_path(path)
-    try:
-        mediapy.write_video(tmp, np.asarray(frames), fps=fps)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    with _pending(path) as pending:
+        mediapy.write_video(pending.tmp, np.asarray(frames), fps=fps)
     log.info("wrote %s (%d frames at %g fps)", path, len(frames), fps)
     return path
 
@@ -140,13 +130,13 @@ class VideoSink:
 
         _use_bundled_ffmpeg()
         self.path, self.fps, self.count = Path(path), fps, 0
-        self._tmp = _partial_path(self.path)
+        self._file = _pending(self.path)
         width, height = size
         try:
-            self._writer = mediapy.VideoWriter(self._tmp, (height, width), fps=fps)
+            self._writer = mediapy.VideoWriter(self._file.tmp, (height, width), fps=fps)
             self._writer.__enter__()
         except BaseException:
-            os.unlink(self._tmp)
+            self._file.discard()
             raise
 
     def add(self, frame: np.ndarray) -> None:
@@ -158,19 +148,17 @@ class VideoSink:
         """Finish the file and move it into place; returns ``path``."""
         try:
             self._writer.__exit__(None, None, None)
-            os.chmod(self._tmp, 0o644)
-            os.replace(self._tmp, self.path)
-        finally:
-            if os.path.exists(self._tmp):
-                os.unlink(self._tmp)
+        except BaseException:
+            self._file.discard()
+            raise
+        self._file.commit()
         log.info("wrote %s (%d frames at %g fps)", self.path, self.count, self.fps)
         return self.path
 
     def abort(self) -> None:
         with contextlib.suppress(Exception):  # the file is being thrown away
             self._writer.__exit__(None, None, None)
-        if os.path.exists(self._tmp):
-            os.unlink(self._tmp)
+        self._file.discard()
 
     def __enter__(self) -> VideoSink:
         return self
@@ -189,12 +177,11 @@ def _use_bundled_ffmpeg() -> None:
     mediapy.set_ffmpeg(imageio_ffmpeg.get_ffmpeg_exe())
 
 
-def _partial_path(path: Path) -> str:
-    """A fresh hidden file beside ``path`` (its folder made if need be) to write into."""
+def _pending(path: Path) -> PendingFile:
+    """The video's temporary file beside ``path`` (its folder made if need be); it keeps the
+    suffix, by which ffmpeg picks the container."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(suffix=path.suffix or ".mp4", dir=path.parent, prefix=".partial-")
-    os.close(fd)
-    return tmp
+    return PendingFile(path, suffix=path.suffix or ".mp4")
 
 
 def side_by_side(*frames: np.ndarray) -> np.ndarray:

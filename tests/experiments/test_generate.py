@@ -13,7 +13,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sos_mj.experiments import generate
 from sos_mj.experiments.generate import (
     CLEARANCE,
     CT_RANGE,
@@ -178,9 +177,11 @@ def _boom(*args, **kwargs):
 
 @pytest.mark.parametrize("failing", ["fsync", "replace"])
 def test_failed_write_leaves_no_file(tmp_path, monkeypatch, failing):
-    monkeypatch.setattr(generate.os, failing, _boom)
+    from sos_mj import files
+
+    monkeypatch.setattr(files.os, failing, _boom)
     target = tmp_path / "out.xml"
-    with pytest.raises(OSError, match="disk full"):
+    with pytest.raises(files.OutputError, match="out.xml: cannot write: disk full"):
         write_scenario(_text(0), target)
     assert list(tmp_path.iterdir()) == []
 
@@ -188,15 +189,19 @@ def test_failed_write_leaves_no_file(tmp_path, monkeypatch, failing):
 def test_failed_write_keeps_the_previous_file(tmp_path, monkeypatch):
     target = tmp_path / "out.xml"
     target.write_text("previous")
-    monkeypatch.setattr(generate.os, "replace", _boom)
-    with pytest.raises(OSError, match="disk full"):
+    from sos_mj import files
+
+    monkeypatch.setattr(files.os, "replace", _boom)
+    with pytest.raises(files.OutputError, match="cannot write: disk full"):
         write_scenario(_text(0), target)
     assert target.read_text() == "previous"
     assert [p.name for p in tmp_path.iterdir()] == ["out.xml"]
 
 
 def test_write_scenario_into_a_missing_directory_fails_cleanly(tmp_path):
-    with pytest.raises(FileNotFoundError):
+    from sos_mj.files import OutputError
+
+    with pytest.raises(OutputError, match="out.xml: cannot write: No such file"):
         write_scenario(_text(0), tmp_path / "missing" / "out.xml")
     assert list(tmp_path.iterdir()) == []
 
@@ -270,7 +275,7 @@ def test_an_arena_over_the_map_budget_is_refused_before_any_map(tmp_path):
 def test_write_scenario_never_replaces_what_is_not_a_regular_file(tmp_path):
     import os
 
-    from sos_mj.experiments.files import OutputError
+    from sos_mj.files import OutputError
 
     os.mkfifo(tmp_path / "pipe.xml")
     with pytest.raises(OutputError, match="is a FIFO"):

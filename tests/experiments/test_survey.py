@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import json
-import os
 
-os.environ.setdefault("MUJOCO_GL", "egl")
+from sos_mj.gl import choose_backend  # noqa: E402
+
+choose_backend()
 
 import mujoco  # noqa: E402
 import numpy as np  # noqa: E402

@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-import os
+from sos_mj.gl import choose_backend  # noqa: E402
 
-os.environ.setdefault("MUJOCO_GL", "egl")
+choose_backend()
 
 import mujoco  # noqa: E402
 import pytest  # noqa: E402
