@@ -482,12 +482,17 @@ def _non_negative_int(text: str) -> int:
     return value
 
 
-def _size(text: str) -> tuple[float, float]:
+def _wxh(text: str, cast, what: str):
+    """The one ``WxH`` parser: two numbers joined by an x, each read by ``cast``."""
     try:
-        width, depth = (float(v) for v in text.lower().split("x"))
+        width, height = (cast(v) for v in text.lower().split("x"))
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected WxH in metres, e.g. 16x10: {text!r}") from None
-    return width, depth
+        raise argparse.ArgumentTypeError(f"expected WxH {what}: {text!r}") from None
+    return width, height
+
+
+def _size(text: str) -> tuple[float, float]:
+    return _wxh(text, float, "in metres, e.g. 16x10")
 
 
 def _relief(text: str) -> float:
@@ -507,10 +512,7 @@ def _positive_int(text: str) -> int:
 
 
 def _pixels(text: str) -> tuple[int, int]:
-    try:
-        width, height = (int(v) for v in text.lower().split("x"))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected WxH pixels, e.g. 640x480: {text!r}") from None
+    width, height = _wxh(text, int, "pixels, e.g. 640x480")
     if min(width, height) < 16 or width % 2 or height % 2:
         raise argparse.ArgumentTypeError(f"need even sizes of at least 16 px: {text!r}")
     if width > MAX_PIXELS[0] or height > MAX_PIXELS[1]:

@@ -162,6 +162,11 @@ class UgvAgent:
         self._set_state(UgvState.WAYPOINT_TRACKING, "rerouted by the UAV")
         self._route = None
 
+    @property
+    def route(self) -> np.ndarray | None:
+        """The polyline (k, 2) m the agent drives along now (None before its first plan)."""
+        return None if self._route is None else self._route.copy()
+
     # ------------------------------------------------------------------ control
 
     def target(self) -> np.ndarray:

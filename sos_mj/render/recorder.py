@@ -277,10 +277,7 @@ class MissionRecorder:
 
     def _ugv_view(self) -> UgvView:
         ugv = self._ctx.ugv
-        route = getattr(ugv, "route", None)
-        if route is None:
-            route = getattr(ugv, "_route", None)  # until the agent exposes its route
-        return UgvView(route, ugv.waypoints)
+        return UgvView(ugv.route, ugv.waypoints)
 
     # ------------------------------------------------------------------ end
 
