@@ -1,58 +1,16 @@
 """The UAV's decisions (paper Sec. V-C to V-F), as pure functions over arrays.
 
-The mission layer (:mod:`sos_mj.mission.uav`) flies the Crazyflie, runs its
-camera and the virtual particles, and asks these functions what to do.
+The UAV agent (:mod:`sos_mj.agents.uav`) asks these what its routes cost, where
+its map is still unknown, whether particles met water and how many waypoints
+fit a message.
 """
 
 from __future__ import annotations
-
-import dataclasses
-import enum
 
 import numpy as np
 
 from sos_mj.agents.ugv import distance_to_polyline
 from sos_mj.planning.grid import GridSpec
-
-
-class UavState(enum.Enum):
-    """Fig. 4."""
-
-    PARTICLE_FOLLOW = "particle_follow"
-    FRONTIER_EXPLORATION = "frontier_exploration"
-    OPTIMAL_PATH_CHECK = "optimal_path_check"
-    RENDEZVOUS = "rendezvous"
-    PATH_REFINEMENT = "path_refinement"
-    DONE = "done"  # the UGV is on a safe, efficient path: hold position
-
-
-@dataclasses.dataclass(frozen=True)
-class UavParams:
-    """The UAV's behaviour; the paper gives no values, these defaults are ours."""
-
-    altitude: float = 3.0  # m, working height (camera footprint R_a = 3 m there)
-    speed: float = 1.5  # m/s, v_a: 3 × the UGV's cruise (paper Sec. VI)
-    sensor_range: float = 3.0  # m, R_a
-    comm_radius: float = 1.0  # m, r_c
-    delta_c: float = 1.0  # m, δ_c, cluster diameter (eq. 11)
-    delta_x: float = 2.0  # s, δ_X, least worthwhile improvement of travel time (eq. 14)
-    delta_m: float = 0.5  # s, δ_m, noise margin below the peak Δ_max (eq. 15)
-    delta_t: float = 2.0  # m, δ_t, event trigger distance ‖x_c − x_r‖ (Sec. V-E)
-    periods_per_cycle: int = 4  # particle control periods advanced per UAV cycle at most
-    compare_every: int = 5  # cycles between evaluations of X* and Δ_X (A* is the costly step)
-    horizon: float = 60.0  # s, longest prediction ahead of the UGV
-    max_waypoints: int = 32  # what one message may carry
-    clearance: float = 0.1  # m, extra margin of delivered routes from obstacles and water
-    # Optimal Path Check before a rendezvous: fly over the unmapped cells within the
-    # first path_check_reach m of the route about to be handed over, for path_check_s at most
-    path_check_reach: float = 6.0  # m, two camera footprints
-    path_check_s: float = 4.0  # s
-    # s: at a fork the check ends this long before the UAV could no longer reach x_c
-    # ahead of the UGV (speeding up, turning, finding it by sight)
-    meet_margin_s: float = 2.0
-    # s between predictions replayed from the last meeting (a replay costs every period
-    # since then; the camera maps a wall across the waypoints over several frames)
-    replay_every: float = 2.0
 
 
 def travel_time(path_cost: float, cruise: float) -> float:

@@ -37,7 +37,8 @@ import logging
 import numpy as np
 from scipy import ndimage
 
-from sos_mj.mapping.grid import OccupancyMap
+from sos_mj.agents.messages import Message, StateReport, Waypoints
+from sos_mj.mapping.grid import OCCUPIED, OccupancyMap
 from sos_mj.planning import astar, frontier, smoothing
 from sos_mj.planning.grid import GridSpec
 
@@ -134,6 +135,8 @@ class UgvAgent:
         self._cost: np.ndarray | None = None  # caches of cost() and known_cost()
         self._known_cost: np.ndarray | None = None
         self._xy = np.zeros(2)  # m, robot position of the current cycle
+        # its own state estimate (odometry and the drive's feedback): qpos, qvel, command
+        self.estimate: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
 
     # ------------------------------------------------------------------ inputs
 
@@ -151,6 +154,24 @@ class UgvAgent:
                 self._set_state(UgvState.FINAL_GOAL, "new obstacle crosses the waypoint path")
                 self.waypoints = np.zeros((0, 2))
         return new
+
+    def observe_state(self, qpos, qvel, command) -> None:
+        """The UGV's own state estimate: joint state (11,), (10,) and the command in force (2,)."""
+        self.estimate = (np.array(qpos, float), np.array(qvel, float), np.array(command, float))
+
+    def report(self, time: float) -> StateReport:
+        """The UGV's report of itself (:class:`~sos_mj.agents.messages.StateReport`)."""
+        if self.estimate is None:
+            raise RuntimeError("the UGV has no state estimate yet")
+        qpos, qvel, command = self.estimate
+        return StateReport(
+            "ugv", time, qpos, qvel, command, self.waypoints, self.map.occupancy == OCCUPIED
+        )
+
+    def receive(self, message: Message) -> None:
+        """A radio message from the UAV: waypoints reroute the UGV."""
+        if isinstance(message, Waypoints):
+            self.receive_waypoints(message.waypoints)
 
     def receive_waypoints(self, waypoints) -> None:
         """Take an ordered waypoint list X_g (k, 2) m from the UAV; the last one should be x_d."""

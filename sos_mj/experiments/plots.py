@@ -108,7 +108,7 @@ def vector_path(png: str | Path) -> Path:
 
 def plot_delta_x(result, out: str | Path, threshold: float | None = None) -> Path | None:
     """Fig. 7: ΔX(t) over the whole mission with the trigger times marked; None (nothing
-    written) without ΔX data. ``threshold``: δ_X (s) drawn as a line (default: UavParams)."""
+    written) without ΔX data. ``threshold``: δ_X (s) drawn as a line (default: TriggerParams)."""
     fig = delta_x_figure(result, threshold)
     return None if fig is None else _save(fig, out)
 
@@ -119,9 +119,9 @@ def delta_x_figure(result, threshold: float | None = None):
     if series is None:
         return None
     if threshold is None:
-        from sos_mj.agents.uav import UavParams
+        from sos_mj.planning.triggers import TriggerParams
 
-        threshold = UavParams().delta_x
+        threshold = TriggerParams().delta_x
     end = max(float(result.mission_time_s), float(series[:, 0].max()))
     fig, ax = _figure(8.0, 3.6)
     _uav_state_bands(ax, result, end)

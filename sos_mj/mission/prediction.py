@@ -144,6 +144,10 @@ class ParticlePredictor:
         if len(hits):
             self.policy.sense(hits, self.engine.positions())
 
+    def poses(self) -> np.ndarray:
+        """The particles' poses (n, 3) [x, y, yaw] now."""
+        return self.engine.poses()
+
     @property
     def front(self) -> np.ndarray:
         """x̂_g(N_k): the mean position of the newest period (2,) m."""

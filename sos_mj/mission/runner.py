@@ -1,11 +1,21 @@
-"""The mission runner: World → sensors → maps → agents, one control cycle at a time.
+"""The mission runner: World → sensors → agents → commands, one control cycle at a time.
 
 :func:`run` steps the full MuJoCo world at its physics rate (``World.step``
 runs the substeps of one control period), runs planning and control at the
 control rate and each sensor at its own rate, which must be a whole number of
-control periods. A :class:`Strategy` adds what the UGV alone does not have (a
-ground-truth planner, later the UAV) through two hooks, so new strategies plug
-in without changing the loop.
+control periods. A :class:`Strategy` adds what the UGV alone does not have (the
+UAV, or a route planned on the ground truth) through two hooks, so new
+strategies plug in without changing the loop.
+
+The runner alone holds the ground truth: the :class:`~sos_mj.sim.world.World`
+and the scenario. The UGV agent gets its LiDAR scans and its own state
+estimate; a strategy gets a :class:`MissionContext` without the world: the
+mission brief, its UAV's body (:class:`~sos_mj.mission.bodies.UavBody`, the
+Crazyflie's own sensors) and the radio (:mod:`sos_mj.mission.radio`), over
+which the UGV reports its state every cycle and the UAV sends waypoints. Only a
+strategy that declares ``plan_on_truth`` (the ``ideal`` bound, T_f*) is handed
+a route planned on the ground truth, once, by the runner. Observers (the video)
+get the whole :class:`MissionRun`.
 
 A mission ends as
 
@@ -26,12 +36,18 @@ from typing import Literal, Protocol
 
 import numpy as np
 
+from sos_mj.agents.messages import Message
+from sos_mj.agents.uav import MissionBrief, UavParams
 from sos_mj.agents.ugv import UgvAgent, UgvCommand, UgvParams, UgvStatus
 from sos_mj.mapping.truth import grid_spec_for
+from sos_mj.mission.bodies import UavBody
 from sos_mj.mission.overlay import OverlayFrame
+from sos_mj.mission.radio import Radio, RadioParams, Transmission
+from sos_mj.planning.grid import GridSpec
 from sos_mj.sensing.lidar import Lidar, LidarParams
 from sos_mj.sim import rosbot
 from sos_mj.sim.scenario import Scenario
+from sos_mj.sim.semantics import ScenarioInfo
 from sos_mj.sim.world import World
 
 log = logging.getLogger(__name__)
@@ -53,14 +69,15 @@ class MissionConfig:
     timeout_s: float | None = None  # s of simulated time; None: the arena-scaled default
     timeout_factor: float = 5.0  # default limit = factor × (width + depth) / cruise speed
     unreachable_patience: int = 10  # cycles the agent must report UNREACHABLE in a row
-    # faults: each radio message between the robots is lost with this probability (drawn
-    # from MissionContext.faults_rng), and the UAV is lost for good at this time (s)
+    comm_radius: float = 1.0  # m, r_c: the radio carries nothing farther
+    # faults: each radio message within r_c is lost with this probability (drawn from the
+    # mission's faults generator), and the UAV is lost for good at this time (s)
     radio_loss: float = 0.0
+    radio_latency: float = 0.0  # s from sending a message to its arrival
     uav_fail_at: float | None = None
 
     def __post_init__(self) -> None:
-        if not 0.0 <= self.radio_loss < 1.0:
-            raise ValueError(f"radio_loss must lie in [0, 1), got {self.radio_loss}")
+        self.radio  # noqa: B018 - validates r_c, the loss and the latency
         if self.uav_fail_at is not None and not 0.0 <= self.uav_fail_at < float("inf"):
             raise ValueError(f"uav_fail_at must be a time of at least 0 s, got {self.uav_fail_at}")
         if not (self.control_rate > 0 and self.timeout_factor > 0):
@@ -70,6 +87,10 @@ class MissionConfig:
         if self.timeout_s is not None and not self.timeout_s > 0:
             raise ValueError(f"timeout_s must be positive, got {self.timeout_s}")
         self.lidar_every  # noqa: B018 - validates the rate ratio
+
+    @property
+    def radio(self) -> RadioParams:
+        return RadioParams(self.comm_radius, self.radio_loss, self.radio_latency)
 
     @property
     def control_period(self) -> float:
@@ -99,15 +120,21 @@ class Event:
 
 @dataclasses.dataclass
 class MissionContext:
-    """What a strategy may see and touch during a mission."""
+    """What a strategy may see and touch during a mission: no world, no scenario.
 
-    scenario: Scenario
-    world: World
-    ugv: UgvAgent
+    ``brief`` is what both robots know before the start; ``uav`` the UAV's body
+    (None without one); ``inbox`` the UAV's radio messages of this cycle, and
+    :meth:`send` its radio.
+    """
+
+    brief: MissionBrief
     config: MissionConfig
     rng: np.random.Generator
-    events: list[Event] = dataclasses.field(default_factory=list)
+    uav: UavBody | None = None
+    time: float = 0.0  # s, the mission clock
     cycle: int = 0
+    inbox: list[Message] = dataclasses.field(default_factory=list)
+    events: list[Event] = dataclasses.field(default_factory=list)
     end_request: tuple[Outcome, str] | None = None
     overlay: OverlayFrame | None = None  # what a video shows of the strategy; set each cycle
     # whether anyone watches (a video): strategies build ``overlay`` only then
@@ -115,35 +142,56 @@ class MissionContext:
     # time series a strategy records for the JSON and the plots, name -> rows [t, ...]
     series: dict[str, list[list[float]]] = dataclasses.field(default_factory=dict)
     hold_ugv: bool = False  # a strategy keeps the UGV standing (UAV Explore's wait)
-    # the faults' own stream (radio losses), apart from ``rng`` so that a mission without
-    # faults draws exactly what it drew before
-    faults_rng: np.random.Generator | None = None
+    _send: object = None  # the runner's radio link for the UAV
 
     def uav_lost(self) -> bool:
         """Whether the UAV is gone (``config.uav_fail_at`` has passed)."""
         fail_at = self.config.uav_fail_at
-        return fail_at is not None and self.world.time >= fail_at - 1e-9
+        return fail_at is not None and self.time >= fail_at - 1e-9
+
+    def send(self, message: Message) -> bool:
+        """Radio ``message`` from the UAV to the UGV; True when it arrives."""
+        return self._send(message)
 
     def log_event(self, kind: str, detail: str) -> None:
-        self.events.append(Event(self.world.time, kind, detail))
-        log.debug("t=%.2f %s: %s", self.world.time, kind, detail)
+        self.events.append(Event(self.time, kind, detail))
+        log.debug("t=%.2f %s: %s", self.time, kind, detail)
 
     def request_end(self, outcome: Outcome, detail: str) -> None:
         """End the mission after this cycle (e.g. a strategy proved the goal unreachable)."""
         self.end_request = (outcome, detail)
 
 
+@dataclasses.dataclass
+class MissionRun:
+    """Everything of a running mission, ground truth included: what observers get."""
+
+    scenario: Scenario
+    world: World
+    ugv: UgvAgent
+    ctx: MissionContext
+    radio: Radio | None
+
+    @property
+    def overlay(self) -> OverlayFrame | None:
+        return self.ctx.overlay
+
+
 class Strategy(Protocol):
     """A mission strategy: hooks around the UGV agent's control cycle.
 
     ``name`` is what ``--strategy`` selects; ``with_uav`` whether the world
-    holds the Crazyflie. ``start`` runs once after the first scan, ``cycle``
-    every control cycle after the UGV's sensors and before its controller
-    (where a UAV agent would fly, sense and deliver waypoints).
+    holds the Crazyflie, and then ``uav_params`` its sensors. ``start`` runs
+    once after the first scan, ``cycle`` every control cycle after the UGV's
+    sensors and its state report and before its controller (where the UAV
+    agent flies, senses and sends waypoints). A strategy may also define
+    ``plan_on_truth(info, spec, config) -> waypoints | None``: the runner then
+    hands the UGV that route at the start (the ``ideal`` bound).
     """
 
     name: str
     with_uav: bool
+    uav_params: UavParams | None
 
     def start(self, ctx: MissionContext) -> None: ...
 
@@ -157,7 +205,7 @@ class MissionObserver(Protocol):
     the world after every physics substep. It must not change the state.
     """
 
-    def start(self, ctx: MissionContext) -> None: ...
+    def start(self, run: MissionRun) -> None: ...
 
     def __call__(self, world: World) -> None: ...
 
@@ -181,6 +229,8 @@ class MissionResult:
     series: dict[str, np.ndarray] = dataclasses.field(default_factory=dict)  # e.g. delta_x
     radio_loss: float = 0.0  # the faults the mission ran under (MissionConfig)
     uav_fail_at: float | None = None
+    radio: dict = dataclasses.field(default_factory=dict)  # Radio.stats(); {} without a UAV
+    transmissions: tuple[Transmission, ...] = ()  # every message's fate, in order
 
     @property
     def realtime_factor(self) -> float:
@@ -202,6 +252,7 @@ class MissionResult:
             "realtime_factor": round(self.realtime_factor, 2),
             "radio_loss": self.radio_loss,
             "uav_fail_at": self.uav_fail_at,
+            "radio": self.radio or _NO_RADIO,
             "events": [e.to_json_dict() for e in self.events],
             **{name: np.round(rows, 4).tolist() for name, rows in sorted(self.series.items())},
         }
@@ -239,30 +290,48 @@ def run(
     # the UGV's sensor noise has its own stream, so for one seed every strategy's UGV sees
     # the same noise whatever its UAV draws (common random numbers for T_f against T̂_f)
     lidar = Lidar(world.model, config.lidar, rng=np.random.default_rng([seed, _LIDAR_STREAM]))
-    ugv = UgvAgent(scen.info.goal, grid_spec_for(scen.info, config.map_res), config.ugv)
-    ctx = MissionContext(scen, world, ugv, config, rng)
-    ctx.faults_rng = np.random.default_rng([seed, _FAULTS_STREAM])
+    spec = grid_spec_for(scen.info, config.map_res)
+    ugv = UgvAgent(scen.info.goal, spec, config.ugv)
+    ctx = MissionContext(_brief(scen.info, spec, config), config, rng)
+    radio = None
+    if strategy.with_uav:
+        # the faults' own stream (radio losses), apart from ``rng`` so that a mission
+        # without faults draws exactly what it drew before
+        radio = Radio(config.radio, np.random.default_rng([seed, _FAULTS_STREAM]))
+        ctx.uav = UavBody(world, scen.info, strategy.uav_params)
+        ctx._send = lambda message: radio.send(
+            message, "ugv", world.uav_position(), world.ugv_pose()
+        )
     timeout = config.timeout_for(scen)
     goal = np.asarray(scen.info.goal)
     ctx.log_event("start", f"strategy {strategy.name}, timeout {timeout:.0f} s")
     if observer is not None:
         ctx.overlay_wanted = True
-        observer.start(ctx)
+        observer.start(MissionRun(scen, world, ugv, ctx, radio))
 
     poses: list[np.ndarray] = []
     unreachable_run = 0
     outcome: Outcome | None = None
     detail = ""
     while outcome is None:
+        ctx.time = world.time
         pose = world.ugv_pose()
         poses.append(np.concatenate([[world.time], pose]))
         if ctx.cycle % config.lidar_every == 0:
             _scan(lidar, world, ugv)
+        ugv.observe_state(*world.ugv_state(), world.command)  # perfect odometry
+        if radio is not None:
+            radio.send(ugv.report(world.time), "uav", world.ugv_pose(), world.uav_position())
+            ctx.inbox = radio.receive("uav", world.time)
         if ctx.cycle == 0:
+            _plan_on_truth(strategy, scen.info, spec, ctx, ugv)
             strategy.start(ctx)
         strategy.cycle(ctx)
+        if radio is not None:
+            for message in radio.receive("ugv", world.time):
+                ugv.receive(message)
         command = ugv.step(pose)
-        _take_agent_events(ctx)
+        _take_agent_events(ctx, ugv)
         unreachable_run = unreachable_run + 1 if command.status is UgvStatus.UNREACHABLE else 0
         outcome, detail = _check_end(ctx, pose, goal, command, unreachable_run, timeout)
         if outcome is not None:
@@ -275,9 +344,11 @@ def run(
         ctx.cycle += 1
         if world.hazards:
             hz = world.hazards[0]
+            ctx.time = world.time
             ctx.log_event("hazard", f"UGV entered water {hz.water}")
             outcome, detail = "hazard", f"entered {hz.water}"
             poses.append(np.concatenate([[world.time], world.ugv_pose()]))
+    ctx.time = world.time
     ctx.log_event("end", f"{outcome}: {detail}")
     trajectory = np.array(poses)
     return MissionResult(
@@ -296,9 +367,34 @@ def run(
         series={name: np.asarray(rows, dtype=float) for name, rows in ctx.series.items() if rows},
         radio_loss=config.radio_loss,
         uav_fail_at=config.uav_fail_at,
+        radio={} if radio is None else radio.stats(),
+        transmissions=() if radio is None else tuple(radio.log),
     )
 
 
+def _brief(info: ScenarioInfo, spec: GridSpec, config: MissionConfig) -> MissionBrief:
+    """What both robots know before the start: the arena's bounds, x_0, x_d, the lattice."""
+    arena = ScenarioInfo(name=info.name, bounds=info.bounds, start=info.start, goal=info.goal)
+    return MissionBrief(
+        arena, spec, config.ugv, config.control_rate, config.goal_tolerance, config.comm_radius
+    )
+
+
+def _plan_on_truth(strategy, info: ScenarioInfo, spec, ctx: MissionContext, ugv) -> None:
+    """The ``ideal`` bound: a route planned on the ground truth, handed to the UGV at t = 0."""
+    plan = getattr(strategy, "plan_on_truth", None)
+    if plan is None:
+        return
+    waypoints = plan(info, spec, ctx.config)
+    if waypoints is None:
+        ctx.log_event("plan", "no route to the goal on the ground-truth map")
+        ctx.request_end("unreachable", "no route on the ground-truth map")
+        return
+    ctx.log_event("plan", f"ground-truth route with {len(waypoints)} waypoints")
+    ugv.receive_waypoints(waypoints)
+
+
+_NO_RADIO = {"sent": 0, "delivered": 0, "lost": 0, "out_of_range": 0, "bytes": 0, "bytes_sent": 0}
 _FAULTS_STREAM = 0xFA17  # second word of the faults generator's seed: [seed, this]
 _LIDAR_STREAM = 0x11DA  # second word of the UGV LiDAR noise generator's seed
 
@@ -308,8 +404,8 @@ def _scan(lidar: Lidar, world: World, ugv: UgvAgent) -> None:
     ugv.observe_scan(scan.origin[:2], scan.angles, scan.ranges, scan.hit, lidar.params.max_range)
 
 
-def _take_agent_events(ctx: MissionContext) -> None:
-    for kind, detail in ctx.ugv.drain_events():
+def _take_agent_events(ctx: MissionContext, ugv: UgvAgent) -> None:
+    for kind, detail in ugv.drain_events():
         ctx.log_event(kind, detail)
 
 
@@ -327,7 +423,7 @@ def _check_end(
         return ctx.end_request
     if unreachable_run >= ctx.config.unreachable_patience:
         return "unreachable", "no route to the target and no reachable frontier"
-    if ctx.world.time >= timeout - 1e-9:
+    if ctx.time >= timeout - 1e-9:
         return "timeout", f"{timeout:.0f} s limit"
     return None, ""
 

@@ -1,14 +1,15 @@
 """The mission strategies ``--strategy`` selects.
 
 ``ugv_alone``  the UGV with only its own LiDAR and frontier navigation (Fig. 1(a)).
-``ideal``      the UGV handed, at the start, waypoints of the best route on the
-               ground-truth map: A* with cost 1/C_t on mud (the worst within
+``ideal``      the UGV handed by the runner, at the start, waypoints of the best
+               route on the ground-truth map (:meth:`Ideal.plan_on_truth`): A* with
+               cost 1/C_t on mud (the worst within
                the UGV's terrain reach of each cell), water impassable,
                obstacles inflated, the eq. 12 heuristic, then line-of-sight
                smoothing to a few waypoints (the lower bound the paper compares with).
 
-A later UAV strategy (the paper's Proposed, or UAV exploration) is one more
-class with ``start`` and ``cycle`` hooks, registered in :data:`STRATEGIES`.
+The UAV strategies, ``proposed`` (:mod:`sos_mj.mission.proposed`) and
+``uav_explore`` (:mod:`sos_mj.mission.uav_explore`), are registered here too.
 """
 
 from __future__ import annotations
@@ -19,9 +20,11 @@ from collections.abc import Callable
 import numpy as np
 
 from sos_mj.mapping.truth import rasterise
-from sos_mj.mission.runner import MissionContext, Strategy
+from sos_mj.mission.runner import MissionConfig, MissionContext, Strategy
 from sos_mj.planning import astar, smoothing
+from sos_mj.planning.grid import GridSpec
 from sos_mj.sim import rosbot
+from sos_mj.sim.semantics import ScenarioInfo
 
 
 class UgvAlone:
@@ -29,6 +32,7 @@ class UgvAlone:
 
     name = "ugv_alone"
     with_uav = False
+    uav_params = None
 
     def start(self, ctx: MissionContext) -> None:
         pass
@@ -49,35 +53,31 @@ class IdealParams:
 
 
 class Ideal:
-    """Waypoints of the best ground-truth route, delivered once at the start."""
+    """Waypoints of the best ground-truth route, handed to the UGV by the runner at the start."""
 
     name = "ideal"
     with_uav = False
+    uav_params = None
 
     def __init__(self, params: IdealParams = IdealParams()) -> None:
         self.params = params
 
     def start(self, ctx: MissionContext) -> None:
-        waypoints = self.plan(ctx)
-        if waypoints is None:
-            ctx.log_event("plan", "no route to the goal on the ground-truth map")
-            ctx.request_end("unreachable", "no route on the ground-truth map")
-            return
-        ctx.log_event("plan", f"ground-truth route with {len(waypoints)} waypoints")
-        ctx.ugv.receive_waypoints(waypoints)
+        pass
 
     def cycle(self, ctx: MissionContext) -> None:
         pass
 
-    def plan(self, ctx: MissionContext) -> np.ndarray | None:
+    def plan_on_truth(
+        self, info: ScenarioInfo, spec: GridSpec, config: MissionConfig
+    ) -> np.ndarray | None:
         """Waypoints (k, 2) m from the start to x_d on the truth map, the start left out."""
-        info, spec = ctx.scenario.info, ctx.ugv.map.spec
         inflate = rosbot.RADIUS + self.params.clearance
         cost = rasterise(info, spec).cost_map(
             inflate=inflate,
             water_impassable=True,
             water_inflate=inflate,
-            terrain_reach=ctx.config.ugv.terrain_reach,
+            terrain_reach=config.ugv.terrain_reach,
         )
         start, goal = np.asarray(info.start[:2]), np.asarray(info.goal)
         path = astar.plan(cost, spec, start, goal, snap_radius=self.params.snap_radius)
@@ -91,13 +91,13 @@ class Ideal:
 
 
 def _proposed() -> Strategy:
-    from sos_mj.mission.uav import Proposed  # heavy: particles, camera
+    from sos_mj.mission.proposed import Proposed  # heavy: particles, camera
 
     return Proposed()
 
 
 def _uav_explore() -> Strategy:
-    from sos_mj.mission.uav import UavExplore
+    from sos_mj.mission.uav_explore import UavExplore
 
     return UavExplore()
 

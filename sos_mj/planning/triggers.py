@@ -22,13 +22,13 @@ import numpy as np
 class TriggerParams:
     """Thresholds of the triggers; the paper gives no values, these are ours.
 
-    delta_x and delta_m are in the units of S_X: here path cost in metres of
-    equivalent free-floor travel (travel time × cruise speed).
+    delta_x and delta_m are in the units of S_X: seconds of travel at the UGV's
+    cruise speed (:func:`sos_mj.agents.uav_decisions.delta_x`).
     """
 
-    delta_x: float = 1.0  # δ_X, least improvement worth a rendezvous
-    delta_m: float = 0.2  # δ_m, drop below the running peak that counts as real, not noise
-    delta_t: float = 0.5  # δ_t, m, checkpoint-to-rendezvous distance of the event trigger
+    delta_x: float = 2.0  # s, δ_X, least improvement of travel time worth a rendezvous (eq. 14)
+    delta_m: float = 0.5  # s, δ_m, noise margin below the peak Δ_max (eq. 15)
+    delta_t: float = 2.0  # m, δ_t, checkpoint-to-rendezvous distance of the event trigger
 
     def __post_init__(self) -> None:
         if self.delta_m < 0.0 or self.delta_t < 0.0:

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from sos_mj.mission.overlay import OverlayFrame
-from sos_mj.mission.runner import MissionContext
+from sos_mj.mission.runner import MissionRun
 from sos_mj.render import overlay as overlay_colours
 from sos_mj.render import video
 from sos_mj.render.overlay import OverlayDrawer, OverlayStyle, UgvView, robot_marks
@@ -236,24 +236,24 @@ class MissionRecorder:
         self.title = strategy_title(strategy) if strategy else ""
         self.progress = progress
         self.sampled = 0  # frames taken so far (the last one held back until the next)
-        self._ctx: MissionContext | None = None
+        self._run: MissionRun | None = None
         self._frames: FrameRenderer | None = None
         self._sink: video.VideoSink | None = None
         self._held: np.ndarray | None = None
 
     # ------------------------------------------------------------------ observer
 
-    def start(self, ctx: MissionContext) -> None:
+    def start(self, run: MissionRun) -> None:
         """Open the cameras and the video, and take frame 0 at t = 0."""
-        self._ctx = ctx
-        self._frames = FrameRenderer(ctx.world.model, self.options)
+        self._run = run
+        self._frames = FrameRenderer(run.world.model, self.options)
         self._sink = video.VideoSink(self.out, self.options.frame_size, self.options.fps)
-        self(ctx.world)
+        self(run.world)
 
     def __call__(self, world) -> None:
         while world.time >= self.sampled / self.options.fps - 1e-9:
             frame = self._frames.render(
-                world.data, self._ugv_view(), self._ctx.overlay, self.caption(world)
+                world.data, self._ugv_view(), self._run.overlay, self.caption(world)
             )
             if self._held is not None:
                 self._sink.add(self._held)
@@ -264,19 +264,20 @@ class MissionRecorder:
 
     def caption(self, world) -> list[str]:
         """Lines burnt into the frame: mission clock and scenario, UGV and UAV states."""
-        ctx = self._ctx
-        ugv = ctx.ugv
+        run = self._run
+        ugv = run.ugv
+        name = run.scenario.info.name
         lines = [
-            f"{self.title} · {ctx.scenario.info.name}" if self.title else ctx.scenario.info.name,
+            f"{self.title} · {name}" if self.title else name,
             f"t = {world.time:5.1f} s",
             f"UGV: {ugv.state.value}, {len(ugv.waypoints)} waypoints",
         ]
-        if ctx.overlay is not None and ctx.overlay.uav_state:
-            lines.append(f"UAV: {ctx.overlay.uav_state}")
+        if run.overlay is not None and run.overlay.uav_state:
+            lines.append(f"UAV: {run.overlay.uav_state}")
         return lines
 
     def _ugv_view(self) -> UgvView:
-        ugv = self._ctx.ugv
+        ugv = self._run.ugv
         return UgvView(ugv.route, ugv.waypoints)
 
     # ------------------------------------------------------------------ end

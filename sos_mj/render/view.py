@@ -185,9 +185,10 @@ class MissionView:
         self._next = 0.0
         self._wall0 = 0.0
 
-    def start(self, ctx) -> None:
-        camera = _overview_camera(ctx.world.info)
-        self.view = LiveView(ctx.world.model, ctx.world.data, self.options, camera)
+    def start(self, run) -> None:
+        """``run``: the :class:`~sos_mj.mission.runner.MissionRun` to show."""
+        camera = _overview_camera(run.world.info)
+        self.view = LiveView(run.world.model, run.world.data, self.options, camera)
         if self.announce is not None:
             self.announce(self.view)
         self._wall0 = time.perf_counter()

@@ -1,0 +1,632 @@
+"""The UAV's autonomy: Fig. 4's state machine over its own map, its particles and its radio.
+
+:class:`UavAgent` is the counterpart of :class:`~sos_mj.agents.ugv.UgvAgent`.
+It knows the mission (the arena's bounds, its map lattice and x_d), reads only
+its own body's sensors (its position, the downward camera, the UGV when the
+camera's footprint holds it) and its radio inbox, and acts by setting its
+flight target and sending messages. Each control cycle (Sec. V-C to V-F) it
+
+1. folds a camera frame (2 Hz) into its map and gives the map to the particles;
+2. in *Particle Follow* advances the virtual particles until their front is R_a
+   ahead, checks them for water (→ *Frontier Exploration*) and for a split into
+   clusters (a fork: follow the largest), keeping the last safe mean position
+   as the rerouting checkpoint x_c; computes x_r (Algorithm 1), X* and Δ_X
+   (eq. 13) and fires the self trigger (eq. 14–15) or, at a fork, the event
+   trigger ‖x_c − x_r‖ < δ_t;
+3. in *Frontier Exploration* / *Optimal Path Check* maps a safe route from x_c
+   past the hazard and fires the event trigger;
+4. once triggered checks the first metres of the route it will hand over
+   (*Optimal Path Check*), flies to the UGV (*UGV Rendezvous*), and when the
+   UGV's state report arrives (within r_c) plans from the pose the UGV believes,
+   refines the route with MPPI (*Path Refinement*), sends at most K waypoints
+   and restarts the particles from the report.
+
+The states are :class:`Phase` members, each shown as one Fig. 4 state
+(:class:`UavState`); a fork seen by the particles is tracked beside them by
+:class:`Fork`. The particles and the MPPI refiner are simulations the mission
+layer builds (:class:`Predictor`, :class:`Refiner`); the decisions that need
+no state are pure functions in :mod:`sos_mj.agents.uav_decisions`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import enum
+from collections.abc import Callable
+from typing import Protocol
+
+import numpy as np
+
+from sos_mj.agents.messages import MAX_WAYPOINTS, Message, StateReport, Waypoints
+from sos_mj.agents.uav_decisions import (
+    cap_waypoints,
+    delta_x,
+    first_unknown,
+    particles_in_hazard,
+    polyline_cost,
+)
+from sos_mj.agents.ugv import UgvParams, blocks_waypoints, drop_reach
+from sos_mj.mapping.grid import OCCUPIED, OccupancyMap
+from sos_mj.mapping.truth import cell_centres
+from sos_mj.planning import astar, frontier, smoothing
+from sos_mj.planning.clusters import cluster_particles, largest_cluster, n_clusters
+from sos_mj.planning.grid import GridSpec
+from sos_mj.planning.rendezvous import Rendezvous, rendezvous_point
+from sos_mj.planning.triggers import SelfTrigger, TriggerParams, event_trigger
+from sos_mj.sensing.camera import CameraParams, GroundView
+from sos_mj.sim.semantics import ScenarioInfo
+
+
+class UavState(enum.Enum):
+    """Fig. 4's states, as the mission log and the video name them."""
+
+    PARTICLE_FOLLOW = "particle_follow"
+    FRONTIER_EXPLORATION = "frontier_exploration"
+    OPTIMAL_PATH_CHECK = "optimal_path_check"
+    RENDEZVOUS = "rendezvous"
+    PATH_REFINEMENT = "path_refinement"
+    DONE = "done"  # the UGV is on a safe, efficient path: hold position
+
+
+class Phase(enum.Enum):
+    """The agent's states; ``.shown`` is the Fig. 4 state each one is."""
+
+    FOLLOW = ("follow", UavState.PARTICLE_FOLLOW)  # scout along the predicted V_g
+    EXPLORE = ("explore", UavState.FRONTIER_EXPLORATION)  # hazard: no safe route from x_c yet
+    CHECK_ROUTE = ("check_route", UavState.OPTIMAL_PATH_CHECK)  # hazard: fly its unknown cells
+    # triggered: fly over the unknown start of the route to hand over, then meet
+    CHECK_HANDOVER = ("check_handover", UavState.OPTIMAL_PATH_CHECK)
+    RENDEZVOUS = ("rendezvous", UavState.RENDEZVOUS)  # fly to the UGV until its report arrives
+    REFINE = ("refine", UavState.PATH_REFINEMENT)  # MPPI on the route (within one cycle)
+    RESEND = ("resend", UavState.RENDEZVOUS)  # refined waypoints were lost: send them again
+    DONE = ("done", UavState.DONE)
+
+    @property
+    def shown(self) -> UavState:
+        return self.value[1]
+
+
+HAZARD_PHASES = (Phase.EXPLORE, Phase.CHECK_ROUTE)
+MEETING_PHASES = (Phase.RENDEZVOUS, Phase.RESEND)
+
+
+class Fork(enum.Enum):
+    """The particles' split (Fig. 5a) since the last delivery, tracked beside the phase."""
+
+    NONE = "none"  # one cluster
+    SPLIT = "split"  # the particles parted: x_c set, the fork not yet weighed
+    WEIGHED = "weighed"  # the event trigger weighed it (harmless, or a rendezvous asked)
+
+
+@dataclasses.dataclass(frozen=True)
+class UavParams:
+    """The UAV's behaviour; the paper gives no values, these defaults are ours."""
+
+    camera: CameraParams = CameraParams()  # R_a and the working altitude are the camera's
+    camera_backend: str = "ray"  # GL-free and deterministic; "render" uses EGL
+    speed: float = 1.5  # m/s, v_a: 3 × the UGV's cruise (paper Sec. VI)
+    delta_c: float = 1.0  # m, δ_c, cluster diameter (eq. 11)
+    trigger: TriggerParams = TriggerParams()  # δ_X, δ_m (eq. 14–15) and δ_t (Sec. V-E)
+    periods_per_cycle: int = 4  # particle control periods advanced per UAV cycle at most
+    compare_every: int = 5  # cycles between evaluations of X* and Δ_X (A* is the costly step)
+    horizon: float = 60.0  # s, longest prediction ahead of the UGV
+    clearance: float = 0.1  # m, extra margin of delivered routes from obstacles and water
+    # Optimal Path Check before a rendezvous: fly over the unmapped cells within the
+    # first path_check_reach m of the route about to be handed over, for path_check_s at most
+    path_check_reach: float = 6.0  # m, two camera footprints
+    path_check_s: float = 4.0  # s
+    # s: at a fork the check ends this long before the UAV could no longer reach x_c
+    # ahead of the UGV (speeding up, turning, finding it by sight)
+    meet_margin_s: float = 2.0
+    # s between predictions replayed from the last meeting (a replay costs every period
+    # since then; the camera maps a wall across the waypoints over several frames)
+    replay_every: float = 2.0
+
+    @property
+    def altitude(self) -> float:
+        """m, the working height."""
+        return self.camera.altitude
+
+    @property
+    def sensor_range(self) -> float:
+        """R_a, m: the camera's footprint radius on the ground."""
+        return self.camera.radius
+
+
+class Body(Protocol):
+    """The Crazyflie's own sensors and flight command."""
+
+    def position(self) -> np.ndarray: ...
+
+    def camera_frame(self) -> GroundView: ...
+
+    def sight_ugv(self) -> np.ndarray | None: ...
+
+    def fly(self, xy) -> None: ...
+
+
+class Predictor(Protocol):
+    """The virtual particles (:class:`~sos_mj.mission.prediction.ParticlePredictor`)."""
+
+    history: list[np.ndarray]
+    times: list[float]
+    waypoints: np.ndarray | None
+
+    def set_belief(self, occupied: np.ndarray, ct: np.ndarray) -> np.ndarray: ...
+
+    def reseed(self, time, qpos, qvel, command, ugv_obstacles, waypoints=None) -> None: ...
+
+    def replay(self, until: float) -> None: ...
+
+    def step(self) -> np.ndarray: ...
+
+    def poses(self) -> np.ndarray: ...
+
+    @property
+    def front(self) -> np.ndarray: ...
+
+    def trajectory(self) -> tuple[np.ndarray, np.ndarray]: ...
+
+
+class Refiner(Protocol):
+    """MPPI waypoint refinement (:class:`~sos_mj.mission.refinement.MppiRefiner`)."""
+
+    def refine(self, uav_map: OccupancyMap, state, route: np.ndarray) -> np.ndarray: ...
+
+
+@dataclasses.dataclass(frozen=True)
+class MissionBrief:
+    """What both robots know before the start: the arena, the maps' lattice, x_d."""
+
+    arena: ScenarioInfo  # bounds, start and goal only: no obstacles, mud or water
+    spec: GridSpec
+    ugv: UgvParams  # the UGV's planner, which the particles copy
+    control_rate: float  # Hz
+    goal_tolerance: float  # m
+    comm_radius: float  # m, r_c
+
+    @property
+    def goal(self) -> np.ndarray:
+        return np.asarray(self.arena.goal, dtype=float)
+
+
+Log = Callable[[str, str], None]  # (kind, detail) into the mission's events
+Send = Callable[[Message], bool]  # a radio message; True when it arrived (link-layer ack)
+
+
+class UavMap:
+    """The UAV's camera map and the routes it plans on it (water impassable)."""
+
+    def __init__(self, brief: MissionBrief, params: UavParams):
+        self.spec = brief.spec
+        self.map = OccupancyMap(self.spec)
+        self.goal = brief.goal
+        self.inflate = brief.ugv.inflate + params.clearance
+        self.terrain_reach = brief.ugv.terrain_reach
+        # The arena's bounds are part of the mission, known to both robots: its walls stand
+        # on them, so a route keeps its inflation from them even where the UAV has not yet
+        # seen a wall (the grid's margin beyond the bounds is unknown, not free).
+        self._off_arena = ~brief.arena.in_bounds(cell_centres(self.spec), pad=self.inflate)
+
+    def fold(self, view: GroundView) -> None:
+        if len(view.points):
+            self.map.integrate_classes(view.points, view.classes, view.ct)
+
+    def cost(self, unknown_cost: float = 1.0) -> np.ndarray:
+        cost = self.map.cost_map(
+            inflate=self.inflate,
+            unknown_cost=unknown_cost,
+            water_inflate=self.inflate,
+            terrain_reach=self.terrain_reach,
+        )
+        cost[self._off_arena] = np.inf
+        return cost
+
+    def route(self, start, goal, unknown_cost: float = 1.0) -> tuple[np.ndarray, float] | None:
+        """Smoothed route (k, 2) from ``start`` to ``goal`` and its cost (m of floor)."""
+        cost = self.cost(unknown_cost)
+        path = astar.plan(cost, self.spec, np.asarray(start), np.asarray(goal), snap_radius=0.6)
+        if path is None:
+            return None
+        xy = smoothing.smooth_path(cost, self.spec, path.xy)
+        # A* may snap either end onto a passable cell: the stubs to the true ends
+        # count as plain floor, where a segment into an inflated cell would cost inf
+        total = smoothing.path_cost_world(cost, self.spec, xy)
+        total += np.linalg.norm(xy[0] - start) + np.linalg.norm(xy[-1] - goal)
+        xy[0], xy[-1] = start, goal
+        return xy, float(total)
+
+    @property
+    def known(self) -> np.ndarray:
+        return self.map.observed
+
+    def frontier_target(self, xy: np.ndarray) -> np.ndarray:
+        """The frontier point of eq. 4–6 nearest the goal (the UAV has no heading cost)."""
+        cells = frontier.frontier_cells(self.map.occupancy)
+        if len(cells) == 0:
+            return self.goal
+        points = self.spec.cell_to_world(cells)
+        i = frontier.select_frontier(points, xy, 0.0, self.goal, 1.0, 0.0)
+        return points[i]
+
+
+class UavAgent:
+    """Fig. 4 over the UAV's map, its particles and its radio."""
+
+    def __init__(
+        self,
+        brief: MissionBrief,
+        params: UavParams,
+        body: Body,
+        predictor: Predictor,
+        refiner: Refiner,
+        send: Send,
+        log: Log,
+        series: dict[str, list[list[float]]],
+        first_report: StateReport,
+    ):
+        self.brief, self.p, self.body = brief, params, body
+        self.predictor, self.refiner = predictor, refiner
+        self._send, self._log, self.series = send, log, series
+        self.world_map = UavMap(brief, params)
+        self.spec, self.goal = brief.spec, brief.goal
+        self.phase = Phase.FOLLOW
+        self.fork = Fork.NONE
+        self.trigger = SelfTrigger(params.trigger)
+        self.checkpoint: np.ndarray | None = None  # x_c
+        self.rendezvous: Rendezvous | None = None  # x_r
+        self.optimal: np.ndarray | None = None  # X*
+        self.mppi_route: np.ndarray | None = None  # X'
+        self.delivered: np.ndarray | None = None
+        self.time, self.cycle_index = first_report.time, 0
+        self._frame_every = max(1, int(round(brief.control_rate / params.camera.rate)))
+        self._replay_due, self._last_replay = False, -np.inf
+        self._checked = 0  # particle periods already checked for water
+        self._handover: _Handover | None = None  # the check before a meeting (CHECK_HANDOVER)
+        self._refined: np.ndarray | None = None  # waypoints to send again (RESEND)
+        self._reseed(first_report, None)
+
+    @property
+    def map(self) -> OccupancyMap:
+        return self.world_map.map
+
+    @property
+    def state(self) -> UavState:
+        """The Fig. 4 state the agent is in."""
+        return self.phase.shown
+
+    # ------------------------------------------------------------------ the cycle
+
+    def cycle(self, time: float, cycle: int, inbox: list[Message]) -> None:
+        """One control cycle at mission ``time``: sense, decide, fly, talk."""
+        self.time, self.cycle_index = time, cycle
+        reports = [m for m in inbox if isinstance(m, StateReport)]
+        report = reports[-1] if reports else None
+        if self._look():
+            fresh = self.predictor.set_belief(self.map.occupancy == OCCUPIED, self.map.ct)
+            if fresh.any() and self._crosses_prediction_waypoints(fresh):
+                self._replay_due = True
+        if self._replay_due and time >= self._last_replay + self.p.replay_every:
+            self._log("replay", "a newly mapped obstacle crosses the UGV's waypoints")
+            self.predictor.replay(time)
+            self._checked = 0
+            self._replay_due, self._last_replay = False, time
+        if self.phase in MEETING_PHASES:
+            self._fly_to_meet(report)
+        elif self.phase is Phase.CHECK_HANDOVER:
+            self._check_handover()
+        elif self.phase is Phase.DONE:
+            self.body.fly(self._xy())
+        else:
+            self._scout()
+        if cycle % 5 == 0:
+            self.series.setdefault("uav_trajectory", []).append([time, *self.body.position()])
+
+    def _enter(self, phase: Phase, why: str) -> None:
+        if phase.shown is not self.phase.shown:
+            self._log("uav_state", f"{phase.shown.value}: {why}")
+        self.phase = phase
+
+    def _xy(self) -> np.ndarray:
+        return self.body.position()[:2]
+
+    def _look(self) -> bool:
+        """Fold a camera frame into the map at the camera's rate; True if one was taken."""
+        if (
+            self.cycle_index % self._frame_every
+            or self.body.position()[2] < 0.5 * self.p.altitude
+        ):
+            return False
+        self.world_map.fold(self.body.camera_frame())
+        return True
+
+    # ------------------------------------------------------------------ scouting
+
+    def _scout(self) -> None:
+        """Particle Follow, Frontier Exploration and Optimal Path Check of a hazard's route."""
+        p = self.p
+        self._extend()
+        positions = self.predictor.history[-1]
+        labels = cluster_particles(positions, p.delta_c)
+        if n_clusters(labels) > 1 and self.fork is Fork.NONE:
+            self.fork = Fork.SPLIT
+            self.checkpoint = self._last_safe_mean()
+            self._log(
+                "particle_split", f"{n_clusters(labels)} clusters; x_c = {_fmt(self.checkpoint)}"
+            )
+        # particles only drive over seen ground, so each position needs checking once
+        fresh = self.predictor.history[self._checked :]
+        self._checked = len(self.predictor.history)
+        hazard = (
+            bool(fresh)
+            and particles_in_hazard(np.concatenate(fresh), self.map.water, self.spec).any()
+        )
+        if hazard and self.phase not in HAZARD_PHASES:
+            self.checkpoint = self._last_safe_mean()
+            self._log("hazard_predicted", f"particles in water; x_c = {_fmt(self.checkpoint)}")
+            self._enter(Phase.EXPLORE, "hazard on the predicted path")
+        traj_xy, traj_t = self.predictor.trajectory()
+        self.rendezvous = rendezvous_point(self._xy(), p.speed, traj_xy, traj_t, self.time)
+        if self.phase in HAZARD_PHASES:
+            self._explore_for_safe_route()
+        else:
+            self._follow_and_compare(traj_xy, traj_t, labels)
+
+    def _extend(self) -> None:
+        """Advance the particles until their front is R_a from the UAV (or the goal).
+
+        A particle may only drive over ground the UAV has seen: the prediction
+        stops while any particle's next half metre is unobserved, so that no
+        particle passes an obstacle the camera has yet to map.
+        """
+        p = self.p
+        for _ in range(p.periods_per_cycle):
+            front = self.predictor.front
+            if np.linalg.norm(front - self._xy()) >= p.sensor_range:
+                break
+            if np.linalg.norm(front - self.goal) < self.brief.goal_tolerance:
+                break
+            if self.predictor.times[-1] - self.time > p.horizon:
+                break
+            if not self._ahead_is_seen():
+                break
+            self.predictor.step()
+
+    def _ahead_is_seen(self, reach: float = 0.5) -> bool:
+        poses = self.predictor.poses()
+        ahead = poses[:, :2] + reach * np.column_stack([np.cos(poses[:, 2]), np.sin(poses[:, 2])])
+        cells = self.spec.world_to_cell(np.vstack([poses[:, :2], ahead]))
+        inside = self.spec.in_bounds(cells)
+        return bool(self.map.observed[cells[inside, 0], cells[inside, 1]].all())
+
+    def _last_safe_mean(self) -> np.ndarray:
+        """x_c: the last mean position before the particles split or met water."""
+        water = self.map.water
+        for positions in reversed(self.predictor.history):
+            labels = cluster_particles(positions, self.p.delta_c)
+            dry = not particles_in_hazard(positions, water, self.spec).any()
+            if n_clusters(labels) == 1 and dry:
+                return positions.mean(axis=0)
+        return self.predictor.history[0].mean(axis=0)
+
+    def _follow_and_compare(self, traj_xy, traj_t, labels) -> None:
+        p, m = self.p, self.world_map
+        follow = self.predictor.history[-1][labels == largest_cluster(labels)].mean(axis=0)
+        self.body.fly(follow)
+        if self.cycle_index % p.compare_every:
+            return
+        r = self.rendezvous
+        best, onward = m.route(r.point, self.goal), m.route(traj_xy[-1], self.goal)
+        if best is None or onward is None:
+            return
+        self.optimal = best[0]
+        # S_X(X̂): the predicted path from x_r, then the best way on from its front;
+        # S_X(X*): the best route from x_r. Scoring both to x_d, not to the front,
+        # also counts a prediction that heads the wrong way (into a dead end).
+        ahead = traj_xy[np.searchsorted(traj_t, r.time) :]
+        predicted = polyline_cost(np.vstack([r.point, ahead]), self.map.ct, self.spec)
+        dx = delta_x(predicted + onward[1], best[1], self.brief.ugv.cruise_speed)
+        self.series.setdefault("delta_x", []).append([self.time, dx])
+        if self.trigger.update(dx):
+            self._log(
+                "self_trigger", f"ΔX = {dx:.1f} s below its peak {self.trigger.delta_max:.1f} s"
+            )
+            self._prepare("self trigger")
+        elif self.fork is Fork.SPLIT and event_trigger(
+            self.checkpoint, r.point, p.trigger.delta_t
+        ):
+            self._weigh_fork(traj_t, labels, best)
+        elif self._predicted_reaches_goal(traj_xy) and dx <= p.trigger.delta_x:
+            self._enter(Phase.DONE, "the UGV is on a safe, efficient route")
+
+    def _weigh_fork(self, traj_t, labels, best) -> None:
+        """Event trigger at a fork, unless every branch is about as good as X*.
+
+        Particles part around any obstacle, and most such forks rejoin. The
+        UGV's expected travel over the branches (each branch's mean path from
+        x_r, then the UAV's best route on from its end, weighted by the share of
+        particles on it) is compared with X* from x_r to the goal: only a fork
+        that may cost the UGV more than δ_X is worth a rendezvous. A split of
+        particles that track the UAV's own waypoints always is: some of them
+        left the route it vouched for. ``best``: X* and its cost.
+        """
+        r = self.rendezvous
+        self.fork = Fork.WEIGHED
+        if self.predictor.waypoints is not None:
+            self._log("event_trigger", f"‖x_c − x_r‖ < δ_t at a fork ({_fmt(r.point)})")
+            self._prepare("event trigger (fork off the delivered route)")
+            return
+        k0 = int(np.searchsorted(traj_t, r.time))
+        history = np.stack(self.predictor.history[k0:])  # (K, n, 2)
+        expected = 0.0
+        for label in np.unique(labels):
+            mine = labels == label
+            branch = history[:, mine].mean(axis=1)
+            on = self.world_map.route(branch[-1], self.goal)
+            leg = polyline_cost(np.vstack([r.point, branch]), self.map.ct, self.spec)
+            expected += mine.mean() * (leg + (np.inf if on is None else on[1]))
+        gain = delta_x(expected, best[1], self.brief.ugv.cruise_speed)
+        if gain <= self.p.trigger.delta_x:
+            self._log("fork_harmless", f"branches within δ_X of X* (ΔX = {gain:.1f} s)")
+            return
+        self._log("event_trigger", f"‖x_c − x_r‖ < δ_t at a fork ({_fmt(r.point)})")
+        self._prepare("event trigger (fork)")
+
+    def _predicted_reaches_goal(self, traj_xy) -> bool:
+        return bool(np.linalg.norm(traj_xy[-1] - self.goal) < 0.5)
+
+    def _explore_for_safe_route(self) -> None:
+        """Frontier Exploration / Optimal Path Check: map a safe route from x_c to the goal.
+
+        Water counts as an obstacle. The UAV flies over the first unknown cell of
+        the best route (or to a frontier when none exists) and meets the UGV only
+        when it must: when x_r comes within δ_t of the checkpoint (event trigger).
+        """
+        m = self.world_map
+        planned = m.route(self.checkpoint, self.goal)
+        if planned is None:
+            self._enter(Phase.EXPLORE, "no route past the hazard yet")
+            self.body.fly(m.frontier_target(self._xy()))
+        else:
+            self.optimal = planned[0]
+            gap = first_unknown(self.optimal, m.known, self.spec)
+            if gap is not None:
+                self._enter(Phase.CHECK_ROUTE, f"unknown cells at {_fmt(gap)}")
+                self.body.fly(gap)
+            else:  # a safe route is mapped: wait near the checkpoint
+                self.body.fly(self.checkpoint)
+        if event_trigger(self.checkpoint, self.rendezvous.point, self.p.trigger.delta_t):
+            self._log("event_trigger", f"‖x_c − x_r‖ < δ_t at {_fmt(self.rendezvous.point)}")
+            self._prepare("event trigger (hazard)", check=False)
+
+    # ------------------------------------------------------------------ rendezvous
+
+    def _prepare(self, why: str, check: bool = True) -> None:
+        """Triggered: Optimal Path Check of the route to hand over, then UGV Rendezvous.
+
+        A hazard's safe route is checked before its event trigger fires, and the
+        UGV is closing on the hazard then: it goes straight to the rendezvous.
+        """
+        self._handover = _Handover(
+            why=why,
+            until=self.time + (self.p.path_check_s if check else 0.0),
+            meet_at=self.checkpoint if self.fork is not Fork.NONE and check else None,
+        )
+        self._check_handover()
+
+    def _check_handover(self) -> None:
+        """Fly over the first unmapped point near the start of the route the UGV will get.
+
+        The route runs from where the UGV is predicted now to the goal; once its
+        first ``path_check_reach`` m are mapped (or the check's time is up) the
+        UAV goes to meet the UGV.
+        """
+        m, h = self.world_map, self._handover
+        planned = m.route(self._predicted_now(), self.goal)
+        gap = None
+        if planned is not None and self.time < h.until and self._can_wait(h.meet_at):
+            gap = first_unknown(planned[0], m.known, self.spec, self.p.path_check_reach)
+        if gap is not None:
+            self._enter(Phase.CHECK_HANDOVER, f"unknown cells at {_fmt(gap)}")
+            self.body.fly(gap)
+            return
+        self._enter(Phase.RENDEZVOUS, h.why)
+        self._handover = None
+
+    def _can_wait(self, meet_at: np.ndarray | None) -> bool:
+        """At a fork: whether the UAV could still reach x_c before the UGV is predicted there."""
+        if meet_at is None:
+            return True
+        traj_xy, traj_t = self.predictor.trajectory()
+        near = np.linalg.norm(traj_xy - meet_at, axis=1) < self.brief.comm_radius
+        arrival = traj_t[np.argmax(near)] if near.any() else traj_t[-1]
+        flight = np.linalg.norm(self._xy() - meet_at) / self.p.speed
+        return bool(self.time + flight + self.p.meet_margin_s < arrival)
+
+    def _fly_to_meet(self, report: StateReport | None) -> None:
+        """Meet the UGV once its report arrives; fly at it by sight, else where it is predicted."""
+        if report is not None:
+            self._meet(report)
+            return
+        seen = self.body.sight_ugv()
+        if seen is not None:
+            self.body.fly(seen)  # the UGV is in the camera's footprint: track it by sight
+            return
+        self.body.fly(self._predicted_now())
+
+    def _predicted_now(self) -> np.ndarray:
+        """V_g at the current time (its last point if the prediction ends sooner), (2,) m."""
+        traj_xy, traj_t = self.predictor.trajectory()
+        k = int(np.clip(np.searchsorted(traj_t, self.time), 0, len(traj_xy) - 1))
+        return traj_xy[k]
+
+    def _meet(self, report: StateReport) -> None:
+        """Within r_c: plan from the pose the UGV believes, refine, send, restart the particles."""
+        if self.phase is Phase.RENDEZVOUS:
+            planned = self.world_map.route(report.xy, self.goal)
+            if planned is not None:
+                self._enter(Phase.REFINE, "met the UGV")
+                self._refined = self._refine(report, planned[0])[1:]
+        delivered = None
+        if self._refined is not None:
+            waypoints = cap_waypoints(self._refined, MAX_WAYPOINTS)
+            if not self._send(Waypoints("uav", self.time, waypoints)):
+                # lost: the same waypoints go again from the next cycle
+                self._enter(Phase.RESEND, "waypoints lost on the radio")
+                return
+            self._refined = None
+            self.delivered = delivered = waypoints
+            self._log("delivery", f"{len(waypoints)} waypoints within r_c")
+        self._reseed(report, delivered)
+        self.trigger.reset()
+        self.fork = Fork.NONE
+        self._enter(Phase.FOLLOW, "waypoints delivered")
+
+    def _refine(self, report: StateReport, route: np.ndarray) -> np.ndarray:
+        """MPPI (eq. 16–21) from the UGV's reported state."""
+        state = (report.qpos, report.qvel, report.command)
+        self.mppi_route = self.refiner.refine(self.map, state, route)
+        return self.mppi_route
+
+    def _crosses_prediction_waypoints(self, fresh: np.ndarray) -> bool:
+        """Whether new obstacle cells (ny, nx) lie where the UGV would drop its waypoints."""
+        waypoints = self.predictor.waypoints
+        if waypoints is None:
+            return False
+        ugv = self.brief.ugv
+        return blocks_waypoints(
+            self.spec.cell_to_world(np.argwhere(fresh)),
+            self.predictor.history[0].mean(axis=0),  # where the UGV was when it got them
+            waypoints,
+            self.goal,
+            drop_reach(ugv, self.spec.res),
+            ugv,
+        )
+
+    def _reseed(self, report: StateReport, delivered: np.ndarray | None) -> None:
+        """Restart the particles from the report; the UGV holds ``delivered`` if it just got
+        them, else the waypoints it reported."""
+        waypoints = delivered if delivered is not None else report.waypoints
+        self.predictor.reseed(
+            report.time,
+            report.qpos,
+            report.qvel,
+            report.command,
+            report.obstacles,
+            waypoints if len(waypoints) else None,
+        )
+        self.predictor.set_belief(self.map.occupancy == OCCUPIED, self.map.ct)
+        self._checked = 0
+
+
+@dataclasses.dataclass(frozen=True)
+class _Handover:
+    """What the check before a meeting is for (the CHECK_HANDOVER state's data)."""
+
+    why: str  # the trigger, logged when the UAV sets off to meet
+    until: float  # s, the check's deadline
+    meet_at: np.ndarray | None  # x_c at a fork: the check ends while the UAV can reach it first
+
+
+def _fmt(xy) -> str:
+    return "none" if xy is None else f"({xy[0]:.2f}, {xy[1]:.2f})"
