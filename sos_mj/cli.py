@@ -130,6 +130,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
 def _cmd_bench(args: argparse.Namespace) -> int:
     from sos_mj.experiments.bench import CampaignOptions, run_campaign
     from sos_mj.experiments.run import RunError
+    from sos_mj.mission.runner import MissionConfig
 
     strategies = None
     if args.strategies is not None:
@@ -145,6 +146,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
             workers=args.workers,
             ray=args.ray is not None,
             ray_address=None if args.ray in (None, "local") else args.ray,
+            config=MissionConfig(radio_loss=args.radio_loss) if args.radio_loss else None,
         )
         _kept[0] = f"{out / 'results.csv'} keeps the finished runs; run again to resume"
         report = run_campaign(args.suite, args.out, options)
@@ -352,7 +354,7 @@ def build_parser() -> argparse.ArgumentParser:
         type=_probability,
         default=0.0,
         metavar="P",
-        help="lose each radio message between the robots with probability P, 0 <= P < 1 (0)",
+        help="lose each radio message between the robots with probability P, 0 <= P <= 1 (0)",
     )
     p.add_argument(
         "--uav-fail-at",
@@ -378,6 +380,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--seeds", type=_positive_int, default=1, help="seeds 0 .. K-1 per run (default 1)"
     )
     p.add_argument("--out", default="bench", help="output folder (default ./bench)")
+    p.add_argument(
+        "--radio-loss",
+        type=_probability,
+        default=0.0,
+        metavar="P",
+        help="lose each radio message between the robots with probability P, 0 <= P <= 1 (0)",
+    )
     p.add_argument(
         "--workers",
         type=_positive_int,
@@ -552,8 +561,8 @@ def _fps(text: str) -> float:
 
 def _probability(text: str) -> float:
     value = _number(text)
-    if not 0.0 <= value < 1.0:
-        raise argparse.ArgumentTypeError(f"must lie in [0, 1): {text!r}")
+    if not 0.0 <= value <= 1.0:
+        raise argparse.ArgumentTypeError(f"must lie in [0, 1]: {text!r}")
     return value
 
 

@@ -58,6 +58,29 @@ def test_pure_layers_never_import_mujoco(layer):
         assert not any(n == "mujoco" or n.startswith("mujoco.") for n in imports_of(path)), path
 
 
+# The ground truth (the stateful world, the scenario loader and world composition, the
+# rasterised truth map) may reach the runner, the UAV's body (its sensors), the recorder
+# and the experiments' scoring only: never an agent, nor a strategy's wiring.
+GROUND_TRUTH = ("sim.world", "sim.scenario", "mapping.truth.rasterise", "mission.bodies")
+SEES_NO_TRUTH = [
+    *sorted((PACKAGE / "agents").rglob("*.py")),
+    PACKAGE / "mission" / "proposed.py",
+    PACKAGE / "mission" / "uav_explore.py",
+    PACKAGE / "mission" / "refinement.py",
+    PACKAGE / "mission" / "prediction.py",
+]
+
+
+@pytest.mark.parametrize("path", SEES_NO_TRUTH, ids=lambda p: p.name)
+def test_agents_and_strategies_never_import_the_ground_truth(path):
+    for name in imports_of(path):
+        target = name.removeprefix("sos_mj.")
+        for banned in GROUND_TRUTH:
+            assert not (target == banned or target.startswith(banned + ".")), (
+                f"{path}: imports {name}"
+            )
+
+
 def test_library_code_never_prints():
     for path in PACKAGE.rglob("*.py"):
         if path.name in {"cli.py", "__main__.py"}:

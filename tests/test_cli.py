@@ -353,9 +353,9 @@ def test_ctrl_c_during_a_campaign_keeps_the_finished_rows(tmp_path):
 @pytest.mark.parametrize(
     ("argv", "pattern"),
     [
-        (["--radio-loss", "1"], r"--radio-loss: must lie in \[0, 1\)"),
-        (["--radio-loss", "nan"], r"--radio-loss: must lie in \[0, 1\)"),
-        (["--radio-loss", "-0.1"], r"--radio-loss: must lie in \[0, 1\)"),
+        (["--radio-loss", "1.01"], r"--radio-loss: must lie in \[0, 1\]"),
+        (["--radio-loss", "nan"], r"--radio-loss: must lie in \[0, 1\]"),
+        (["--radio-loss", "-0.1"], r"--radio-loss: must lie in \[0, 1\]"),
         (["--uav-fail-at", "-1"], "--uav-fail-at: must be a finite time"),
         (["--uav-fail-at", "inf"], "--uav-fail-at: must be a finite time"),
         (["--uav-fail-at", "soon"], "--uav-fail-at: not a number"),

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from sos_mj.agents.uav import delta_x, first_unknown, keeps_clearance, polyline_cost
+from sos_mj.agents.uav_decisions import delta_x, first_unknown, keeps_clearance, polyline_cost
 from sos_mj.planning.grid import GridSpec
 
 SPEC = GridSpec(origin=(0.0, 0.0), res=0.1, shape=(20, 40))

@@ -5,7 +5,7 @@ import pytest
 
 from sos_mj.agents.ugv import UgvParams
 from sos_mj.mapping.truth import grid_spec_for, rasterise
-from sos_mj.mission.uav import MppiRefiner
+from sos_mj.mission.refinement import MppiRefiner
 from sos_mj.planning import astar, mppi, smoothing
 from sos_mj.sim import paths, rosbot, scenario
 from sos_mj.sim.particles import ParticleParams

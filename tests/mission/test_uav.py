@@ -3,9 +3,16 @@
 import numpy as np
 import pytest
 
+from sos_mj.agents.messages import Waypoints
 from sos_mj.mission import runner
-from sos_mj.mission.uav import Proposed, Radio, UavExplore
+from sos_mj.mission.proposed import Proposed
+from sos_mj.mission.radio import Radio, RadioParams
+from sos_mj.mission.uav_explore import UavExplore
 from sos_mj.sim import paths, scenario
+
+
+def _msg(t=0.0):
+    return Waypoints("uav", float(t), np.zeros((1, 2)))
 
 
 def mission(name, strategy, seed=0):
@@ -58,16 +65,31 @@ def test_fig1_proposed_beats_uav_explore(fig1):
 
 
 def test_no_message_crosses_farther_than_r_c(fig1):
-    uav = fig1["strategy"].uav
-    assert uav.radio.log, "something was delivered"
-    assert all(distance <= uav.p.uav.comm_radius for _, _, distance in uav.radio.log)
+    sent = fig1["proposed"].transmissions
+    delivered = [m for m in sent if m.fate == "delivered"]
+    assert {m.type for m in delivered} == {"state_report", "waypoints"}
+    assert all(m.distance <= runner.MissionConfig().comm_radius for m in delivered)
+    assert all(m.distance > 1.0 for m in sent if m.fate == "out_of_range")
+    radio = fig1["proposed"].to_json_dict()["radio"]
+    assert radio["sent"] == len(sent) == radio["delivered"] + radio["lost"] + radio["out_of_range"]
+    assert radio["bytes"] == sum(m.size for m in delivered) > 0
 
 
 def test_radio_refuses_beyond_r_c():
-    radio = Radio(1.0)
-    assert not radio.send(0.0, "waypoints", np.zeros(2), np.array([1.01, 0.0]))
-    assert radio.send(0.0, "waypoints", np.zeros(2), np.array([0.99, 0.0]))
-    assert len(radio.log) == 1
+    radio = Radio(RadioParams(1.0))
+    assert not radio.send(_msg(), "ugv", np.zeros(2), np.array([1.01, 0.0]))
+    assert radio.send(_msg(), "ugv", np.zeros(2), np.array([0.99, 0.0]))
+    assert [m.fate for m in radio.log] == ["out_of_range", "delivered"]
+    (got,) = radio.receive("ugv", 0.0)
+    assert isinstance(got, Waypoints) and got.sender == "uav"
+    assert radio.receive("ugv", 0.0) == []
+
+
+def test_a_late_radio_holds_messages_for_its_latency():
+    radio = Radio(RadioParams(1.0, latency=0.5))
+    assert radio.send(_msg(1.0), "ugv", np.zeros(2), np.zeros(2))
+    assert radio.receive("ugv", 1.4) == []
+    assert len(radio.receive("ugv", 1.5)) == 1
 
 
 @pytest.mark.parametrize("seed", [0])
@@ -113,30 +135,49 @@ def test_proposed_same_seed_same_json_apart_from_wall_time():
 def test_a_lossy_radio_loses_that_share_of_messages_from_its_own_generator():
     sends = []
     for _ in range(2):
-        radio = Radio(1.0, 0.3, np.random.default_rng(7))
-        sends.append([radio.send(t, "m", np.zeros(2), np.array([0.5, 0.0])) for t in range(5000)])
-        assert len(radio.lost) + len(radio.log) == 5000
+        radio = Radio(RadioParams(1.0, 0.3), np.random.default_rng(7))
+        sends.append(
+            [radio.send(_msg(t), "ugv", np.zeros(2), np.array([0.5, 0.0])) for t in range(5000)]
+        )
+        assert radio.stats()["lost"] + radio.stats()["delivered"] == 5000
     assert sends[0] == sends[1]  # the same generator, the same losses
     assert 0.28 < 1 - np.mean(sends[0]) < 0.32
     # out of range is no draw and no loss: nothing arrives
-    radio = Radio(1.0, 0.3, np.random.default_rng(7))
-    assert not radio.send(0.0, "m", np.zeros(2), np.array([2.0, 0.0])) and not radio.lost
+    rng = np.random.default_rng(7)
+    state = rng.bit_generator.state
+    radio = Radio(RadioParams(1.0, 0.3), rng)
+    assert not radio.send(_msg(), "ugv", np.zeros(2), np.array([2.0, 0.0]))
+    assert radio.stats()["lost"] == 0 and rng.bit_generator.state == state
 
 
 def test_a_perfect_radio_draws_nothing():
     rng = np.random.default_rng(3)
     state = rng.bit_generator.state
-    radio = Radio(1.0, 0.0, rng)
-    assert all(radio.send(0.0, "m", np.zeros(2), np.zeros(2)) for _ in range(10))
+    radio = Radio(RadioParams(1.0, 0.0), rng)
+    assert all(radio.send(_msg(), "ugv", np.zeros(2), np.zeros(2)) for _ in range(10))
     assert rng.bit_generator.state == state
 
 
-@pytest.mark.parametrize("loss", [1.0, -0.1, float("nan")])
+@pytest.mark.parametrize("loss", [1.01, -0.1, float("nan")])
 def test_radio_loss_outside_0_1_is_refused(loss):
-    with pytest.raises(ValueError, match="loss must lie in"):
-        Radio(1.0, loss, np.random.default_rng(0))
+    with pytest.raises(ValueError, match="radio_loss must lie in"):
+        RadioParams(1.0, loss)
     with pytest.raises(ValueError, match="radio_loss must lie in"):
         runner.MissionConfig(radio_loss=loss)
+
+
+def test_a_radio_that_loses_everything_leaves_the_ugv_as_ugv_alone_leaves_it():
+    from sos_mj.mission.strategies import UgvAlone
+
+    scen = scenario.load_scenario(paths.SCENARIOS / "fig10_hazard.xml")
+    alone = runner.run(scen, UgvAlone(), 0)
+    deaf = runner.run(scen, Proposed(), 0, runner.MissionConfig(radio_loss=1.0))
+    assert (deaf.outcome, deaf.mission_time_s) == (alone.outcome, alone.mission_time_s)
+    assert deaf.hazard_entries == alone.hazard_entries and deaf.reroutes == 0
+    radio = deaf.to_json_dict()["radio"]
+    assert radio["delivered"] == 0 and radio["lost"] > 0
+    # the lossless run on the same seed is rerouted: the UAV's help is what the radio carries
+    assert alone.outcome == "hazard"
 
 
 def test_proposed_stays_dry_when_most_messages_are_lost():
@@ -147,10 +188,12 @@ def test_proposed_stays_dry_when_most_messages_are_lost():
     strategy = Proposed()
     result = runner.run(scen, strategy, 0, config)
     assert result.outcome == "reached" and result.hazard_entries == 0, result.summary()
-    assert strategy.uav.radio.lost, "some messages should have been lost"
+    lost = [m for m in result.transmissions if m.fate == "lost"]
+    assert lost, "some messages should have been lost"
     assert result.to_json_dict()["radio_loss"] == 0.8
+    assert result.to_json_dict()["radio"]["lost"] == len(lost)
     deliveries = [e for e in result.events if e.kind == "delivery"]
-    assert deliveries and all(t > 0 for t, _, _ in strategy.uav.radio.lost)
+    assert deliveries
 
 
 def test_a_uav_lost_early_leaves_the_ugv_to_finish_on_its_own():
@@ -165,8 +208,9 @@ def test_a_uav_lost_early_leaves_the_ugv_to_finish_on_its_own():
         assert len(lost) == 1 and lost[0].t == pytest.approx(2.0)
         assert not [e for e in result.events if e.kind == "delivery"]
         assert result.to_json_dict()["uav_fail_at"] == 2.0
-        # after the loss the UAV holds where it was: no frames, no messages
-        assert all(t < 2.0 for t, _, _ in strategy.uav.radio.log)
+        # after the loss the UAV holds where it was and sends nothing (the UGV, which cannot
+        # know, goes on reporting its state)
+        assert all(m.sender == "ugv" for m in result.transmissions)
 
 
 SHIPPED = sorted(paths.SCENARIOS.glob("*.xml")) + sorted(paths.SCENARIOS.glob("suite/*.xml"))
