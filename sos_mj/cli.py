@@ -2,21 +2,21 @@
 
 Every user error ends as one line ``error: …`` on stderr and exit code 2, I/O
 failures included; every output is checked before the work starts (see
-:mod:`sos_mj.experiments.files`). Ctrl-C prints one line saying what was kept
+:mod:`sos_mj.files`). Ctrl-C prints one line saying what was kept
 and exits 130.
 """
 
 from __future__ import annotations
 
-import os
+from sos_mj.gl import choose_backend
 
-# before anything imports mujoco: offscreen rendering goes through EGL unless the user chose
-os.environ.setdefault("MUJOCO_GL", "egl")
+choose_backend()  # before anything imports mujoco
 
 import argparse  # noqa: E402
 import io  # noqa: E402
 import json  # noqa: E402
 import logging  # noqa: E402
+import os  # noqa: E402
 import sys  # noqa: E402
 from collections.abc import Sequence  # noqa: E402
 from pathlib import Path  # noqa: E402
@@ -36,7 +36,7 @@ MAX_PIXELS = (1920, 1080)  # one view of a video; the worlds' offscreen buffer
 
 def _output(path, suffix: str | None = None) -> Path:
     """Check an output file before the work: UsageError (one line) if it cannot be written."""
-    from sos_mj.experiments.files import OutputError, check_output
+    from sos_mj.files import OutputError, check_output
 
     try:
         return check_output(path, suffix)
@@ -45,7 +45,7 @@ def _output(path, suffix: str | None = None) -> Path:
 
 
 def _output_dir(path, create: bool = True) -> Path:
-    from sos_mj.experiments.files import OutputError, check_output_dir
+    from sos_mj.files import OutputError, check_output_dir
 
     try:
         return check_output_dir(path, create=create)
@@ -193,6 +193,7 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
 def _cmd_bench(args: argparse.Namespace) -> int:
     from sos_mj.experiments.bench import CampaignOptions, run_campaign
     from sos_mj.experiments.run import RunError
+    from sos_mj.mission.runner import MissionConfig
 
     strategies = None
     if args.strategies is not None:
@@ -208,6 +209,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
             workers=args.workers,
             ray=args.ray is not None,
             ray_address=None if args.ray in (None, "local") else args.ray,
+            config=MissionConfig(radio_loss=args.radio_loss) if args.radio_loss else None,
         )
         _kept[0] = f"{out / 'results.csv'} keeps the finished runs; run again to resume"
         report = run_campaign(args.suite, args.out, options)
@@ -242,7 +244,7 @@ def _cmd_survey(args: argparse.Namespace) -> int:
         raise UsageError(str(err)) from None
     except RenderUnavailable as err:
         raise UsageError(str(err)) from None
-    from sos_mj.experiments.files import write_bytes_atomic, write_text_atomic
+    from sos_mj.files import write_bytes_atomic, write_text_atomic
 
     if args.json:
         write_text_atomic(Path(args.json), json.dumps(report, indent=2) + "\n")
@@ -415,7 +417,7 @@ def build_parser() -> argparse.ArgumentParser:
         type=_probability,
         default=0.0,
         metavar="P",
-        help="lose each radio message between the robots with probability P, 0 <= P < 1 (0)",
+        help="lose each radio message between the robots with probability P, 0 <= P <= 1 (0)",
     )
     p.add_argument(
         "--uav-fail-at",
@@ -466,6 +468,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--seeds", type=_positive_int, default=1, help="seeds 0 .. K-1 per run (default 1)"
     )
     p.add_argument("--out", default="bench", help="output folder (default ./bench)")
+    p.add_argument(
+        "--radio-loss",
+        type=_probability,
+        default=0.0,
+        metavar="P",
+        help="lose each radio message between the robots with probability P, 0 <= P <= 1 (0)",
+    )
     p.add_argument(
         "--workers",
         type=_positive_int,
@@ -570,12 +579,17 @@ def _non_negative_int(text: str) -> int:
     return value
 
 
-def _size(text: str) -> tuple[float, float]:
+def _wxh(text: str, cast, what: str):
+    """The one ``WxH`` parser: two numbers joined by an x, each read by ``cast``."""
     try:
-        width, depth = (float(v) for v in text.lower().split("x"))
+        width, height = (cast(v) for v in text.lower().split("x"))
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected WxH in metres, e.g. 16x10: {text!r}") from None
-    return width, depth
+        raise argparse.ArgumentTypeError(f"expected WxH {what}: {text!r}") from None
+    return width, height
+
+
+def _size(text: str) -> tuple[float, float]:
+    return _wxh(text, float, "in metres, e.g. 16x10")
 
 
 def _relief(text: str) -> float:
@@ -595,10 +609,7 @@ def _positive_int(text: str) -> int:
 
 
 def _pixels(text: str) -> tuple[int, int]:
-    try:
-        width, height = (int(v) for v in text.lower().split("x"))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected WxH pixels, e.g. 640x480: {text!r}") from None
+    width, height = _wxh(text, int, "pixels, e.g. 640x480")
     if min(width, height) < 16 or width % 2 or height % 2:
         raise argparse.ArgumentTypeError(f"need even sizes of at least 16 px: {text!r}")
     if width > MAX_PIXELS[0] or height > MAX_PIXELS[1]:
@@ -638,8 +649,8 @@ def _fps(text: str) -> float:
 
 def _probability(text: str) -> float:
     value = _number(text)
-    if not 0.0 <= value < 1.0:
-        raise argparse.ArgumentTypeError(f"must lie in [0, 1): {text!r}")
+    if not 0.0 <= value <= 1.0:
+        raise argparse.ArgumentTypeError(f"must lie in [0, 1]: {text!r}")
     return value
 
 
@@ -661,11 +672,10 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def _main(argv: Sequence[str] | None) -> int:
     # imported here, not at the top: a Ctrl-C while MuJoCo loads is one line too
-    from sos_mj.experiments.files import OutputError
+    from sos_mj.files import OutputError
     from sos_mj.render import video
     from sos_mj.sim.world import SimulationDiverged
 
-    video.ensure_egl()
     parser = build_parser()
     args = parser.parse_args(argv)
     logging.basicConfig(

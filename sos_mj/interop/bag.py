@@ -21,7 +21,7 @@ from pathlib import Path
 from mcap.reader import make_reader
 from mcap.writer import Writer
 
-from sos_mj.experiments.files import OutputError, check_output
+from sos_mj.files import OutputError, check_output
 from sos_mj.interop import messages as msg
 
 LATCHED = ("/tf_static", "/ugv/map", "/uav/map")

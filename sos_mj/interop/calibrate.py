@@ -42,7 +42,7 @@ import mujoco
 import numpy as np
 from mujoco import sysid
 
-from sos_mj.experiments.files import check_output_dir, write_text_atomic
+from sos_mj.files import check_output_dir, write_text_atomic
 from sos_mj.interop.bag import read_bag, topic_types
 from sos_mj.sim import mud, rosbot, scenario, sysid_fit
 from sos_mj.sim.scenario import Scenario

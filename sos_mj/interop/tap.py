@@ -55,7 +55,7 @@ import numpy as np
 
 from sos_mj.interop import messages as msg
 from sos_mj.interop.messages import RadioRecord
-from sos_mj.mission.runner import MissionContext
+from sos_mj.mission.runner import MissionRun
 from sos_mj.sensing.lidar import SITE as LIDAR_SITE
 
 log = logging.getLogger(__name__)
@@ -109,22 +109,15 @@ def topics_for(with_uav: bool) -> dict[str, str]:
     return dict(UGV_TOPICS) | (dict(UAV_TOPICS) if with_uav else {})
 
 
-def radio_records(strategy) -> list[RadioRecord]:
-    """Every message the strategy's radio carried or lost so far, in the order sent.
-
-    The one place that knows today's radio (``mission.uav.Radio``: (t, what, distance)
-    rows of delivered and of lost messages, no sender or size): the UGV's state goes
-    from the UGV, waypoints from the UAV, and the size is not recorded (0). A strategy
-    without a UAV has no radio.
-    """
-    radio = getattr(getattr(strategy, "uav", None), "radio", None)
+def radio_records(radio) -> list[RadioRecord]:
+    """Every message ``radio`` (:class:`~sos_mj.mission.radio.Radio`, or None for a
+    mission without a UAV) carried or lost so far, in the order sent: its type, sender,
+    send time, encoded size and whether it arrived (lost and out of range: not)."""
     if radio is None:
         return []
-    senders = {"state": "ugv", "waypoints": "uav"}
-    rows = [(t, what, True) for t, what, _ in radio.log]
-    rows += [(t, what, False) for t, what, _ in radio.lost]
-    rows.sort(key=lambda r: r[0])  # stable: each list is in time order
-    return [RadioRecord(what, senders.get(what, "uav"), t, 0, ok) for t, what, ok in rows]
+    return [
+        RadioRecord(e.type, e.sender, e.time, e.size, e.fate == "delivered") for e in radio.log
+    ]
 
 
 @dataclasses.dataclass
@@ -139,24 +132,15 @@ class _Periodic:
 
 
 class MissionTap:
-    """Observes a mission and writes its topics to ``sinks``; call :meth:`finish` after.
+    """Observes a mission and writes its topics to ``sinks``; call :meth:`finish` after."""
 
-    ``radio()`` returns every radio message so far (see :func:`radio_records`).
-    """
-
-    def __init__(
-        self,
-        sinks: Sequence[Sink],
-        radio: Callable[[], Sequence[RadioRecord]] = list,
-        rates: TapRates = TapRates(),
-    ):
+    def __init__(self, sinks: Sequence[Sink], rates: TapRates = TapRates()):
         self.sinks = list(sinks)
-        self.radio = radio
         self.rates = rates
         self.counts: dict[str, int] = {}
         self._pending: list[tuple[float, int, str, bytes, bool]] = []
         self._seq = 0
-        self._ctx: MissionContext | None = None
+        self._run: MissionRun | None = None
         self._events = 0
         self._radio = 0
         self._scan = None
@@ -164,9 +148,9 @@ class MissionTap:
 
     # ------------------------------------------------------------------ observer
 
-    def start(self, ctx: MissionContext) -> None:
-        self._ctx = ctx
-        world = ctx.world
+    def start(self, run: MissionRun) -> None:
+        self._run = run
+        ctx, world = run.ctx, run.world
         self.topics = topics_for(world.with_uav)
         for topic, typename in self.topics.items():
             self.counts[topic] = 0
@@ -202,7 +186,8 @@ class MissionTap:
 
     def _poll(self, now: float) -> None:
         """The scan, command, events and radio messages that appeared since the last call."""
-        ctx = self._ctx
+        run = self._run
+        ctx = run.ctx
         last = ctx.last_scan
         if last is not None and last is not self._scan:
             self._scan = last
@@ -217,7 +202,7 @@ class MissionTap:
         k = math.floor((now - _EPS) * self._control_rate)  # the period now under way
         if k > self._cmd_k and now > _EPS:
             self._cmd_k = k
-            v, omega = ctx.world.command
+            v, omega = run.world.command
             self._emit(
                 k / self._control_rate,
                 "/ugv/cmd_vel",
@@ -228,7 +213,7 @@ class MissionTap:
             self._emit(e.t, "/events", msg.event(e.t, e.kind, e.detail), window=False)
         self._events = len(ctx.events)
         if "/radio" in self.topics:
-            records = self.radio()
+            records = radio_records(run.radio)
             for r in records[self._radio :]:
                 self._emit(r.t, "/radio", msg.radio(r), window=False)
             self._radio = len(records)
@@ -236,8 +221,8 @@ class MissionTap:
     # ------------------------------------------------------------------ samples
 
     def _take_state(self, t: float) -> list[tuple[str, object]]:
-        ctx = self._ctx
-        data = ctx.world.data
+        run = self._run
+        data = run.world.data
         q = data.qpos[self._ugv_q : self._ugv_q + 7]
         v = data.qvel[self._ugv_v : self._ugv_v + 6]
         rot = np.zeros(9)
@@ -251,11 +236,11 @@ class MissionTap:
         return [
             ("/ugv/odom", odom),
             ("/tf", msg.tf_message(tfs)),
-            ("/ugv/path", msg.path(t, MAP_FRAME, ugv_route(ctx.ugv))),
+            ("/ugv/path", msg.path(t, MAP_FRAME, ugv_route(run.ugv))),
         ]
 
     def _take_uav(self, t: float) -> list[tuple[str, object]]:
-        overlay = self._ctx.overlay
+        overlay = self._run.overlay
         route = particles = None
         if overlay is not None:
             route = overlay.mppi if overlay.mppi is not None else overlay.astar
@@ -266,8 +251,8 @@ class MissionTap:
         ]
 
     def _take_maps(self, t: float) -> list[tuple[str, object]]:
-        ctx = self._ctx
-        ugv_map = ctx.ugv.map
+        run = self._run
+        ugv_map = run.ugv.map
         out = [
             (
                 "/ugv/map",
@@ -277,7 +262,7 @@ class MissionTap:
             )
         ]
         if self._uav_q is not None:
-            overlay = ctx.overlay
+            overlay = run.overlay
             if overlay is not None and overlay.known_map is not None:
                 cells, spec = overlay.known_map, overlay.map_spec or ugv_map.spec
             else:  # nothing seen yet
@@ -332,9 +317,7 @@ class MissionTap:
 
 def ugv_route(ugv) -> np.ndarray | None:
     """The route the UGV follows: its planner's route, then the waypoints beyond it."""
-    route = getattr(ugv, "route", None)
-    if route is None:
-        route = getattr(ugv, "_route", None)  # until the agent exposes its route
+    route = ugv.route
     waypoints = np.asarray(ugv.waypoints, dtype=float).reshape(-1, 2)
     if route is None:
         return waypoints if len(waypoints) else None

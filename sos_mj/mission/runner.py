@@ -1,11 +1,22 @@
-"""The mission runner: World → sensors → maps → agents, one control cycle at a time.
+"""The mission runner: World → sensors → agents → commands, one control cycle at a time.
 
 :func:`run` steps the full MuJoCo world at its physics rate (``World.step``
 runs the substeps of one control period), runs planning and control at the
 control rate and each sensor at its own rate, which must be a whole number of
-control periods. A :class:`Strategy` adds what the UGV alone does not have (a
-ground-truth planner, later the UAV) through two hooks, so new strategies plug
-in without changing the loop.
+control periods. A :class:`Strategy` adds what the UGV alone does not have (the
+UAV, or a route planned on the ground truth) through two hooks, so new
+strategies plug in without changing the loop.
+
+The runner alone holds the ground truth: the :class:`~sos_mj.sim.world.World`
+and the scenario. The UGV agent gets its LiDAR scans and its own state
+estimate; a strategy gets a :class:`MissionContext` without the world: the
+mission brief, its UAV's body (:class:`~sos_mj.mission.bodies.UavBody`, the
+Crazyflie's own sensors) and the radio (:mod:`sos_mj.mission.radio`), over
+which the UGV reports its state every cycle and the UAV sends waypoints. Only a
+strategy that declares ``plans_on_truth`` (the ``ideal`` bound, T_f*) is handed
+a route planned on the ground truth, once, by the runner (the fastest of its
+candidates, each rehearsed as a whole mission). Observers (the video)
+get the whole :class:`MissionRun`.
 
 A mission ends as
 
@@ -22,17 +33,22 @@ from __future__ import annotations
 import dataclasses
 import logging
 import time
-from collections.abc import Callable
 from typing import Literal, Protocol
 
 import numpy as np
 
+from sos_mj.agents.messages import Message
+from sos_mj.agents.uav import MissionBrief, UavParams
 from sos_mj.agents.ugv import UgvAgent, UgvCommand, UgvParams, UgvStatus
 from sos_mj.mapping.truth import grid_spec_for
+from sos_mj.mission.bodies import UavBody
 from sos_mj.mission.overlay import OverlayFrame
+from sos_mj.mission.radio import Radio, RadioParams, Transmission
+from sos_mj.planning.grid import GridSpec
 from sos_mj.sensing.lidar import Lidar, LidarParams, Scan
 from sos_mj.sim import rosbot
 from sos_mj.sim.scenario import Scenario
+from sos_mj.sim.semantics import ScenarioInfo
 from sos_mj.sim.world import World
 
 log = logging.getLogger(__name__)
@@ -54,14 +70,15 @@ class MissionConfig:
     timeout_s: float | None = None  # s of simulated time; None: the arena-scaled default
     timeout_factor: float = 5.0  # default limit = factor × (width + depth) / cruise speed
     unreachable_patience: int = 10  # cycles the agent must report UNREACHABLE in a row
-    # faults: each radio message between the robots is lost with this probability (drawn
-    # from MissionContext.faults_rng), and the UAV is lost for good at this time (s)
+    comm_radius: float = 1.0  # m, r_c: the radio carries nothing farther
+    # faults: each radio message within r_c is lost with this probability (drawn from the
+    # mission's faults generator), and the UAV is lost for good at this time (s)
     radio_loss: float = 0.0
+    radio_latency: float = 0.0  # s from sending a message to its arrival
     uav_fail_at: float | None = None
 
     def __post_init__(self) -> None:
-        if not 0.0 <= self.radio_loss < 1.0:
-            raise ValueError(f"radio_loss must lie in [0, 1), got {self.radio_loss}")
+        self.radio  # noqa: B018 - validates r_c, the loss and the latency
         if self.uav_fail_at is not None and not 0.0 <= self.uav_fail_at < float("inf"):
             raise ValueError(f"uav_fail_at must be a time of at least 0 s, got {self.uav_fail_at}")
         if not (self.control_rate > 0 and self.timeout_factor > 0):
@@ -71,6 +88,10 @@ class MissionConfig:
         if self.timeout_s is not None and not self.timeout_s > 0:
             raise ValueError(f"timeout_s must be positive, got {self.timeout_s}")
         self.lidar_every  # noqa: B018 - validates the rate ratio
+
+    @property
+    def radio(self) -> RadioParams:
+        return RadioParams(self.comm_radius, self.radio_loss, self.radio_latency)
 
     @property
     def control_period(self) -> float:
@@ -100,15 +121,21 @@ class Event:
 
 @dataclasses.dataclass
 class MissionContext:
-    """What a strategy may see and touch during a mission."""
+    """What a strategy may see and touch during a mission: no world, no scenario.
 
-    scenario: Scenario
-    world: World
-    ugv: UgvAgent
+    ``brief`` is what both robots know before the start; ``uav`` the UAV's body
+    (None without one); ``inbox`` the UAV's radio messages of this cycle, and
+    :meth:`send` its radio.
+    """
+
+    brief: MissionBrief
     config: MissionConfig
     rng: np.random.Generator
-    events: list[Event] = dataclasses.field(default_factory=list)
+    uav: UavBody | None = None
+    time: float = 0.0  # s, the mission clock
     cycle: int = 0
+    inbox: list[Message] = dataclasses.field(default_factory=list)
+    events: list[Event] = dataclasses.field(default_factory=list)
     end_request: tuple[Outcome, str] | None = None
     overlay: OverlayFrame | None = None  # what a video shows of the strategy; set each cycle
     # whether anyone watches (a video): strategies build ``overlay`` only then
@@ -116,41 +143,58 @@ class MissionContext:
     # time series a strategy records for the JSON and the plots, name -> rows [t, ...]
     series: dict[str, list[list[float]]] = dataclasses.field(default_factory=dict)
     hold_ugv: bool = False  # a strategy keeps the UGV standing (UAV Explore's wait)
-    # the faults' own stream (radio losses), apart from ``rng`` so that a mission without
-    # faults draws exactly what it drew before
-    faults_rng: np.random.Generator | None = None
-    # rehearse(other, limit_s): a whole mission of another strategy from this one's start,
-    # same seed and config, cut off at limit_s simulated seconds (None: the timeout); the
-    # ideal strategy's rehearsal of its plans (full knowledge includes the dynamics)
-    rehearse: Callable[[Strategy, float | None], MissionResult] | None = None
+    _send: object = None  # the runner's radio link for the UAV
     # (t, scan) of the UGV's latest LiDAR scan, for observers (a ROS bag's /ugv/scan)
     last_scan: tuple[float, Scan] | None = None
 
     def uav_lost(self) -> bool:
         """Whether the UAV is gone (``config.uav_fail_at`` has passed)."""
         fail_at = self.config.uav_fail_at
-        return fail_at is not None and self.world.time >= fail_at - 1e-9
+        return fail_at is not None and self.time >= fail_at - 1e-9
+
+    def send(self, message: Message) -> bool:
+        """Radio ``message`` from the UAV to the UGV; True when it arrives."""
+        return self._send(message)
 
     def log_event(self, kind: str, detail: str) -> None:
-        self.events.append(Event(self.world.time, kind, detail))
-        log.debug("t=%.2f %s: %s", self.world.time, kind, detail)
+        self.events.append(Event(self.time, kind, detail))
+        log.debug("t=%.2f %s: %s", self.time, kind, detail)
 
     def request_end(self, outcome: Outcome, detail: str) -> None:
         """End the mission after this cycle (e.g. a strategy proved the goal unreachable)."""
         self.end_request = (outcome, detail)
 
 
+@dataclasses.dataclass
+class MissionRun:
+    """Everything of a running mission, ground truth included: what observers get."""
+
+    scenario: Scenario
+    world: World
+    ugv: UgvAgent
+    ctx: MissionContext
+    radio: Radio | None
+
+    @property
+    def overlay(self) -> OverlayFrame | None:
+        return self.ctx.overlay
+
+
 class Strategy(Protocol):
     """A mission strategy: hooks around the UGV agent's control cycle.
 
     ``name`` is what ``--strategy`` selects; ``with_uav`` whether the world
-    holds the Crazyflie. ``start`` runs once after the first scan, ``cycle``
-    every control cycle after the UGV's sensors and before its controller
-    (where a UAV agent would fly, sense and deliver waypoints).
+    holds the Crazyflie, and then ``uav_params`` its sensors. ``start`` runs
+    once after the first scan, ``cycle`` every control cycle after the UGV's
+    sensors and its state report and before its controller (where the UAV
+    agent flies, senses and sends waypoints). A strategy may also define
+    ``plans_on_truth(info, spec, config) -> [waypoints]``: the runner then
+    hands the UGV the fastest of those routes at the start (the ``ideal`` bound).
     """
 
     name: str
     with_uav: bool
+    uav_params: UavParams | None
 
     def start(self, ctx: MissionContext) -> None: ...
 
@@ -164,7 +208,7 @@ class MissionObserver(Protocol):
     the world after every physics substep. It must not change the state.
     """
 
-    def start(self, ctx: MissionContext) -> None: ...
+    def start(self, run: MissionRun) -> None: ...
 
     def __call__(self, world: World) -> None: ...
 
@@ -188,6 +232,8 @@ class MissionResult:
     series: dict[str, np.ndarray] = dataclasses.field(default_factory=dict)  # e.g. delta_x
     radio_loss: float = 0.0  # the faults the mission ran under (MissionConfig)
     uav_fail_at: float | None = None
+    radio: dict = dataclasses.field(default_factory=dict)  # Radio.stats(); {} without a UAV
+    transmissions: tuple[Transmission, ...] = ()  # every message's fate, in order
 
     @property
     def realtime_factor(self) -> float:
@@ -209,6 +255,7 @@ class MissionResult:
             "realtime_factor": round(self.realtime_factor, 2),
             "radio_loss": self.radio_loss,
             "uav_fail_at": self.uav_fail_at,
+            "radio": self.radio or _NO_RADIO,
             "events": [e.to_json_dict() for e in self.events],
             **{name: np.round(rows, 4).tolist() for name, rows in sorted(self.series.items())},
         }
@@ -246,33 +293,48 @@ def run(
     # the UGV's sensor noise has its own stream, so for one seed every strategy's UGV sees
     # the same noise whatever its UAV draws (common random numbers for T_f against T̂_f)
     lidar = Lidar(world.model, config.lidar, rng=np.random.default_rng([seed, _LIDAR_STREAM]))
-    ugv = UgvAgent(scen.info.goal, grid_spec_for(scen.info, config.map_res), config.ugv)
-    ctx = MissionContext(scen, world, ugv, config, rng)
-    ctx.faults_rng = np.random.default_rng([seed, _FAULTS_STREAM])
-    ctx.rehearse = lambda other, limit_s=None: run(
-        scen, other, seed, config if limit_s is None else _cut_off(config, scen, limit_s)
-    )
+    spec = grid_spec_for(scen.info, config.map_res)
+    ugv = UgvAgent(scen.info.goal, spec, config.ugv)
+    ctx = MissionContext(_brief(scen.info, spec, config), config, rng)
+    radio = None
+    if strategy.with_uav:
+        # the faults' own stream (radio losses), apart from ``rng`` so that a mission
+        # without faults draws exactly what it drew before
+        radio = Radio(config.radio, np.random.default_rng([seed, _FAULTS_STREAM]))
+        ctx.uav = UavBody(world, scen.info, strategy.uav_params)
+        ctx._send = lambda message: radio.send(
+            message, "ugv", world.uav_position(), world.ugv_pose()
+        )
     timeout = config.timeout_for(scen)
     goal = np.asarray(scen.info.goal)
     ctx.log_event("start", f"strategy {strategy.name}, timeout {timeout:.0f} s")
     if observer is not None:
         ctx.overlay_wanted = True
-        observer.start(ctx)
+        observer.start(MissionRun(scen, world, ugv, ctx, radio))
 
     poses: list[np.ndarray] = []
     unreachable_run = 0
     outcome: Outcome | None = None
     detail = ""
     while outcome is None:
+        ctx.time = world.time
         pose = world.ugv_pose()
         poses.append(np.concatenate([[world.time], pose]))
         if ctx.cycle % config.lidar_every == 0:
             ctx.last_scan = (world.time, _scan(lidar, world, ugv))
+        ugv.observe_state(*world.ugv_state(), world.command)  # perfect odometry
+        if radio is not None:
+            radio.send(ugv.report(world.time), "uav", world.ugv_pose(), world.uav_position())
+            ctx.inbox = radio.receive("uav", world.time)
         if ctx.cycle == 0:
+            _plan_on_truth(strategy, scen, seed, spec, ctx, ugv)
             strategy.start(ctx)
         strategy.cycle(ctx)
+        if radio is not None:
+            for message in radio.receive("ugv", world.time):
+                ugv.receive(message)
         command = ugv.step(pose)
-        _take_agent_events(ctx)
+        _take_agent_events(ctx, ugv)
         unreachable_run = unreachable_run + 1 if command.status is UgvStatus.UNREACHABLE else 0
         outcome, detail = _check_end(ctx, pose, goal, command, unreachable_run, timeout)
         if outcome is not None:
@@ -285,9 +347,11 @@ def run(
         ctx.cycle += 1
         if world.hazards:
             hz = world.hazards[0]
+            ctx.time = world.time
             ctx.log_event("hazard", f"UGV entered water {hz.water}")
             outcome, detail = "hazard", f"entered {hz.water}"
             poses.append(np.concatenate([[world.time], world.ugv_pose()]))
+    ctx.time = world.time
     ctx.log_event("end", f"{outcome}: {detail}")
     trajectory = np.array(poses)
     return MissionResult(
@@ -306,9 +370,66 @@ def run(
         series={name: np.asarray(rows, dtype=float) for name, rows in ctx.series.items() if rows},
         radio_loss=config.radio_loss,
         uav_fail_at=config.uav_fail_at,
+        radio={} if radio is None else radio.stats(),
+        transmissions=() if radio is None else tuple(radio.log),
     )
 
 
+def _brief(info: ScenarioInfo, spec: GridSpec, config: MissionConfig) -> MissionBrief:
+    """What both robots know before the start: the arena's bounds, x_0, x_d, the lattice."""
+    arena = ScenarioInfo(name=info.name, bounds=info.bounds, start=info.start, goal=info.goal)
+    return MissionBrief(
+        arena, spec, config.ugv, config.control_rate, config.goal_tolerance, config.comm_radius
+    )
+
+
+def _plan_on_truth(
+    strategy, scen: Scenario, seed: int, spec: GridSpec, ctx: MissionContext, ugv: UgvAgent
+) -> None:
+    """The ``ideal`` bound: a route planned on the ground truth, handed to the UGV at t = 0.
+
+    A strategy that declares ``plans_on_truth(info, spec, config) -> [waypoints]``
+    offers candidate routes; with more than one, each is rehearsed as a whole
+    mission of this seed and config (:class:`~sos_mj.mission.strategies.FixedRoute`,
+    cut off 1 s after the best so far arrived: it could not win) and the fastest
+    that reaches x_d dry is handed over, so this mission repeats that rehearsal.
+    """
+    offer = getattr(strategy, "plans_on_truth", None)
+    if offer is None:
+        return
+    plans = offer(scen.info, spec, ctx.config)
+    if not plans:
+        ctx.log_event("plan", "no route to the goal on the ground-truth map")
+        ctx.request_end("unreachable", "no route on the ground-truth map")
+        return
+    best, detail = 0, ""
+    if len(plans) > 1:
+        best, detail = _rehearse(plans, scen, seed, ctx.config, strategy.name)
+    ctx.log_event("plan", f"ground-truth route with {len(plans[best])} waypoints{detail}")
+    ugv.receive_waypoints(plans[best])
+
+
+def _rehearse(
+    plans: list[np.ndarray], scen: Scenario, seed: int, config: MissionConfig, name: str
+) -> tuple[int, str]:
+    """Index of the plan whose rehearsal reaches x_d dry soonest, and a note of the times."""
+    from sos_mj.mission.strategies import FixedRoute  # strategies build on this module
+
+    times: list[float] = []
+    for waypoints in plans:
+        best_so_far = min(times, default=np.inf)
+        limit = config if not np.isfinite(best_so_far) else _cut_off(config, scen, best_so_far + 1)
+        result = run(scen, FixedRoute(waypoints, name), seed, limit)
+        dry = result.outcome == "reached" and result.hazard_entries == 0
+        times.append(result.mission_time_s if dry else np.inf)
+    best = int(np.argmin(times))
+    if not np.isfinite(times[best]):
+        return 0, " (no rehearsal reached the goal dry)"
+    shown = ", ".join(f"{t:.1f}" if np.isfinite(t) else "slower or failed" for t in times)
+    return best, f" (plan {best + 1} of {len(plans)} rehearsed: {shown} s)"
+
+
+_NO_RADIO = {"sent": 0, "delivered": 0, "lost": 0, "out_of_range": 0, "bytes": 0, "bytes_sent": 0}
 _FAULTS_STREAM = 0xFA17  # second word of the faults generator's seed: [seed, this]
 _LIDAR_STREAM = 0x11DA  # second word of the UGV LiDAR noise generator's seed
 
@@ -324,8 +445,8 @@ def _scan(lidar: Lidar, world: World, ugv: UgvAgent) -> Scan:
     return scan
 
 
-def _take_agent_events(ctx: MissionContext) -> None:
-    for kind, detail in ctx.ugv.drain_events():
+def _take_agent_events(ctx: MissionContext, ugv: UgvAgent) -> None:
+    for kind, detail in ugv.drain_events():
         ctx.log_event(kind, detail)
 
 
@@ -343,7 +464,7 @@ def _check_end(
         return ctx.end_request
     if unreachable_run >= ctx.config.unreachable_patience:
         return "unreachable", "no route to the target and no reachable frontier"
-    if ctx.world.time >= timeout - 1e-9:
+    if ctx.time >= timeout - 1e-9:
         return "timeout", f"{timeout:.0f} s limit"
     return None, ""
 

@@ -1,18 +1,20 @@
 """The mission strategies ``--strategy`` selects.
 
 ``ugv_alone``  the UGV with only its own LiDAR and frontier navigation (Fig. 1(a)).
-``ideal``      the UGV handed, at the start, waypoints of the best route on the
-               ground-truth map: A* with cost 1/C_t on mud (the worst within
+``ideal``      the UGV handed by the runner, at the start, waypoints of the best
+               route on the ground-truth map (:meth:`Ideal.plan_on_truth`): A* with
+               cost 1/C_t on mud (the worst within
                the UGV's terrain reach of each cell), water impassable,
                obstacles inflated, the eq. 12 heuristic, then line-of-sight
                smoothing to a few waypoints (the lower bound the paper compares with).
                Full knowledge includes the dynamics: the route is planned for a few
-               clearances and terrain reaches, each plan is rehearsed as a whole
-               mission (same seed, so the same noise), and the fastest safe one is
-               delivered; the mission then repeats that rehearsal exactly.
+               clearances and terrain reaches (:meth:`Ideal.plans_on_truth`), the
+               runner rehearses each plan as a whole mission (same seed, so the same
+               noise) and hands over the fastest safe one; the mission then repeats
+               that rehearsal exactly.
 
-A later UAV strategy (the paper's Proposed, or UAV exploration) is one more
-class with ``start`` and ``cycle`` hooks, registered in :data:`STRATEGIES`.
+The UAV strategies, ``proposed`` (:mod:`sos_mj.mission.proposed`) and
+``uav_explore`` (:mod:`sos_mj.mission.uav_explore`), are registered here too.
 """
 
 from __future__ import annotations
@@ -23,9 +25,11 @@ from collections.abc import Callable
 import numpy as np
 
 from sos_mj.mapping.truth import rasterise
-from sos_mj.mission.runner import MissionContext, Strategy
+from sos_mj.mission.runner import MissionConfig, MissionContext, Strategy
 from sos_mj.planning import astar, smoothing
+from sos_mj.planning.grid import GridSpec
 from sos_mj.sim import rosbot
+from sos_mj.sim.semantics import ScenarioInfo
 
 
 class UgvAlone:
@@ -33,6 +37,7 @@ class UgvAlone:
 
     name = "ugv_alone"
     with_uav = False
+    uav_params = None
 
     def start(self, ctx: MissionContext) -> None:
         pass
@@ -62,52 +67,52 @@ class IdealParams:
 
 
 class Ideal:
-    """Waypoints of the best ground-truth route, delivered once at the start."""
+    """Waypoints of the best ground-truth route, handed to the UGV by the runner at the start."""
 
     name = "ideal"
     with_uav = False
+    uav_params = None
 
     def __init__(self, params: IdealParams = IdealParams()) -> None:
         self.params = params
 
     def start(self, ctx: MissionContext) -> None:
-        waypoints, detail = self._choose(ctx)
-        if waypoints is None:
-            ctx.log_event("plan", "no route to the goal on the ground-truth map")
-            ctx.request_end("unreachable", "no route on the ground-truth map")
-            return
-        ctx.log_event("plan", f"ground-truth route with {len(waypoints)} waypoints{detail}")
-        ctx.ugv.receive_waypoints(waypoints)
+        pass
 
     def cycle(self, ctx: MissionContext) -> None:
         pass
 
-    def plans(self, ctx: MissionContext) -> list[np.ndarray]:
+    def plans_on_truth(
+        self, info: ScenarioInfo, spec: GridSpec, config: MissionConfig
+    ) -> list[np.ndarray]:
         """The distinct candidate waypoint sets (k, 2) m, the cautious plan first."""
         p = self.params
-        settings = [(p.clearance, None), *p.alternatives]
         plans: list[np.ndarray] = []
-        for clearance, reach in settings:
-            waypoints = self.plan(ctx, clearance, reach)
+        for clearance, reach in [(p.clearance, None), *p.alternatives]:
+            waypoints = self.plan_on_truth(info, spec, config, clearance, reach)
             if waypoints is not None and not any(_same(waypoints, q) for q in plans):
                 plans.append(waypoints)
         return plans
 
-    def plan(
-        self, ctx: MissionContext, clearance: float | None = None, reach: float | None = None
+    def plan_on_truth(
+        self,
+        info: ScenarioInfo,
+        spec: GridSpec,
+        config: MissionConfig,
+        clearance: float | None = None,
+        reach: float | None = None,
     ) -> np.ndarray | None:
         """Waypoints (k, 2) m from the start to x_d on the truth map, the start left out.
 
         clearance: m beyond the UGV's radius (default ``params.clearance``);
         reach: m of terrain reach (default the UGV's own).
         """
-        info, spec = ctx.scenario.info, ctx.ugv.map.spec
         inflate = rosbot.RADIUS + (self.params.clearance if clearance is None else clearance)
         cost = rasterise(info, spec).cost_map(
             inflate=inflate,
             water_impassable=True,
             water_inflate=inflate,
-            terrain_reach=ctx.config.ugv.terrain_reach if reach is None else reach,
+            terrain_reach=config.ugv.terrain_reach if reach is None else reach,
         )
         start, goal = np.asarray(info.start[:2]), np.asarray(info.goal)
         path = astar.plan(cost, spec, start, goal, snap_radius=self.params.snap_radius)
@@ -119,38 +124,21 @@ class Ideal:
         waypoints[-1] = goal  # the last waypoint is x_d itself, not its cell centre
         return waypoints
 
-    def _choose(self, ctx: MissionContext) -> tuple[np.ndarray | None, str]:
-        """The plan whose rehearsal reaches x_d dry soonest, and a note of the choice."""
-        plans = self.plans(ctx)
-        if not plans:
-            return None, ""
-        if len(plans) == 1 or ctx.rehearse is None:
-            return plans[0], ""
-        times: list[float] = []
-        for waypoints in plans:
-            # a rehearsal still driving when the best so far arrived cannot win: cut it there
-            best_so_far = min(times, default=np.inf)
-            limit = best_so_far + 1.0 if np.isfinite(best_so_far) else None
-            result = ctx.rehearse(FixedRoute(waypoints, self.name), limit)
-            safe = result.outcome == "reached" and result.hazard_entries == 0
-            times.append(result.mission_time_s if safe else np.inf)
-        best = int(np.argmin(times))
-        if not np.isfinite(times[best]):
-            return plans[0], " (no rehearsal reached the goal dry)"
-        shown = ", ".join(f"{t:.1f}" if np.isfinite(t) else "slower or failed" for t in times)
-        return plans[best], f" (plan {best + 1} of {len(plans)} rehearsed: {shown} s)"
-
 
 class FixedRoute:
     """The UGV handed ``waypoints`` at the start and nothing after: a rehearsal of a plan."""
 
     with_uav = False
+    uav_params = None
 
     def __init__(self, waypoints: np.ndarray, name: str = "fixed_route") -> None:
         self.waypoints, self.name = np.asarray(waypoints, dtype=float), name
 
+    def plans_on_truth(self, info, spec, config) -> list[np.ndarray]:
+        return [self.waypoints]
+
     def start(self, ctx: MissionContext) -> None:
-        ctx.ugv.receive_waypoints(self.waypoints)
+        pass
 
     def cycle(self, ctx: MissionContext) -> None:
         pass
@@ -161,13 +149,13 @@ def _same(a: np.ndarray, b: np.ndarray) -> bool:
 
 
 def _proposed() -> Strategy:
-    from sos_mj.mission.uav import Proposed  # heavy: particles, camera
+    from sos_mj.mission.proposed import Proposed  # heavy: particles, camera
 
     return Proposed()
 
 
 def _uav_explore() -> Strategy:
-    from sos_mj.mission.uav import UavExplore
+    from sos_mj.mission.uav_explore import UavExplore
 
     return UavExplore()
 

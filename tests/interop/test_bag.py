@@ -8,21 +8,21 @@ import numpy as np
 import pytest
 
 from sos_mj import cli
-from sos_mj.experiments.files import OutputError
 from sos_mj.experiments.record import run_recorded
+from sos_mj.files import OutputError
 from sos_mj.interop import messages as msg
 from sos_mj.interop import record as interop_record
 from sos_mj.interop.bag import BagWriter, read_bag, topic_types
-from sos_mj.interop.tap import UAV_TOPICS, UGV_TOPICS, MissionTap, radio_records
+from sos_mj.interop.tap import UAV_TOPICS, UGV_TOPICS, MissionTap
 from sos_mj.mapping.grid import Terrain
 from sos_mj.mission.runner import MissionConfig
-from sos_mj.mission.uav import UavExplore
+from sos_mj.mission.uav_explore import UavExplore
 from sos_mj.sensing.lidar import Lidar, LidarParams
 from sos_mj.sim import rosbot, scenario
 from sos_mj.sim.world import World
 
 # the UAV maps a route round the wall while the UGV waits, then hands it over; over a lossy
-# radio the first handovers are lost (seed 0)
+# radio some messages are lost (seed 0)
 SMALL = """<mujoco model="small">
   <custom><numeric name="ct_mud_a" data="0.5"/></custom>
   <worldbody>
@@ -37,17 +37,17 @@ SMALL = """<mujoco model="small">
 
 
 class _Spy:
-    """Keeps every scan the runner took (t, scan) and the mission context."""
+    """Keeps every scan the runner took (t, scan) and the mission run."""
 
     def __init__(self):
         self.scans = {}
 
-    def start(self, ctx):
-        self.ctx = ctx
+    def start(self, run):
+        self.run = run
 
     def __call__(self, world):
-        if self.ctx.last_scan is not None:
-            t, scan = self.ctx.last_scan
+        if self.run.ctx.last_scan is not None:
+            t, scan = self.run.ctx.last_scan
             self.scans[round(t, 6)] = scan
 
 
@@ -55,9 +55,9 @@ class _Both:
     def __init__(self, *obs):
         self.obs = obs
 
-    def start(self, ctx):
+    def start(self, run):
         for o in self.obs:
-            o.start(ctx)
+            o.start(run)
 
     def __call__(self, world):
         for o in self.obs:
@@ -77,7 +77,7 @@ def explore(small):
     out = small.parent / "explore.mcap"
     strategy, spy = UavExplore(), _Spy()
     writer = BagWriter(out)
-    tap = MissionTap([writer], radio=lambda: radio_records(strategy))
+    tap = MissionTap([writer])
     result, _ = run_recorded(
         small, strategy, 0, MissionConfig(radio_loss=0.6), observer=_Both(spy, tap)
     )
@@ -173,11 +173,16 @@ def test_commands_hold_the_ugv_until_the_handover(explore):
 
 def test_radio_and_events_are_all_there(explore):
     radio = explore["msgs"]["/radio"]
-    strategy = explore["strategy"]
-    assert len(radio) == len(strategy.uav.radio.log) + len(strategy.uav.radio.lost)
-    lost = [m for _, m in radio if not m.delivered]
-    assert lost and all(m.type == "waypoints" and m.sender == "uav" for m in lost)
-    (ok,) = [(t, m) for t, m in radio if m.delivered]
+    log = explore["spy"].run.radio.log  # every transmission, in the order sent
+    assert [(m.type, m.sender, m.bytes, m.delivered) for _, m in radio] == [
+        (e.type, e.sender, e.size, e.fate == "delivered") for e in log
+    ]
+    assert [t for t, _ in radio] == pytest.approx([e.time for e in log])
+    assert all(m.bytes > 0 for _, m in radio)
+    assert any(not m.delivered for _, m in radio)  # a radio losing 60 % lost some
+    reports = [m for _, m in radio if m.type == "state_report"]
+    assert reports and all(m.sender == "ugv" for m in reports)
+    (ok,) = [(t, m) for t, m in radio if m.delivered and m.type == "waypoints"]
     delivery = next(e for e in explore["result"].events if e.kind == "delivery")
     assert ok[0] == pytest.approx(delivery.t, abs=1e-9)
     events = explore["msgs"]["/events"]
@@ -189,9 +194,9 @@ def test_radio_and_events_are_all_there(explore):
 
 
 def test_maps_hold_the_robots_maps(explore):
-    ctx = explore["spy"].ctx
+    run = explore["spy"].run
     _, last = explore["msgs"]["/ugv/map"][-1]
-    ny, nx = ctx.ugv.map.spec.shape
+    ny, nx = run.ugv.map.spec.shape
     assert (last.info.height, last.info.width) == (ny, nx)
     assert last.info.resolution == pytest.approx(0.1)
     grid = np.asarray(last.data).reshape(ny, nx)
@@ -200,8 +205,8 @@ def test_maps_hold_the_robots_maps(explore):
     cells = np.asarray(uav.data).reshape(uav.info.height, uav.info.width)
     assert set(np.unique(cells)) <= set(msg.UAV_MAP_VALUES.values())
     # the mud patch at (0.8, -0.6) is mapped as mud, the wall at (0, 0.4) as obstacle
-    terrain = ctx.overlay.known_map
-    spec = ctx.overlay.map_spec
+    terrain = run.overlay.known_map
+    spec = run.overlay.map_spec
     iy, ix = spec.world_to_cell(np.array([0.8, -0.6]))
     assert terrain[iy, ix] == Terrain.MUD and cells[iy, ix] == 40
     iy, ix = spec.world_to_cell(np.array([0.0, 0.4]))

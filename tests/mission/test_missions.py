@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from sos_mj.experiments.run import RunError, run_mission, write_json
+from sos_mj.mapping.truth import grid_spec_for
 from sos_mj.mission.runner import OUTCOMES, MissionConfig, run
 from sos_mj.mission.strategies import FixedRoute, Ideal, IdealParams, UgvAlone
 from sos_mj.sensing.lidar import LidarParams
@@ -19,7 +20,7 @@ SUITE = sorted((paths.SCENARIOS / "suite").glob("*.xml"))
 JSON_KEYS = {
     "scenario", "strategy", "seed", "outcome", "mission_time_s", "path_length_m",
     "hazard_entries", "reroutes", "sim_steps", "wall_time_s", "realtime_factor", "events",
-    "radio_loss", "uav_fail_at",
+    "radio_loss", "uav_fail_at", "radio",
 }  # fmt: skip
 
 OPEN_FIELD = """<mujoco model="open_field"><worldbody>
@@ -120,8 +121,8 @@ def test_ideal_delivers_the_plan_whose_rehearsal_is_fastest_and_repeats_it_exact
     """T*_f is the fastest of the rehearsed plans, and the mission is that rehearsal again."""
     path = paths.SCENARIOS / "fig1_blocked.xml"
     scen, config = load_scenario(path), MissionConfig()
-    probe = _start_context(scen, config)
-    plans = Ideal().plans(probe)
+    spec = grid_spec_for(scen.info, config.map_res)
+    plans = Ideal().plans_on_truth(scen.info, spec, config)
     assert len(plans) >= 2  # the cautious plan and a closer one differ on fig1
     times = [run(scen, FixedRoute(w), 0, config).mission_time_s for w in plans]
     assert fig1["ideal"].mission_time_s == pytest.approx(min(times), abs=1e-9)
@@ -139,18 +140,6 @@ def test_a_rehearsal_cut_off_early_is_the_same_run_until_then(fig1):
     assert cut.outcome == "timeout" and cut.mission_time_s == pytest.approx(10.0)
     n = len(cut.trajectory)
     np.testing.assert_array_equal(cut.trajectory, full.trajectory[:n])
-
-
-def _start_context(scen, config):
-    """A mission context as the ideal strategy sees it at the start (no rehearsals)."""
-    from sos_mj.agents.ugv import UgvAgent
-    from sos_mj.mapping.truth import grid_spec_for
-    from sos_mj.mission.runner import MissionContext
-    from sos_mj.sim.world import World
-
-    ugv = UgvAgent(scen.info.goal, grid_spec_for(scen.info, config.map_res), config.ugv)
-    world = World(scen, with_uav=False, control_period=config.control_period)
-    return MissionContext(scen, world, ugv, config, np.random.default_rng(0))
 
 
 @pytest.mark.slow

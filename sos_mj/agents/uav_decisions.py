@@ -1,0 +1,108 @@
+"""The UAV's decisions (paper Sec. V-C to V-F), as pure functions over arrays.
+
+The UAV agent (:mod:`sos_mj.agents.uav`) asks these what its routes cost, where
+its map is still unknown, whether particles met water and how many waypoints
+fit a message.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from sos_mj.agents.ugv import distance_to_polyline
+from sos_mj.planning.grid import GridSpec
+
+
+def travel_time(path_cost: float, cruise: float) -> float:
+    """S_X of a route: its cost (m of free floor; 1/C_t per metre on mud) at cruise speed."""
+    return path_cost / cruise
+
+
+def delta_x(predicted_cost: float, optimal_cost: float, cruise: float) -> float:
+    """Δ_X = S_X(X̂) − S_X(X*) (eq. 13), in seconds, from both routes' costs (m of floor).
+
+    Both routes are scored by the same utility, their terrain-weighted length at
+    cruise speed: the predicted route's simulated *time* would also count the
+    turns and accelerations that X*'s length leaves out, and that bias alone
+    would trigger reroutes onto routes no better than the UGV's own.
+    """
+    return travel_time(predicted_cost, cruise) - travel_time(optimal_cost, cruise)
+
+
+def polyline_cost(xy: np.ndarray, ct: np.ndarray, spec: GridSpec) -> float:
+    """Terrain-weighted length (m of plain floor) of a densely sampled polyline (k, 2) m.
+
+    Each piece costs its length over the C_t (ny, nx) of the cell under its
+    midpoint (1 off the grid); meant for the predicted mean path V_g, whose
+    points lie a few centimetres apart.
+    """
+    xy = np.asarray(xy, dtype=float)
+    if len(xy) < 2:
+        return 0.0
+    lengths = np.linalg.norm(np.diff(xy, axis=0), axis=1)
+    cells = spec.world_to_cell(0.5 * (xy[1:] + xy[:-1]))
+    inside = spec.in_bounds(cells)
+    c = np.ones(len(cells))
+    c[inside] = ct[cells[inside, 0], cells[inside, 1]]
+    return float((lengths / c).sum())
+
+
+def particles_in_hazard(positions: np.ndarray, hazard: np.ndarray, spec: GridSpec) -> np.ndarray:
+    """(n,) bool: which particle positions (n, 2) lie in a mapped hazard cell (eq. 3)."""
+    cells = spec.world_to_cell(np.asarray(positions, dtype=float))
+    inside = spec.in_bounds(cells)
+    out = np.zeros(len(cells), dtype=bool)
+    out[inside] = hazard[cells[inside, 0], cells[inside, 1]]
+    return out
+
+
+def first_unknown(
+    path_xy: np.ndarray, known: np.ndarray, spec: GridSpec, within: float = np.inf
+) -> np.ndarray | None:
+    """The first point (2,) of a polyline (k, 2) over an unobserved cell, or None.
+
+    Only the first ``within`` m along the polyline are searched.
+    """
+    path_xy = np.asarray(path_xy, dtype=float)
+    if len(path_xy) < 2:
+        return None
+    seg = np.diff(path_xy, axis=0)
+    lengths = np.linalg.norm(seg, axis=1)
+    steps = np.maximum(1, np.ceil(lengths / (spec.res / 2)).astype(int))
+    points = np.concatenate(
+        [
+            a + np.outer(np.arange(n) / n, d)
+            for a, d, n in zip(path_xy[:-1], seg, steps, strict=True)
+        ]
+        + [path_xy[-1:]]
+    )
+    along = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))])
+    points = points[along <= within]
+    cells = spec.world_to_cell(points)
+    inside = spec.in_bounds(cells)
+    unknown = np.zeros(len(points), dtype=bool)
+    unknown[inside] = ~known[cells[inside, 0], cells[inside, 1]]
+    return points[np.argmax(unknown)] if unknown.any() else None
+
+
+def keeps_clearance(
+    obstacles: np.ndarray, candidate: np.ndarray, reference: np.ndarray, need: float
+) -> bool:
+    """Whether a polyline (k, 2) m stays ``need`` m from obstacle points (n, 2) m.
+
+    Where the ``reference`` polyline already runs closer, matching its
+    clearance is enough: a refinement may not make a route tighter.
+    """
+    if len(obstacles) == 0:
+        return True
+    need = min(need, float(distance_to_polyline(obstacles, reference).min()))
+    return bool(distance_to_polyline(obstacles, candidate).min() >= need)
+
+
+def cap_waypoints(waypoints: np.ndarray, limit: int) -> np.ndarray:
+    """At most ``limit`` waypoints: a longer list keeps its last point and is thinned evenly."""
+    waypoints = np.asarray(waypoints, dtype=float)
+    if len(waypoints) <= limit:
+        return waypoints
+    keep = np.unique(np.round(np.linspace(0, len(waypoints) - 1, limit)).astype(int))
+    return waypoints[keep]
