@@ -45,3 +45,20 @@ def test_each_row_names_exactly_the_command_s_options_and_positionals():
         positionals = [w for i, w in enumerate(words) if i not in after_flag and w.isupper()]
         expected = [a for a in actions if not a.option_strings]
         assert len(positionals) == len(expected), f"{name}: {positionals}"
+
+
+def test_the_benchmark_rows_are_those_of_the_committed_run():
+    """The README quotes benchmarks/particles.json through the benchmark's own table_rows."""
+    import importlib.util
+    import json
+
+    root = README.parent
+    spec = importlib.util.spec_from_file_location(
+        "bench_particles", root / "benchmarks" / "particles.py"
+    )
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    figures = json.loads((root / "benchmarks" / "particles.json").read_text())
+    text = README.read_text(encoding="utf-8")
+    for row in module.table_rows(figures):
+        assert row in text, row

@@ -6,10 +6,10 @@ The standard types (sensor_msgs, nav_msgs, geometry_msgs, tf2_msgs) come from th
 ``sos_mj_msgs/msg/RadioMessage`` (``/radio``), one message the radio between the robots
 carried or lost::
 
-    string type                    # what it carries: "state" (UGV → UAV) or "waypoints"
+    string type                    # what it carries: "state_report" (UGV → UAV) or "waypoints"
     string sender                  # "ugv" or "uav"
     builtin_interfaces/Time stamp  # simulated time it was sent
-    uint32 bytes                   # payload size; 0 where the radio does not record it
+    uint32 bytes                   # the message's encoded size, what the radio carried
     bool delivered                 # false: lost on the way (MissionConfig.radio_loss)
 
 ``sos_mj_msgs/msg/MissionEvent`` (``/events``), one event of the mission JSON::

@@ -77,7 +77,7 @@ class ParticlePredictor:
         ugv_obstacles: np.ndarray,
         waypoints: np.ndarray | None = None,
     ) -> None:
-        """Restart from the UGV's true state, map and waypoints at simulated ``time``."""
+        """Restart from the UGV's reported state, map and waypoints at simulated ``time``."""
         self._seed = (time, qpos.copy(), qvel.copy(), np.array(command), ugv_obstacles, waypoints)
         self.waypoints = None if waypoints is None else np.asarray(waypoints, dtype=float)
         self.engine.reseed(qpos, qvel, command)

@@ -161,7 +161,7 @@ class ParticleEngine:
     # ------------------------------------------------------------------ state
 
     def reseed(self, qpos: np.ndarray, qvel: np.ndarray, command: np.ndarray) -> None:
-        """Put every particle at the UGV's true state (its 9 qpos, 8 qvel, (v, ω) command)."""
+        """Put every particle at the UGV's state (its 11 qpos, 10 qvel, (v, ω) command)."""
         self.batch.reset(stage=mujoco.mjtStage.mjSTAGE_NONE)
         self._qpos[:] = qpos
         self._qvel[:] = qvel
