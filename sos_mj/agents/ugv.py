@@ -126,6 +126,7 @@ class UgvAgent:
         self.state = UgvState.FINAL_GOAL
         self.waypoints = np.zeros((0, 2))
         self.events: list[tuple[str, str]] = []  # (kind, detail), drained by the mission
+        self.dropped = 0  # waypoint sets given up because a new obstacle crossed their path
         self._route: np.ndarray | None = None  # (k, 2) m polyline to the target
         self._route_target: np.ndarray | None = None
         self._exploring = False
@@ -153,6 +154,7 @@ class UgvAgent:
             if self.state is UgvState.WAYPOINT_TRACKING and self._crosses_waypoints(origin_xy, new):
                 self._set_state(UgvState.FINAL_GOAL, "new obstacle crosses the waypoint path")
                 self.waypoints = np.zeros((0, 2))
+                self.dropped += 1
         return new
 
     def observe_state(self, qpos, qvel, command) -> None:

@@ -70,8 +70,13 @@ COLUMNS = (
     "wall_time_s",
     "realtime_factor",
     "reason",  # why a run failed (outcome "error"); empty otherwise
+    "dropped_deliveries",  # waypoint sets the UGV gave up
+    "replays",  # predictions the UAV made again
 )
 ERROR = "error"  # the outcome of a run that could not be made
+# column counts of the results.csv files of earlier versions, which are still resumed:
+# before the reason column, and before the dropped_deliveries and replays counts
+_EARLIER_WIDTHS = (len(COLUMNS) - 3, len(COLUMNS) - 2)
 WALL_COLUMNS = ("wall_time_s", "realtime_factor")  # the only columns that vary run to run
 KEY = ("scenario", "strategy", "seed")
 MAX_SEEDS = 1000  # seeds per scenario and strategy one campaign runs
@@ -231,6 +236,8 @@ def error_row(key: tuple[str, str, int], reason: str) -> dict:
         "wall_time_s": 0.0,
         "realtime_factor": 0.0,
         "reason": reason,
+        "dropped_deliveries": 0,
+        "replays": 0,
     }
 
 
@@ -358,13 +365,15 @@ def read_rows(path: Path) -> list[dict]:
     reader = csv.DictReader(io.StringIO(text))
     if reader.fieldnames is None:
         return []
-    old = tuple(reader.fieldnames) == COLUMNS[:-1]  # written before the reason column
-    if tuple(reader.fieldnames) != COLUMNS and not old:
+    fields = tuple(reader.fieldnames)
+    # earlier versions: without the reason column, or without the two counts after it
+    missing = next((COLUMNS[k:] for k in _EARLIER_WIDTHS if fields == COLUMNS[:k]), None)
+    if fields != COLUMNS and missing is None:
         raise BenchError(f"{path}: not a results file of this version (columns differ)")
     rows = []
     for raw in reader:
-        if old:
-            raw["reason"] = ""
+        for column in missing or ():  # rows from before a column: none seen (counted 0)
+            raw[column] = "" if column == "reason" else "0"
         try:
             rows.append(_typed(raw))
         except (TypeError, ValueError):
@@ -373,12 +382,12 @@ def read_rows(path: Path) -> list[dict]:
 
 
 def _typed(raw: dict) -> dict:
-    if None in raw or any(raw.get(c) in (None, "") for c in COLUMNS[:-1]):
+    if None in raw or any(raw.get(c) in (None, "") for c in COLUMNS if c != "reason"):
         raise ValueError("incomplete row")
     if raw.get("reason") is None:
         raise ValueError("incomplete row")
     row: dict = dict(raw)
-    for c in ("seed", "hazard_entries", "reroutes", "sim_steps"):
+    for c in ("seed", "hazard_entries", "reroutes", "sim_steps", "dropped_deliveries", "replays"):
         row[c] = int(raw[c])
     for c in ("mission_time_s", "path_length_m", "wall_time_s", "realtime_factor"):
         row[c] = float(raw[c])
@@ -614,6 +623,7 @@ def summary_markdown(rows: Sequence[dict], strategies: Sequence[str]) -> str:
         row += [holds, shown]
         lines.append("| " + " | ".join(row) + " |")
     lines += ["", "Failed runs: " + ", ".join(f"{s} {n}" for s, n in failures.items()) + "."]
+    lines += _count_lines([r for r in rows if r["outcome"] != ERROR], strategies)
     lines.append(
         "Success rate: "
         + ", ".join(
@@ -644,6 +654,21 @@ def summary_markdown(rows: Sequence[dict], strategies: Sequence[str]) -> str:
             reason = str(r.get("reason", "")).replace("|", "\\|")
             lines.append(f"| {r['scenario']} | {r['strategy']} | {r['seed']} | {reason} |")
     return "\n".join(lines) + "\n"
+
+
+def _count_lines(rows: Sequence[dict], strategies: Sequence[str]) -> list[str]:
+    """Totals of the dropped deliveries and the replays per strategy, where there are any."""
+    out = []
+    for column, what in (
+        ("dropped_deliveries", "Deliveries dropped by the UGV"),
+        ("replays", "Replays"),
+    ):
+        counts = {
+            s: sum(int(r.get(column) or 0) for r in rows if r["strategy"] == s) for s in strategies
+        }
+        if any(counts.values()):
+            out.append(f"{what}: " + ", ".join(f"{s} {n}" for s, n in counts.items() if n) + ".")
+    return out
 
 
 def _time_cell(cell: Cell) -> str:

@@ -234,6 +234,8 @@ class MissionResult:
     uav_fail_at: float | None = None
     radio: dict = dataclasses.field(default_factory=dict)  # Radio.stats(); {} without a UAV
     transmissions: tuple[Transmission, ...] = ()  # every message's fate, in order
+    dropped_deliveries: int = 0  # waypoint sets the UGV gave up (a new obstacle crossed them)
+    replays: int = 0  # predictions the UAV made again from the last meeting (replay events)
 
     @property
     def realtime_factor(self) -> float:
@@ -250,6 +252,8 @@ class MissionResult:
             "path_length_m": round(self.path_length_m, 4),
             "hazard_entries": self.hazard_entries,
             "reroutes": self.reroutes,
+            "dropped_deliveries": self.dropped_deliveries,
+            "replays": self.replays,
             "sim_steps": self.sim_steps,
             "wall_time_s": round(self.wall_time_s, 3),
             "realtime_factor": round(self.realtime_factor, 2),
@@ -363,6 +367,8 @@ def run(
         path_length_m=float(np.linalg.norm(np.diff(trajectory[:, 1:3], axis=0), axis=1).sum()),
         hazard_entries=len(world.hazards),
         reroutes=sum(e.kind == "waypoints" for e in ctx.events),
+        dropped_deliveries=ugv.dropped,
+        replays=sum(e.kind == "replay" for e in ctx.events),
         sim_steps=ctx.cycle * world.substeps,
         wall_time_s=time.perf_counter() - wall0,
         events=tuple(ctx.events),

@@ -159,10 +159,10 @@ def test_waypoints_then_new_obstacle_on_them_returns_to_final_goal():
     np.testing.assert_allclose(agent.target(), [-2.0, 2.0])
     # an obstacle far from the waypoint path does not matter
     agent.observe_scan(origin, *scan_with_hit_at(origin, [-3.0, -1.5]), max_range=2.0)
-    assert agent.state is UgvState.WAYPOINT_TRACKING
-    # one on the leg towards the first waypoint does
+    assert agent.state is UgvState.WAYPOINT_TRACKING and agent.dropped == 0
+    # one on the leg towards the first waypoint does, and the dropped delivery is counted
     agent.observe_scan(origin, *scan_with_hit_at(origin, [-3.0, 1.0]), max_range=2.0)
-    assert agent.state is UgvState.FINAL_GOAL
+    assert agent.state is UgvState.FINAL_GOAL and agent.dropped == 1
     np.testing.assert_allclose(agent.target(), agent.goal)
     kinds = [k for k, _ in agent.drain_events()]
     assert kinds.count("state") == 2 and "waypoints" in kinds and "detection" in kinds

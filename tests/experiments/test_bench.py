@@ -227,11 +227,11 @@ def test_a_last_field_torn_mid_write_is_detected_and_that_run_made_again(
     assert deterministic(report.results) == deterministic(pool_campaign.results)
 
 
-def test_results_of_the_version_before_the_reason_column_are_resumed(
-    suite, pool_campaign, tmp_path
-):
+@pytest.mark.parametrize("cut", [3, 2], ids=["before the reason column", "before the counts"])
+def test_results_of_earlier_versions_are_resumed(suite, pool_campaign, tmp_path, cut):
     lines = pool_campaign.results.read_text().splitlines()
-    old = [line.rsplit(",", 1)[0] for line in lines]  # without the (empty) reason
+    # the runs here dropped nothing and replayed nothing: the counts read 0 as before
+    old = [line.rsplit(",", cut)[0] for line in lines]
     (tmp_path / "results.csv").write_text("\n".join(old) + "\n")
     options = bench.CampaignOptions(strategies=STRATS, seeds=1, workers=1, progress=False)
     report = bench.run_campaign(suite, tmp_path, options)
@@ -253,3 +253,19 @@ def test_a_suite_of_garbage_is_a_summary_of_errors_and_one_error_line(tmp_path, 
         "(byte 0xff at offset 1): save it as UTF-8)"
     ]
     assert "## Errors (2 runs)" in (tmp_path / "o" / "summary.md").read_text()
+
+
+def test_summary_counts_dropped_deliveries_and_replays():
+    rows = [
+        {"scenario": "e1", "strategy": "proposed", "seed": k, "outcome": "reached",
+         "mission_time_s": 25.0, "dropped_deliveries": k, "replays": 2 * k}
+        for k in range(3)
+    ] + [
+        {"scenario": "e1", "strategy": "ugv_alone", "seed": 0, "outcome": "reached",
+         "mission_time_s": 40.0, "dropped_deliveries": 0, "replays": 0},
+    ]  # fmt: skip
+    text = bench.summary_markdown(rows, ("proposed", "ugv_alone"))
+    assert "Deliveries dropped by the UGV: proposed 3." in text
+    assert "Replays: proposed 6." in text
+    quiet = bench.summary_markdown(rows[-1:], ("ugv_alone",))
+    assert "Deliveries dropped" not in quiet and "Replays" not in quiet

@@ -20,7 +20,7 @@ SUITE = sorted((paths.SCENARIOS / "suite").glob("*.xml"))
 JSON_KEYS = {
     "scenario", "strategy", "seed", "outcome", "mission_time_s", "path_length_m",
     "hazard_entries", "reroutes", "sim_steps", "wall_time_s", "realtime_factor", "events",
-    "radio_loss", "uav_fail_at", "radio",
+    "radio_loss", "uav_fail_at", "radio", "dropped_deliveries", "replays",
 }  # fmt: skip
 
 OPEN_FIELD = """<mujoco model="open_field"><worldbody>
