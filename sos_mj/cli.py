@@ -183,6 +183,8 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
         raise UsageError(str(err)) from None
     for p in cal.patches:
         print(f"{p.name}: C_t = {p.value:.4f} [{p.low:.4f}, {p.high:.4f}] from {p.windows} windows")
+    for p in cal.drive:
+        print(f"drive {p.name} = {p.value:.4f} [{p.low:.4f}, {p.high:.4f}] ({p.windows} windows)")
     if cal.unobserved:
         print(f"not crossed in the log (kept as in the scenario): {', '.join(cal.unobserved)}")
     for path in written:

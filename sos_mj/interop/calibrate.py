@@ -1,4 +1,4 @@
-"""``sos-mj calibrate BAG --scenario PATH [--out DIR]``: each mud patch's C_t from a log.
+"""``sos-mj calibrate BAG --scenario PATH [--out DIR]``: C_t per mud patch and the drive.
 
 The bag's commands (``/ugv/cmd_vel``, or a real ROSbot's ``/cmd_vel``) and odometry
 (the first of :data:`ODOM_TOPICS` it holds) are fitted with ``mujoco.sysid`` on the
@@ -17,12 +17,21 @@ at the odometry's times after ``settle`` s, the planar position relative to the 
 start (divided by 0.02 m), the forward speed (by 0.05 m/s) and the yaw rate (by
 0.2 rad/s). sysid's 95 % interval gives ``low`` and ``high``.
 
+Where the log also drives the robot on plain floor (its whole footprint off every mud
+patch and pool), the drive itself is fitted too, from those windows: its *speed response*
+(the share of a commanded speed the wheels deliver: a scale on the wheel servos' gear,
+worn or other tyres, another motor) and its *yaw response* through the floor's sliding
+friction μ (what skid steering scrubs against, which sets how far a commanded turn
+rate is met; the model's floor has 0.6). Each shares the C_t fit's residual, so the mud
+is measured against the fitted floor.
+
 Odometry in a frame other than ``map`` (a real robot's ``odom``, which starts where the
 robot does) is placed at the scenario's start pose. Patches the robot never crossed are
 listed as ``unobserved`` and keep their scenario value in the fitted scenario file.
 
 Outputs in DIR: ``calibration.json`` (``{"ct": {"<mud geom name>": {"value": v, "low": a,
-"high": b, "windows": n}}, "unobserved": [...], ...}``), ``<scenario>_calibrated.xml``
+"high": b, "windows": n}}, "unobserved": [...], "drive": {"speed_response": {...},
+"floor_friction": {...}} (empty without floor windows), ...}``), ``<scenario>_calibrated.xml``
 (the scenario with ``ct_<name>`` numerics set to the fitted values) and ``sysid/``
 (sysid's ``save_results`` files and its HTML report).
 """
@@ -46,6 +55,7 @@ from sos_mj.files import check_output_dir, write_text_atomic
 from sos_mj.interop.bag import read_bag, topic_types
 from sos_mj.sim import mud, rosbot, scenario, sysid_fit
 from sos_mj.sim.scenario import Scenario
+from sos_mj.sim.world import WHEELS
 
 log = logging.getLogger(__name__)
 
@@ -70,6 +80,9 @@ class CalibrationSettings:
     ct_bounds: tuple[float, float] = (mud.CT_MIN, 1.0)
     max_iters: int = 30
     xtol: float = 1e-6
+    fit_drive: bool = True  # fit the drive's speed and yaw response where the log allows
+    speed_bounds: tuple[float, float] = (0.5, 1.5)  # share of the commanded wheel speed
+    friction_bounds: tuple[float, float] = (0.2, 1.5)  # floor sliding friction μ
 
     def __post_init__(self) -> None:
         if not 0 <= self.settle < self.window:
@@ -100,7 +113,8 @@ class PatchFit:
 @dataclasses.dataclass(frozen=True)
 class Calibration:
     """What :func:`calibrate` found; ``name`` and ``run`` as :func:`sysid_fit.write_report`
-    expects them."""
+    expects them. ``drive``: the speed_response and floor_friction fits (PatchFit named
+    so), empty where the log holds no window on plain floor."""
 
     name: str
     patches: tuple[PatchFit, ...]
@@ -108,6 +122,7 @@ class Calibration:
     rms_residual: float
     seconds: float
     run: sysid_fit.SysidRun | None = dataclasses.field(repr=False, compare=False)
+    drive: tuple[PatchFit, ...] = ()
 
     def to_json_dict(self, bag, scenario_path) -> dict:
         return {
@@ -121,6 +136,15 @@ class Calibration:
                 for p in self.patches
             },
             "unobserved": list(self.unobserved),
+            "drive": {
+                p.name: {
+                    "value": round(p.value, 5),
+                    "low": round(p.low, 5),
+                    "high": round(p.high, 5),
+                    "windows": p.windows,
+                }
+                for p in self.drive
+            },
             "bag": str(bag),
             "scenario": str(scenario_path),
             "rms_residual": round(self.rms_residual, 5),
@@ -188,12 +212,17 @@ def _corners(xy: np.ndarray, yaw: np.ndarray) -> np.ndarray:
     )
 
 
+FLOOR = ""  # the key of the windows spent wholly on plain floor
+
+
 def windows(log: Log, scen: Scenario, settings: CalibrationSettings) -> dict[str, list]:
-    """mud geom name → the windows (index slices of the log) spent wholly on that patch."""
+    """mud geom name → the windows (index slices of the log) spent wholly on that patch,
+    and :data:`FLOOR` → those spent wholly off every patch and pool."""
     dt = float(np.median(np.diff(log.t)))
     per = int(round(settings.window / dt))
     corners = _corners(log.xy, log.yaw)
     out: dict[str, list] = {p.footprint.name: [] for p in scen.info.mud}
+    out[FLOOR] = []
     for start in range(0, len(log.t) - per, per):
         w = slice(start, start + per + 1)
         if not np.allclose(np.diff(log.t[w]), dt, rtol=0.05):
@@ -201,9 +230,13 @@ def windows(log: Log, scen: Scenario, settings: CalibrationSettings) -> dict[str
         cmd = _command_at(log, log.t[w])
         if not (np.abs(cmd[:, 0]) + 0.1 * np.abs(cmd[:, 1]) >= settings.min_speed).all():
             continue
+        points = corners[w].reshape(-1, 2)
         for patch in scen.info.mud:
-            if patch.footprint.contains(corners[w].reshape(-1, 2)).all():
+            if patch.footprint.contains(points).all():
                 out[patch.footprint.name].append(w)
+        ground = [p.footprint for p in scen.info.mud] + list(scen.info.water)
+        if not any(g.contains(points).any() for g in ground):
+            out[FLOOR].append(w)
     return out
 
 
@@ -271,9 +304,13 @@ def calibrate(
     """Fit every mud patch the log crossed; see the module docstring."""
     log_ = read_log(bag, scen)
     found = windows(log_, scen, settings)
+    floor_windows = found.pop(FLOOR)
+    if not (settings.fit_drive and _plane_floor(scen)):
+        floor_windows = []  # on a heightfield each window would need its own resting height
+    drive_names, floor = _drive_evidence(log_, floor_windows)
     observed = [name for name, ws in found.items() if ws]
     unobserved = tuple(name for name, ws in found.items() if not ws)
-    if not observed:
+    if not observed and not floor:
         return Calibration("calibration", (), unobserved, float("nan"), 0.0, None)
     spec = scenario.build_world(scen, scenario.WorldOptions(with_uav=False))
     model = spec.compile()
@@ -292,6 +329,16 @@ def calibrate(
                 )
             )
             names.append(f"{name}_window_{k}")
+    for k, w in enumerate(floor):
+        z = rest - start_ground + scen.ground.start
+        pieces.append(
+            (
+                _initial_state(model, log_, w.start, z),
+                _control(model, log_, w),
+                _measured(model, log_, w, z),
+            )
+        )
+        names.append(f"floor_window_{k}")
     params = sysid.ParameterDict()
     for name in observed:
 
@@ -309,6 +356,7 @@ def calibrate(
                 modifier=set_ct,
             )
         )
+    _add_drive_parameters(params, settings, drive_names)
     initial, controls, sensors = (list(x) for x in zip(*pieces, strict=True))
     ms = sysid.ModelSequences(scen.info.name, spec, names, initial, controls, sensors)
     cols = [
@@ -362,6 +410,11 @@ def calibrate(
         half = float(intervals[k])
         fits.append(PatchFit(name, value, value - half, value + half, len(found[name])))
         log.info("C_t of %s: %.4f ± %.2g (%d windows)", name, value, half, len(found[name]))
+    drive = []
+    for k, name in enumerate(drive_names, start=len(observed)):
+        value, half = float(opt_params[name].value[0]), float(intervals[k])
+        drive.append(PatchFit(name, value, value - half, value + half, len(floor)))
+        log.info("%s: %.4f ± %.2g (%d floor windows)", name, value, half, len(floor))
     run = sysid_fit.SysidRun([ms], params, opt_params, result, residual_fn)
     return Calibration(
         f"calibration_{scen.info.name}",
@@ -370,7 +423,65 @@ def calibrate(
         float(np.sqrt(np.mean(r**2))),
         seconds,
         run,
+        tuple(drive),
     )
+
+
+DRIVE_WINDOWS = 6  # floor windows of each kind fitted at most, spread over the log
+DRIVE_EVIDENCE = 3  # floor windows a drive parameter needs before it is fitted
+TURNING = 0.3  # rad/s, mean commanded |ω| of a window that tells the yaw response
+DRIVING = 0.1  # m/s, mean commanded |v| of a window that tells the speed response
+
+
+def _drive_evidence(log: Log, floor: list) -> tuple[tuple[str, ...], list]:
+    """The drive parameters the floor windows can tell, and the windows to fit them on.
+
+    The speed response needs windows driven forward, the floor's friction windows with
+    turns (a straight drive barely scrubs, so μ would be a guess with a tight interval).
+    """
+    cmd = [np.abs(_command_at(log, log.t[w])).mean(axis=0) for w in floor]
+    driving = [w for w, c in zip(floor, cmd, strict=True) if c[0] >= DRIVING]
+    turning = [w for w, c in zip(floor, cmd, strict=True) if c[1] >= TURNING]
+    names, chosen = [], []
+    if len(driving) >= DRIVE_EVIDENCE:
+        names.append("speed_response")
+        chosen += _spread(driving, DRIVE_WINDOWS)
+    if len(turning) >= DRIVE_EVIDENCE:
+        names.append("floor_friction")
+        chosen += [w for w in _spread(turning, DRIVE_WINDOWS) if w not in chosen]
+    return tuple(names), sorted(chosen, key=lambda w: w.start)
+
+
+def _add_drive_parameters(
+    params: sysid.ParameterDict, settings: CalibrationSettings, names: tuple[str, ...]
+) -> None:
+    """The drive's speed response (1 / the wheel servos' gear) and the floor's friction μ."""
+
+    def set_speed(spec: mujoco.MjSpec, p: sysid.Parameter) -> None:
+        for w in WHEELS:
+            spec.actuator(f"rosbot/wheel_{w}").gear[0] = 1.0 / float(p.value[0])
+
+    def set_friction(spec: mujoco.MjSpec, p: sysid.Parameter) -> None:
+        spec.geom("floor").friction[0] = float(p.value[0])
+
+    if "speed_response" in names:
+        lo, hi = settings.speed_bounds
+        params.add(sysid.Parameter("speed_response", 1.0, lo, hi, modifier=set_speed))
+    if "floor_friction" in names:
+        lo, hi = settings.friction_bounds
+        nominal = mud.FLOOR.friction[0]
+        params.add(sysid.Parameter("floor_friction", nominal, lo, hi, modifier=set_friction))
+
+
+def _spread(items: list, most: int) -> list:
+    """At most ``most`` of ``items``, evenly spread over them, in order."""
+    if len(items) <= most:
+        return list(items)
+    return [items[int(k)] for k in np.linspace(0, len(items) - 1, most).round()]
+
+
+def _plane_floor(scen: Scenario) -> bool:
+    return scen.spec().geom("floor").type == mujoco.mjtGeom.mjGEOM_PLANE
 
 
 # ----------------------------------------------------------------------------- outputs

@@ -3,6 +3,7 @@
 import json
 import re
 
+import mujoco
 import numpy as np
 import pytest
 
@@ -12,6 +13,7 @@ from sos_mj.interop.bag import BagWriter, read_bag
 from sos_mj.interop.calibrate import calibrate
 from sos_mj.interop.record import run_with_topics
 from sos_mj.sim import scenario
+from sos_mj.sim.world import WHEELS, World
 
 # three bands across the arena, each wider than the robot drives in a window or two, and
 # one small patch off the route that the log never crosses
@@ -152,3 +154,69 @@ def test_round_trips_over_the_range(tmp_path, strategy, cts, seed):
     assert {p.name for p in cal.patches} == {"mud_a", "mud_b", "mud_c"}
     for p in cal.patches:
         assert p.value == pytest.approx(cts[p.name[-1]], rel=0.05), p
+
+
+# open floor and one patch: the drive is fitted on the floor, C_t on the patch
+FIELD = """<mujoco model="field">
+  <custom><numeric name="ct_mud_a" data="{a}"/></custom>
+  <worldbody>
+    <geom name="floor" type="plane" size="6 6 0.1"/>
+    <site name="start" pos="-3 -3 0"/>
+    <site name="goal" pos="5 5 0"/>
+    <geom name="mud_a" type="box" pos="3.5 -3 0.003" size="1.5 1.5 0.003"/>
+  </worldbody>
+</mujoco>
+"""
+# (v m/s, ω rad/s, seconds): curves both ways, a turn in place, straights, then across the
+# patch at the end; the floor windows turn enough to tell the yaw response
+DRIVE = [(0.5, 0.0, 2.0), (0.4, 0.8, 3.0), (0.4, -0.8, 3.0), (0.0, 1.0, 2.0),
+         (0.5, 0.3, 3.0), (0.3, -1.0, 2.5), (0.6, 0.0, 2.0)]  # fmt: skip
+
+
+def _drive_bag(path, scen, speed_response, floor_friction):
+    """A scripted drive of a robot whose wheels deliver ``speed_response`` of the command on
+    a floor of friction ``floor_friction``, logged as /ugv/odom and /ugv/cmd_vel."""
+    world = World(scen, with_uav=False)
+    model = world.model
+    for w in WHEELS:
+        model.actuator_gear[model.actuator(f"rosbot/wheel_{w}").id, 0] = 1.0 / speed_response
+    model.geom_friction[model.geom("floor").id, 0] = floor_friction
+    writer = BagWriter(path)
+    writer.add_channel("/ugv/odom", "nav_msgs/msg/Odometry")
+    writer.add_channel("/ugv/cmd_vel", "geometry_msgs/msg/Twist")
+    qadr = int(model.joint("rosbot/root").qposadr[0])
+    vadr = int(model.joint("rosbot/root").dofadr[0])
+    for v, omega, seconds in DRIVE:
+        for _ in range(int(round(seconds * 10))):
+            t = world.time
+            q, dq = world.data.qpos[qadr : qadr + 7], world.data.qvel[vadr : vadr + 6]
+            rot = np.zeros(9)
+            mujoco.mju_quat2Mat(rot, q[3:7])
+            lin = rot.reshape(3, 3).T @ dq[:3]
+            odom = msg.odometry(t, "map", "ugv/base_link", q.copy(), lin, dq[3:6].copy())
+            writer.write("/ugv/odom", t, msg.serialize(odom))
+            world.command_ugv(v, omega)
+            cmd = world.command
+            writer.write(
+                "/ugv/cmd_vel", t, msg.serialize(msg.twist((cmd[0], 0, 0), (0, 0, cmd[1])))
+            )
+            world.step()
+    writer.close()
+
+
+def test_the_drives_speed_and_yaw_response_are_recovered_within_5_percent(tmp_path):
+    path = tmp_path / "field.xml"
+    path.write_text(FIELD.format(a=0.5))
+    scen = scenario.load_scenario(path)
+    bag = tmp_path / "drive.mcap"
+    _drive_bag(bag, scen, speed_response=0.9, floor_friction=0.8)
+    cal = calibrate(bag, scen)
+    drive = {p.name: p for p in cal.drive}
+    assert set(drive) == {"speed_response", "floor_friction"}
+    assert drive["speed_response"].value == pytest.approx(0.9, rel=0.05)
+    assert drive["floor_friction"].value == pytest.approx(0.8, rel=0.05)
+    # the nominal drive reads as nominal
+    nominal = tmp_path / "nominal.mcap"
+    _drive_bag(nominal, scen, speed_response=1.0, floor_friction=0.6)
+    drive = {p.name: p.value for p in calibrate(nominal, scen).drive}
+    assert drive == pytest.approx({"speed_response": 1.0, "floor_friction": 0.6}, rel=0.05)
