@@ -11,7 +11,9 @@ the output folder
                  field, is dropped and that run made again), and the file is
                  finally rewritten sorted by (scenario, strategy, seed), so any
                  backend and any order of completion give the same file up to the
-                 wall-time columns;
+                 wall-time columns; every row carries the suite's content hash
+                 (:func:`suite_version`), and a results.csv of another version (or of
+                 none) is refused rather than mixed;
 ``summary.md``   per environment: times and failures of each strategy, whether
                  T*_f ≤ T_f ≤ T̂_f holds (T* ideal, T̂ ugv_alone, T_f proposed) and
                  the gap closure G = (T̂ − T_f) / (T̂ − T*);
@@ -32,6 +34,7 @@ from __future__ import annotations
 import contextlib
 import csv
 import dataclasses
+import hashlib
 import io
 import logging
 import math
@@ -72,11 +75,13 @@ COLUMNS = (
     "reason",  # why a run failed (outcome "error"); empty otherwise
     "dropped_deliveries",  # waypoint sets the UGV gave up
     "replays",  # predictions the UAV made again
+    "suite_version",  # the suite's content hash (suite_version): results of one suite only
 )
 ERROR = "error"  # the outcome of a run that could not be made
 # column counts of the results.csv files of earlier versions, which are still resumed:
 # before the reason column, and before the dropped_deliveries and replays counts
-_EARLIER_WIDTHS = (len(COLUMNS) - 3, len(COLUMNS) - 2)
+_EARLIER_WIDTHS = (len(COLUMNS) - 4, len(COLUMNS) - 3, len(COLUMNS) - 1)
+_TEXT_COLUMNS = ("reason", "suite_version")  # may be empty (no error; made before versions)
 WALL_COLUMNS = ("wall_time_s", "realtime_factor")  # the only columns that vary run to run
 KEY = ("scenario", "strategy", "seed")
 MAX_SEEDS = 1000  # seeds per scenario and strategy one campaign runs
@@ -176,6 +181,19 @@ def suite_files(suite: str | Path) -> list[Path]:
     return files
 
 
+def suite_version(files: Sequence[Path], tasks: Sequence[Task]) -> str:
+    """The suite's content hash (12 hex digits of SHA-256) over its scenario files and the
+    files they include or use as assets, each with its name: any edit, addition or removal
+    gives another version."""
+    digest = hashlib.sha256()
+    extra = {(t.file_name, name, content) for t in tasks for name, content in t.include + t.assets}
+    entries = [(path.name, "", path.read_bytes()) for path in files] + sorted(extra)
+    for file_name, name, content in sorted(entries):
+        for part in (file_name.encode(), name.encode(), content):
+            digest.update(len(part).to_bytes(8, "little") + part)
+    return digest.hexdigest()[:12]
+
+
 def plan_tasks(
     files: Sequence[Path], strategies: Sequence[str], seeds: int, config=None
 ) -> tuple[list[Task], list[dict]]:
@@ -238,6 +256,7 @@ def error_row(key: tuple[str, str, int], reason: str) -> dict:
         "reason": reason,
         "dropped_deliveries": 0,
         "replays": 0,
+        "suite_version": "",  # set by the campaign
     }
 
 
@@ -373,7 +392,7 @@ def read_rows(path: Path) -> list[dict]:
     rows = []
     for raw in reader:
         for column in missing or ():  # rows from before a column: none seen (counted 0)
-            raw[column] = "" if column == "reason" else "0"
+            raw[column] = "" if column in _TEXT_COLUMNS else "0"
         try:
             rows.append(_typed(raw))
         except (TypeError, ValueError):
@@ -382,7 +401,7 @@ def read_rows(path: Path) -> list[dict]:
 
 
 def _typed(raw: dict) -> dict:
-    if None in raw or any(raw.get(c) in (None, "") for c in COLUMNS if c != "reason"):
+    if None in raw or any(raw.get(c) in (None, "") for c in COLUMNS if c not in _TEXT_COLUMNS):
         raise ValueError("incomplete row")
     if raw.get("reason") is None:
         raise ValueError("incomplete row")
@@ -439,7 +458,11 @@ def run_campaign(
 ) -> CampaignReport:
     """Run the missing runs of ``suite`` × strategies × seeds and write the three outputs."""
     strategies = resolve_strategies(options.strategies)
-    tasks, failed = plan_tasks(suite_files(suite), strategies, options.seeds, options.config)
+    files = suite_files(suite)
+    tasks, failed = plan_tasks(files, strategies, options.seeds, options.config)
+    version = suite_version(files, tasks)
+    for row in failed:
+        row["suite_version"] = version
     out_dir = Path(out_dir)
     try:
         out_dir.mkdir(parents=True, exist_ok=True)
@@ -448,7 +471,9 @@ def run_campaign(
     results = out_dir / "results.csv"
     wanted = {t.key for t in tasks} | {_row_key(r) for r in failed}
     # error rows are made again: the file may have been fixed, the failure passing
-    found = {_row_key(r): r for r in read_rows(results) if r["outcome"] != ERROR}
+    existing = read_rows(results)
+    _check_one_suite(results, existing, version)
+    found = {_row_key(r): r for r in existing if r["outcome"] != ERROR}
     todo = [t for t in tasks if t.key not in found]
     total = len(tasks) + len(failed)
     log.info("campaign: %d runs, %d already in %s", total, len(tasks) - len(todo), results)
@@ -462,6 +487,7 @@ def run_campaign(
             stream = _pool_results(todo, options.workers)
         with contextlib.closing(stream), _progress(len(todo), options.progress) as bar:
             for row in stream:
+                row["suite_version"] = version
                 appender.add(row)
                 rows[_row_key(row)] = row
                 bar.set_postfix_str(
@@ -484,6 +510,17 @@ def run_campaign(
     return CampaignReport(
         len(todo) + len(failed), len(tasks) - len(todo), tuple(mine), results, summary, figure
     )
+
+
+def _check_one_suite(results: Path, rows: Sequence[dict], version: str) -> None:
+    """BenchError unless every row of ``results`` was made on this version of the suite."""
+    others = sorted({r["suite_version"] or "none" for r in rows} - {version})
+    if others:
+        raise BenchError(
+            f"{results}: holds results of suite version {', '.join(others)}, not this suite's "
+            f"{version} (a scenario changed, or the file predates versions): "
+            "write to another --out"
+        )
 
 
 def _progress(total: int, enabled: bool):
@@ -591,6 +628,7 @@ def summary_markdown(rows: Sequence[dict], strategies: Sequence[str]) -> str:
     lines = [
         "# Campaign summary",
         "",
+        f"Suite version {_versions(rows)}. "
         f"{len(envs)} environments × {len(strategies)} strategies × {len(seeds)} seeds "
         f"({len(rows)} runs). Times are means over the seeds; a failed seed is marked "
         "H (hazard), T (timeout), U (unreachable) or E (error: see below). T* = ideal, "
@@ -654,6 +692,10 @@ def summary_markdown(rows: Sequence[dict], strategies: Sequence[str]) -> str:
             reason = str(r.get("reason", "")).replace("|", "\\|")
             lines.append(f"| {r['scenario']} | {r['strategy']} | {r['seed']} | {reason} |")
     return "\n".join(lines) + "\n"
+
+
+def _versions(rows: Sequence[dict]) -> str:
+    return ", ".join(sorted({str(r.get("suite_version") or "none") for r in rows})) or "none"
 
 
 def _count_lines(rows: Sequence[dict], strategies: Sequence[str]) -> list[str]:

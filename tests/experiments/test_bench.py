@@ -186,10 +186,15 @@ def test_a_bad_file_and_a_failing_run_become_error_rows_and_the_rest_runs(
     assert "| 0_infinite | – E | – E | n/a | – |" in summary
     assert (tmp_path / "o" / "fig8.png").exists()
 
-    # a run that fails inside the mission is an error row too; the rerun makes the error rows
-    # again (the file may have been fixed) and keeps the others
+    # fixed files make another suite version: its runs go elsewhere, never into these
     (s / "0_infinite.xml").unlink()
     (s / "c_nan.xml").write_text(SUITE["b_wall"].replace("b_wall", "c_nan"))
+    options = bench.CampaignOptions(strategies=STRATS, workers=1, progress=False)
+    with pytest.raises(bench.BenchError, match="holds results of suite version"):
+        bench.run_campaign(s, tmp_path / "o", options)
+
+    # a run that fails inside the mission is an error row too; the rerun makes the error
+    # rows again (the failure may pass) and keeps the others
     real = bench._run_task
 
     def flaky(task):
@@ -198,16 +203,15 @@ def test_a_bad_file_and_a_failing_run_become_error_rows_and_the_rest_runs(
         return real(task)
 
     monkeypatch.setattr(bench, "_run_task", flaky)
-    made = []
-    options = bench.CampaignOptions(strategies=STRATS, workers=1, progress=False)
-    report = bench.run_campaign(s, tmp_path / "o", options, on_row=made.append)
-    assert sorted((r["scenario"], r["strategy"]) for r in made) == [
-        ("c_nan", "ideal"), ("c_nan", "ugv_alone")
-    ]
+    report = bench.run_campaign(s, tmp_path / "o2", options)
     assert [(r["scenario"], r["strategy"], r["reason"]) for r in report.errors] == [
         ("c_nan", "ideal", "RuntimeError: simulation diverged at t = 1.2 s")
     ]
-    assert "0_infinite" not in (tmp_path / "o" / "results.csv").read_text()
+    monkeypatch.setattr(bench, "_run_task", real)
+    made = []
+    report = bench.run_campaign(s, tmp_path / "o2", options, on_row=made.append)
+    assert [(r["scenario"], r["strategy"]) for r in made] == [("c_nan", "ideal")]
+    assert report.errors == () and "0_infinite" not in (tmp_path / "o2" / "results.csv").read_text()
 
 
 @pytest.mark.parametrize("cut", [1, 2, 4, 5])
@@ -216,8 +220,8 @@ def test_a_last_field_torn_mid_write_is_detected_and_that_run_made_again(
 ):
     text = pool_campaign.results.read_bytes().decode()
     lines = text.splitlines()
-    # cut 1, 2: only the line end is lost, every field still reads; 4, 5: the number before
-    # the (empty) reason loses digits and still reads as a number
+    # cut 1, 2: only the line end is lost, every field still reads; 4, 5: the last field
+    # (the suite version) loses characters and still reads as text
     (tmp_path / "results.csv").write_text(text[:-cut], newline="")
     made = []
     options = bench.CampaignOptions(strategies=STRATS, seeds=1, workers=1, progress=False)
@@ -227,16 +231,39 @@ def test_a_last_field_torn_mid_write_is_detected_and_that_run_made_again(
     assert deterministic(report.results) == deterministic(pool_campaign.results)
 
 
-@pytest.mark.parametrize("cut", [3, 2], ids=["before the reason column", "before the counts"])
-def test_results_of_earlier_versions_are_resumed(suite, pool_campaign, tmp_path, cut):
+@pytest.mark.parametrize(
+    "cut", [4, 3, 1], ids=["before the reason column", "before the counts", "before versions"]
+)
+def test_results_of_earlier_versions_are_refused_not_mixed(pool_campaign, suite, tmp_path, cut):
+    """They do not say which suite made them."""
     lines = pool_campaign.results.read_text().splitlines()
-    # the runs here dropped nothing and replayed nothing: the counts read 0 as before
-    old = [line.rsplit(",", cut)[0] for line in lines]
-    (tmp_path / "results.csv").write_text("\n".join(old) + "\n")
+    (tmp_path / "results.csv").write_text("\n".join(line.rsplit(",", cut)[0] for line in lines))
     options = bench.CampaignOptions(strategies=STRATS, seeds=1, workers=1, progress=False)
-    report = bench.run_campaign(suite, tmp_path, options)
-    assert (report.ran, report.skipped) == (0, 4)
-    assert deterministic(report.results) == deterministic(pool_campaign.results)
+    with pytest.raises(bench.BenchError, match="suite version none, not this suite's"):
+        bench.run_campaign(suite, tmp_path, options)
+
+
+def test_every_row_carries_the_suite_version_and_another_suite_is_refused(
+    suite, pool_campaign, tmp_path
+):
+    rows = list(csv.DictReader(pool_campaign.results.open()))
+    files = bench.suite_files(suite)
+    tasks, _ = bench.plan_tasks(files, STRATS, 1)
+    version = bench.suite_version(files, tasks)
+    assert len(version) == 12 and {r["suite_version"] for r in rows} == {version}
+    assert f"Suite version {version}." in pool_campaign.summary.read_text()
+    # the same suite with one scenario edited is another version, and its runs do not mix
+    edited = tmp_path / "suite"
+    shutil.copytree(suite, edited)
+    first = sorted(edited.glob("*.xml"))[0]
+    first.write_text(first.read_text().replace("</mujoco>", "<!-- edited --></mujoco>"))
+    tasks, _ = bench.plan_tasks(bench.suite_files(edited), STRATS, 1)
+    assert bench.suite_version(bench.suite_files(edited), tasks) != version
+    out = tmp_path / "out"
+    shutil.copytree(pool_campaign.results.parent, out)
+    options = bench.CampaignOptions(strategies=STRATS, seeds=1, workers=1, progress=False)
+    with pytest.raises(bench.BenchError, match=f"holds results of suite version {version}"):
+        bench.run_campaign(edited, out, options)
 
 
 def test_a_suite_of_garbage_is_a_summary_of_errors_and_one_error_line(tmp_path, capfd):
