@@ -40,7 +40,8 @@ from sos_mj.experiments.generate import generate_scenario  # noqa: E402
 from sos_mj.experiments.run import run_mission  # noqa: E402
 from sos_mj.mapping.truth import grid_spec_for, rasterise  # noqa: E402
 from sos_mj.planning import mppi  # noqa: E402
-from sos_mj.sim import paths, rosbot, scenario  # noqa: E402
+from sos_mj.scenario.load import load_scenario  # noqa: E402
+from sos_mj.sim import paths, rosbot  # noqa: E402
 from sos_mj.sim.particles import ParticleEngine, ParticleParams  # noqa: E402
 from sos_mj.sim.world import World  # noqa: E402
 
@@ -49,7 +50,7 @@ N, THREADS, PERIODS = 64, 2, 50
 
 
 def engine_and_state():
-    scen = scenario.load_scenario(FIG1)
+    scen = load_scenario(FIG1)
     spec = grid_spec_for(scen.info)
     truth = rasterise(scen.info, spec)
     engine = ParticleEngine(scen.info, spec, ParticleParams(n_particles=N, nthread=THREADS))
@@ -86,7 +87,7 @@ def rollout_steps_per_second(engine, qpos, qvel) -> float:
 
 
 def mppi_refinement_ms() -> float:
-    scen = scenario.load_scenario(paths.SCENARIOS / "fig9_hazard_mud.xml")
+    scen = load_scenario(paths.SCENARIOS / "fig9_hazard_mud.xml")
     spec = grid_spec_for(scen.info)
     truth = rasterise(scen.info, spec)
     params = ParticleParams(n_particles=256, nthread=THREADS)
@@ -123,7 +124,7 @@ def mppi_refinement_ms() -> float:
 
 def world_rollout_ms(samples: int = 256, horizon: float = 2.0) -> float:
     """Raw ``mujoco.rollout`` of ``samples`` × ``horizon`` s on the world's UGV model."""
-    scen = scenario.load_scenario(paths.SCENARIOS / "fig9_hazard_mud.xml")
+    scen = load_scenario(paths.SCENARIOS / "fig9_hazard_mud.xml")
     model = World(scen, with_uav=False).model
     data = [mujoco.MjData(model) for _ in range(THREADS)]
     d = mujoco.MjData(model)

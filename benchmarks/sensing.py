@@ -24,9 +24,11 @@ from mujoco import batch as mjbatch  # noqa: E402
 
 from sos_mj.mapping.grid import OccupancyMap  # noqa: E402
 from sos_mj.mapping.truth import grid_spec_for  # noqa: E402
+from sos_mj.scenario.compose import WorldOptions, compile_world  # noqa: E402
+from sos_mj.scenario.load import load_scenario  # noqa: E402
 from sos_mj.sensing.camera import CameraParams, DownCamera, RenderUnavailable  # noqa: E402
 from sos_mj.sensing.lidar import BatchLidar, Lidar, LidarParams  # noqa: E402
-from sos_mj.sim import paths, scenario  # noqa: E402
+from sos_mj.sim import paths  # noqa: E402
 
 BATCH = 64  # simulations in the batched LiDAR timing
 
@@ -48,9 +50,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--repeat", type=int, default=50)
     args = parser.parse_args(argv)
 
-    scen = scenario.load_scenario(args.scenario)
+    scen = load_scenario(args.scenario)
     info = scen.info
-    model = scenario.compile_world(scen)
+    model = compile_world(scen)
     data = mujoco.MjData(model)
     cam_params = CameraParams()
     x0, x1, y0, y1 = info.bounds
@@ -60,7 +62,7 @@ def main(argv: list[str] | None = None) -> int:
 
     lidar_params = LidarParams()
     lidar = Lidar(model, lidar_params)
-    batch_model = scenario.compile_world(scen, scenario.WorldOptions(with_uav=False))
+    batch_model = compile_world(scen, WorldOptions(with_uav=False))
     sims = mjbatch.Batch(batch_model, nsim=BATCH)
     sims.reset()
     batch_lidar = BatchLidar(batch_model, lidar_params)

@@ -54,7 +54,8 @@ def _output_dir(path, create: bool = True) -> Path:
 
 
 def _cmd_validate(args: argparse.Namespace) -> int:
-    from sos_mj.sim.scenario import ScenarioError, load_scenario
+    from sos_mj.scenario.format import ScenarioError
+    from sos_mj.scenario.load import load_scenario
 
     try:
         scen = load_scenario(args.path)
@@ -66,7 +67,7 @@ def _cmd_validate(args: argparse.Namespace) -> int:
 
 def _cmd_generate(args: argparse.Namespace) -> int:
     from sos_mj.experiments.generate import GenerationError, generate_scenario, write_scenario
-    from sos_mj.sim.scenario import load_scenario
+    from sos_mj.scenario.load import load_scenario
 
     out = _output(args.output)
     try:
@@ -168,7 +169,7 @@ def _run_with_topics(args: argparse.Namespace, config) -> int:
 
 def _cmd_calibrate(args: argparse.Namespace) -> int:
     from sos_mj.interop.calibrate import CalibrationError, write_calibration
-    from sos_mj.sim.scenario import ScenarioError
+    from sos_mj.scenario.format import ScenarioError
 
     bag = Path(args.bag)
     if not bag.is_file():
@@ -231,8 +232,8 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 
 def _cmd_survey(args: argparse.Namespace) -> int:
     from sos_mj.experiments.survey import run_survey, save_png
+    from sos_mj.scenario.format import ScenarioError
     from sos_mj.sensing.camera import RenderUnavailable
-    from sos_mj.sim.scenario import ScenarioError
 
     if args.json:
         _output(args.json)
@@ -269,7 +270,7 @@ def _check_parent(path: Path) -> None:
 
 def _cmd_preview(args: argparse.Namespace) -> int:
     from sos_mj.render.preview import PreviewOptions, render_preview
-    from sos_mj.sim.scenario import ScenarioError
+    from sos_mj.scenario.format import ScenarioError
 
     out = Path(args.png)
     _check_parent(out)
@@ -286,7 +287,8 @@ def _cmd_preview(args: argparse.Namespace) -> int:
 def _cmd_view(args: argparse.Namespace) -> int:
     from sos_mj.experiments.run import RunError, check_strategy
     from sos_mj.render.view import ViewError, ViewOptions, view
-    from sos_mj.sim.scenario import ScenarioError, load_scenario
+    from sos_mj.scenario.format import ScenarioError
+    from sos_mj.scenario.load import load_scenario
 
     try:
         if args.strategy is not None:

@@ -34,7 +34,7 @@ except ImportError:
 
 import pytest  # noqa: E402
 
-from sos_mj.sim import scenario  # noqa: E402
+from sos_mj.scenario.load import load_scenario  # noqa: E402
 
 
 @pytest.fixture(scope="session", autouse=True)
@@ -68,6 +68,6 @@ def make_scenario(tmp_path):
             f'<mujoco model="{name}">{custom_block}{asset_block}<worldbody>{worldbody}'
             "</worldbody></mujoco>"
         )
-        return scenario.load_scenario(path)
+        return load_scenario(path)
 
     return make

@@ -10,26 +10,45 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / "sos_mj"
 
-# models → sim → sensing → mapping → planning → agents → mission → render/experiments/interop
-# → cli
-LAYERS = ["sim", "sensing", "mapping", "planning", "agents", "mission", "render", "experiments"]
+# models → scenario → sim → sensing → mapping → planning → agents → mission
+# → render/experiments/interop → cli
+# The scenario package (format, semantics, loading, world composition, the generator) sits
+# under the stateful world: it composes the robot and terrain models of sim (groups, mud,
+# paths, rosbot) and nothing else of sim, while sim's World and particle engine build on it.
+LAYERS = [
+    "scenario", "sim", "sensing", "mapping", "planning", "agents", "mission", "render",
+    "experiments",
+]
 # what each layer must never import (everything downstream of it, and for the pure
 # layers the simulator itself)
 FORBIDDEN = {
+    # the generator checks a draw's route with a function it is given (experiments gives A*)
+    "scenario": {
+        "sensing", "mapping", "planning", "agents", "mission", "render", "experiments", "cli",
+        "sim.world", "sim.particles", "sim.quadrotor", "sim.sysid_fit",
+    },
     "sim": {"sensing", "mapping", "planning", "agents", "mission", "render", "experiments", "cli"},
     "sensing": {"mapping", "planning", "agents", "mission", "render", "experiments", "cli"},
-    "mapping": {"planning.astar", "agents", "mission", "render", "experiments", "cli", "sensing"},
-    "planning": {"sim", "sensing", "mapping", "agents", "mission", "render", "experiments", "cli"},
-    "agents": {"sim", "mission", "render", "experiments", "cli"},
+    "mapping": {
+        "planning.astar", "agents", "mission", "render", "experiments", "cli", "sensing",
+        "scenario",
+    },
+    "planning": {
+        "scenario", "sim", "sensing", "mapping", "agents", "mission", "render", "experiments",
+        "cli",
+    },
+    "agents": {"scenario", "sim", "mission", "render", "experiments", "cli"},
     "mission": {"render", "experiments", "cli"},
     # bags, Foxglove and calibration sit beside render/experiments, fed by a mission observer
     "render": {"interop", "cli"},
     "interop": {"cli"},
 }
-for _layer in ("sim", "sensing", "mapping", "planning", "agents", "mission"):
+for _layer in ("scenario", "sim", "sensing", "mapping", "planning", "agents", "mission"):
     FORBIDDEN[_layer] = FORBIDDEN[_layer] | {"interop"}
-# the pure layers may not touch MuJoCo at all (sim.semantics is plain data)
-NO_MUJOCO = {"mapping", "planning", "agents"}
+# the pure layers may not touch MuJoCo at all (scenario.semantics is plain data)
+NO_MUJOCO = {"mapping", "planning", "agents", "scenario/semantics.py", "scenario/format.py"}
+# plain data every layer may read: what is where in a scenario
+SHARED = ("scenario.semantics",)
 
 
 def imports_of(path: Path) -> set[str]:
@@ -50,7 +69,7 @@ def test_layer_imports_point_downstream_only(layer):
             if not name.startswith("sos_mj."):
                 continue
             target = name.removeprefix("sos_mj.")
-            if target.startswith("sim.semantics"):
+            if target.startswith(SHARED):
                 continue  # plain data shared by all layers
             for banned in FORBIDDEN[layer]:
                 assert not (target == banned or target.startswith(banned + ".")), (
@@ -60,14 +79,30 @@ def test_layer_imports_point_downstream_only(layer):
 
 @pytest.mark.parametrize("layer", sorted(NO_MUJOCO))
 def test_pure_layers_never_import_mujoco(layer):
-    for path in (PACKAGE / layer).rglob("*.py"):
+    paths = [PACKAGE / layer] if layer.endswith(".py") else (PACKAGE / layer).rglob("*.py")
+    for path in paths:
         assert not any(n == "mujoco" or n.startswith("mujoco.") for n in imports_of(path)), path
+
+
+def test_scenario_format_and_semantics_stand_alone():
+    """Format and semantics are read by every layer: they import nothing else of sos_mj."""
+    for name in ("format.py", "semantics.py"):
+        path = PACKAGE / "scenario" / name
+        assert not [n for n in imports_of(path) if n.startswith("sos_mj.")], path
+
+
+def test_the_scenario_package_init_imports_nothing():
+    """Importing scenario.semantics from a pure layer must not load the loader (MuJoCo)."""
+    assert not imports_of(PACKAGE / "scenario" / "__init__.py")
 
 
 # The ground truth (the stateful world, the scenario loader and world composition, the
 # rasterised truth map) may reach the runner, the UAV's body (its sensors), the recorder
 # and the experiments' scoring only: never an agent, nor a strategy's wiring.
-GROUND_TRUTH = ("sim.world", "sim.scenario", "mapping.truth.rasterise", "mission.bodies")
+GROUND_TRUTH = (
+    "sim.world", "scenario.load", "scenario.compose", "scenario.generate",
+    "mapping.truth.rasterise", "mission.bodies",
+)
 SEES_NO_TRUTH = [
     *sorted((PACKAGE / "agents").rglob("*.py")),
     PACKAGE / "mission" / "proposed.py",

@@ -11,8 +11,9 @@ import pytest
 
 from sos_mj.experiments.generate import CLEARANCE, safe_cost_map, safe_path
 from sos_mj.planning.astar import plan
+from sos_mj.scenario.compose import WorldOptions, compile_world
+from sos_mj.scenario.load import load_scenario
 from sos_mj.sim import rosbot
-from sos_mj.sim.scenario import WorldOptions, compile_world, load_scenario
 
 ROOT = Path(__file__).resolve().parents[1] / "scenarios"
 SHIPPED = sorted(ROOT.glob("*.xml")) + sorted((ROOT / "suite").glob("*.xml"))

@@ -53,8 +53,8 @@ from sos_mj.planning.clusters import cluster_particles, largest_cluster, n_clust
 from sos_mj.planning.grid import GridSpec
 from sos_mj.planning.rendezvous import Rendezvous, rendezvous_point
 from sos_mj.planning.triggers import SelfTrigger, TriggerParams, event_trigger
+from sos_mj.scenario.semantics import ScenarioInfo
 from sos_mj.sensing.camera import CameraParams, GroundView
-from sos_mj.sim.semantics import ScenarioInfo
 
 
 class UavState(enum.Enum):

@@ -49,8 +49,9 @@ from sos_mj.experiments.run import RunError, check_strategy
 from sos_mj.files import write_text_atomic
 from sos_mj.mission.runner import MissionConfig, run
 from sos_mj.mission.strategies import STRATEGIES
+from sos_mj.scenario.format import ScenarioError
+from sos_mj.scenario.load import load_scenario
 from sos_mj.sim import paths
-from sos_mj.sim.scenario import ScenarioError, load_scenario
 
 log = logging.getLogger(__name__)
 

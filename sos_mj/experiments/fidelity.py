@@ -25,7 +25,8 @@ import numpy as np
 
 from sos_mj.files import write_text_atomic
 from sos_mj.mapping.truth import grid_spec_for, rasterise
-from sos_mj.sim import mud, paths, quadrotor, rosbot, scenario
+from sos_mj.scenario.load import Scenario, load_scenario
+from sos_mj.sim import mud, paths, quadrotor, rosbot
 from sos_mj.sim.particles import ParticleEngine, ParticleParams
 from sos_mj.sim.world import WHEELS, World
 
@@ -63,21 +64,21 @@ def _custom(name: str, ct: float | None) -> str:
     return "" if ct is None else f'<custom><numeric name="ct_{name}" data="{ct}"/></custom>'
 
 
-def load_text(text: str) -> scenario.Scenario:
+def load_text(text: str) -> Scenario:
     """A scenario from MJCF text (written to a temporary folder that is removed again)."""
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / "scenario.xml"
         path.write_text(text)
-        return scenario.load_scenario(path)
+        return load_scenario(path)
 
 
-def mud_field(ct: float | None) -> scenario.Scenario:
+def mud_field(ct: float | None) -> Scenario:
     """A 32 × 12 m arena laid with one mud patch of efficiency ``ct`` (None: bare floor),
     the robot starting on it."""
     return _arena("mud_field", (16, 6), -13, 14, MUD_PATCH, ct)
 
 
-def mud_strip(ct: float | None) -> scenario.Scenario:
+def mud_strip(ct: float | None) -> Scenario:
     """A 16 × 16 m arena whose east part is a mud strip from x = −5.5 m; start at x = −6 m."""
     return _arena("mud_strip", (8, 8), -6, 6, MUD_STRIP, ct)
 
@@ -97,7 +98,7 @@ class Steady:
 
 
 def hold(
-    scen: scenario.Scenario,
+    scen: Scenario,
     v: float,
     omega: float,
     timestep: float | None = None,
@@ -148,7 +149,7 @@ def hold(
 STRAIGHT, IN_PLACE, CIRCLE = (0.5, 0.0), (0.0, 1.0), (0.5, 0.5)
 
 
-def holds(scen: scenario.Scenario) -> dict[tuple[float, float], Steady]:
+def holds(scen: Scenario) -> dict[tuple[float, float], Steady]:
     """:func:`hold` of each of the mud table's commands in ``scen``."""
     return {command: hold(scen, *command) for command in (STRAIGHT, IN_PLACE, CIRCLE)}
 
@@ -213,7 +214,7 @@ def slalom_controller(goal) -> Controller:
 
 
 def run_both(
-    scen: scenario.Scenario,
+    scen: Scenario,
     engine: ParticleEngine,
     seconds: float,
     control: Controller | None = None,
@@ -236,7 +237,7 @@ def run_both(
     return np.array(truth), np.array(particles)
 
 
-def engine_for(scen: scenario.Scenario, seed: int = 3, **overrides) -> ParticleEngine:
+def engine_for(scen: Scenario, seed: int = 3, **overrides) -> ParticleEngine:
     """A particle engine on ``scen``'s arena, the UAV's map being the truth (mud included)."""
     spec = grid_spec_for(scen.info)
     engine = ParticleEngine(
@@ -265,7 +266,7 @@ def particle_runs(seconds: float = PARTICLE_SECONDS) -> dict:
 def sim_speed_vs_world(seconds: float = 2.0) -> float:
     """A particle's simulated seconds per wall second over the world's (both robots, the
     UAV flying), on fig9 (mud, walls, water), one thread each."""
-    scen = scenario.load_scenario(paths.SCENARIOS / "fig9_hazard_mud.xml")
+    scen = load_scenario(paths.SCENARIOS / "fig9_hazard_mud.xml")
     world = World(scen)
     world.command_uav(quadrotor.Setpoint(z=1.5, xy=tuple(scen.info.start[:2])))
     start = time.perf_counter()

@@ -48,9 +48,10 @@ import numpy as np
 from sos_mj.files import write_text_atomic
 from sos_mj.mapping.truth import cell_centres, grid_spec_for, rasterise
 from sos_mj.planning.astar import GridPath, plan
+from sos_mj.scenario.format import ScenarioError, check_map_budget
+from sos_mj.scenario.load import load_scenario
+from sos_mj.scenario.semantics import ScenarioInfo
 from sos_mj.sim import rosbot
-from sos_mj.sim.scenario import ScenarioError, check_map_budget, load_scenario
-from sos_mj.sim.semantics import ScenarioInfo
 
 GAP = 0.8  # m, narrowest corridor a generated scenario relies on
 # m, room kept on each side of the guaranteed route: half the gap, plus half a

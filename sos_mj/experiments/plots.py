@@ -30,7 +30,7 @@ import numpy as np
 from sos_mj.experiments import stats
 from sos_mj.files import write_bytes_atomic
 from sos_mj.mapping.truth import grid_spec_for, terrain_truth
-from sos_mj.sim.semantics import ScenarioInfo
+from sos_mj.scenario.semantics import ScenarioInfo
 
 log = logging.getLogger(__name__)
 

@@ -17,7 +17,7 @@ from sos_mj.experiments import plots
 from sos_mj.experiments.run import RunError, run_mission
 from sos_mj.mission.runner import MissionConfig, MissionObserver, MissionResult, Strategy
 from sos_mj.render.recorder import MissionRecorder, VideoOptions
-from sos_mj.sim.scenario import load_scenario
+from sos_mj.scenario.load import load_scenario
 
 log = logging.getLogger(__name__)
 

@@ -16,7 +16,8 @@ from pathlib import Path
 from sos_mj.files import OutputError, write_text_atomic
 from sos_mj.mission.runner import MissionConfig, MissionObserver, MissionResult, Strategy, run
 from sos_mj.mission.strategies import STRATEGIES
-from sos_mj.sim.scenario import ScenarioError, load_scenario
+from sos_mj.scenario.format import ScenarioError
+from sos_mj.scenario.load import load_scenario
 
 log = logging.getLogger(__name__)
 

@@ -44,8 +44,8 @@ from sos_mj.mapping.compare import compare
 from sos_mj.mapping.grid import OccupancyMap, Terrain
 from sos_mj.mapping.truth import arena_mask, cell_centres, grid_spec_for, rasterise, terrain_truth
 from sos_mj.planning.grid import GridSpec
+from sos_mj.scenario.load import load_scenario
 from sos_mj.sensing.camera import Backend, CameraParams, DownCamera, GroundView
-from sos_mj.sim import scenario
 from sos_mj.sim.quadrotor import FlightGains, Setpoint
 from sos_mj.sim.world import World
 
@@ -220,7 +220,7 @@ def run_survey(
 
     backend: the camera backend, ``render`` (EGL; raises
     :class:`~sos_mj.sensing.camera.RenderUnavailable` without it) or ``ray``.
-    res: m, map cell side. Raises :class:`~sos_mj.sim.scenario.ScenarioError`
+    res: m, map cell side. Raises :class:`~sos_mj.scenario.format.ScenarioError`
     for an unusable file.
 
     Returns ``(report, estimate, truth)``: the JSON-ready report
@@ -230,7 +230,7 @@ def run_survey(
     ``classes`` leave out ambiguous cells, ``all_cells`` does not), the map
     built from the frames and the ground-truth map on the same grid.
     """
-    scen = scenario.load_scenario(path)
+    scen = load_scenario(path)
     world = World(scen, with_uav=True)
     info = world.info
     spec = grid_spec_for(info, res)

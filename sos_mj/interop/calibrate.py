@@ -2,8 +2,8 @@
 
 The bag's commands (``/ugv/cmd_vel``, or a real ROSbot's ``/cmd_vel``) and odometry
 (the first of :data:`ODOM_TOPICS` it holds) are fitted with ``mujoco.sysid`` on the
-scenario's own MuJoCo world (:func:`sos_mj.sim.scenario.build_world`, without the UAV, which touches
-the UGV only while perched at the start), one sysid Parameter per mud patch whose
+scenario's own MuJoCo world (:func:`sos_mj.scenario.compose.build_world`, without the UAV,
+which touches the UGV only while perched at the start), one sysid Parameter per mud patch whose
 modifier writes that geom's contact (:func:`sos_mj.sim.mud.contact_for`, the calibrated
 K(C_t) of :mod:`sos_mj.sim.mud`).
 
@@ -44,8 +44,9 @@ from mujoco import sysid
 
 from sos_mj.files import check_output_dir, write_text_atomic
 from sos_mj.interop.bag import read_bag, topic_types
-from sos_mj.sim import mud, rosbot, scenario, sysid_fit
-from sos_mj.sim.scenario import Scenario
+from sos_mj.scenario import compose
+from sos_mj.scenario.load import Scenario, load_scenario
+from sos_mj.sim import mud, rosbot, sysid_fit
 
 log = logging.getLogger(__name__)
 
@@ -275,13 +276,13 @@ def calibrate(
     unobserved = tuple(name for name, ws in found.items() if not ws)
     if not observed:
         return Calibration("calibration", (), unobserved, float("nan"), 0.0, None)
-    spec = scenario.build_world(scen, scenario.WorldOptions(with_uav=False))
+    spec = compose.build_world(scen, compose.WorldOptions(with_uav=False))
     model = spec.compile()
     rest = _rest_offset(model) + float(model.qpos0[2])  # base height at rest on the start
-    start_ground = scenario._start_lift(scen.info, scen.ground)  # the surface it rests on
+    start_ground = compose.start_lift(scen.info, scen.ground)  # the surface it rests on
     pieces, names = [], []
     for name in observed:
-        z = rest - start_ground + scen.ground.slabs[name] + 2 * scenario.SLAB
+        z = rest - start_ground + scen.ground.slabs[name] + 2 * compose.SLAB
         for k, w in enumerate(found[name]):
             i = w.start
             pieces.append(
@@ -401,7 +402,7 @@ def write_calibration(
 ) -> tuple[Calibration, list[Path]]:
     """Calibrate and write calibration.json, the fitted scenario and sysid's report."""
     out = check_output_dir(out_dir, create=True)
-    scen = scenario.load_scenario(scenario_path)
+    scen = load_scenario(scenario_path)
     cal = calibrate(bag, scen, settings)
     out.mkdir(exist_ok=True)
     written = [

@@ -17,7 +17,7 @@ import numpy as np
 
 from sos_mj.mapping.grid import OccupancyMap, Terrain
 from sos_mj.mapping.truth import arena_mask, rasterise
-from sos_mj.sim.semantics import ScenarioInfo
+from sos_mj.scenario.semantics import ScenarioInfo
 
 
 @dataclasses.dataclass(frozen=True)

@@ -6,7 +6,7 @@ import numpy as np
 
 from sos_mj.mapping.grid import OccupancyMap, Terrain, spec_for_bounds
 from sos_mj.planning.grid import GridSpec
-from sos_mj.sim.semantics import ScenarioInfo
+from sos_mj.scenario.semantics import ScenarioInfo
 
 WALL_MARGIN = 0.2  # m of grid kept outside the arena, where its boundary walls stand
 

@@ -11,9 +11,9 @@ from __future__ import annotations
 import numpy as np
 
 from sos_mj.agents.uav import UavParams
+from sos_mj.scenario.semantics import ScenarioInfo
 from sos_mj.sensing.camera import DownCamera, GroundView
 from sos_mj.sim.quadrotor import Setpoint
-from sos_mj.sim.semantics import ScenarioInfo
 from sos_mj.sim.world import World
 
 

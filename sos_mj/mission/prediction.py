@@ -21,9 +21,9 @@ from sos_mj.agents.particle_policy import ParticlePolicy
 from sos_mj.agents.ugv import UgvParams
 from sos_mj.mapping.raycast import beams_facing, first_hits
 from sos_mj.planning.grid import GridSpec
+from sos_mj.scenario.semantics import ScenarioInfo
 from sos_mj.sensing.lidar import LidarParams
 from sos_mj.sim.particles import ParticleEngine, ParticleParams
-from sos_mj.sim.semantics import ScenarioInfo
 
 
 @dataclasses.dataclass(frozen=True)

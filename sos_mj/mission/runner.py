@@ -45,10 +45,10 @@ from sos_mj.mission.bodies import UavBody
 from sos_mj.mission.overlay import OverlayFrame
 from sos_mj.mission.radio import Radio, RadioParams, Transmission
 from sos_mj.planning.grid import GridSpec
+from sos_mj.scenario.load import Scenario
+from sos_mj.scenario.semantics import ScenarioInfo
 from sos_mj.sensing.lidar import Lidar, LidarParams, Scan
 from sos_mj.sim import rosbot
-from sos_mj.sim.scenario import Scenario
-from sos_mj.sim.semantics import ScenarioInfo
 from sos_mj.sim.world import World
 
 log = logging.getLogger(__name__)

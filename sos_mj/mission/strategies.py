@@ -28,8 +28,8 @@ from sos_mj.mapping.truth import rasterise
 from sos_mj.mission.runner import MissionConfig, MissionContext, Strategy
 from sos_mj.planning import astar, smoothing
 from sos_mj.planning.grid import GridSpec
+from sos_mj.scenario.semantics import ScenarioInfo
 from sos_mj.sim import rosbot
-from sos_mj.sim.semantics import ScenarioInfo
 
 
 class UgvAlone:

@@ -18,7 +18,7 @@ import numpy as np
 
 from sos_mj.files import write_bytes_atomic
 from sos_mj.render.recorder import FrameRenderer, VideoOptions
-from sos_mj.sim.semantics import ScenarioInfo
+from sos_mj.scenario.semantics import ScenarioInfo
 from sos_mj.sim.world import World
 
 log = logging.getLogger(__name__)

@@ -1,11 +1,10 @@
-"""Scenario files: MJCF arenas that users author, loaded into a full sos_mj world.
+"""Loading and validation: scenario files (or text) read, checked and made a :class:`Scenario`.
 
-A scenario is plain MJCF (see README, "Scenario format"). :func:`load_scenario`
-reads it, checks it, extracts its :class:`~sos_mj.sim.semantics.ScenarioInfo`
-and the floor heights the world is built on (:class:`Ground`), and
-:func:`build_world` composes the simulated world: both robots attached at
-``start``, mud and water physics and looks, arena walls, lights, cameras and
-the solver settings below.
+A scenario is plain MJCF in the format of :mod:`sos_mj.scenario.format` (see README,
+"Scenario format"). :func:`load_scenario` reads a file, :func:`load_scenario_text` takes
+the text (and its included and asset files) from memory; both check it, extract its
+:class:`~sos_mj.scenario.semantics.ScenarioInfo` and the floor heights the world is built
+on (:class:`Ground`). :mod:`sos_mj.scenario.compose` makes the simulated world of it.
 
 The floor is a plane or a heightfield. On a heightfield the loader asks the
 compiled scenario for the floor's height by casting a ray straight down onto the
@@ -16,12 +15,15 @@ patch whose floor varies by more than :data:`RELIEF_TOLERANCE` is rejected, so a
 wheel never meets more than a millimetre-sized step at a slab's edge.
 
 Every number of the file must be finite, the arena's maps must fit
-:data:`MAX_MAP_CELLS` cells of :data:`MAP_RES` m, and C_t must lie in (0, 1].
+:data:`~sos_mj.scenario.format.MAX_MAP_CELLS` cells of
+:data:`~sos_mj.scenario.format.MAP_RES` m, and C_t must lie in (0, 1].
 Included files and asset files (``<include file=…>``, meshes, heightfields,
 textures, skins) resolve against the scenario file's own folder, as MuJoCo's
 ``from_file`` does, from any working directory; they must be relative paths
 that stay inside that folder. Their contents travel with the :class:`Scenario`
-(``include`` and ``assets``), so a world composed from it needs no files.
+(``include`` and ``assets``), so a world composed from it needs no files, and
+:func:`load_scenario_text` loads such a scenario again from them alone (MuJoCo
+compiles it from strings, its files in an in-memory VFS).
 """
 
 from __future__ import annotations
@@ -37,30 +39,25 @@ from pathlib import Path, PurePosixPath, PureWindowsPath
 import mujoco
 import numpy as np
 
-from sos_mj.sim import groups, mud, paths, rosbot
-from sos_mj.sim.semantics import Footprint, MudPatch, ScenarioInfo
+from sos_mj.scenario.format import (
+    CT,
+    DEFAULT_CT,
+    FLOOR,
+    GOAL,
+    MUD,
+    OBSTACLE,
+    START,
+    SUPPORTED_GEOMS,
+    WATER,
+    ScenarioError,
+    check_map_budget,
+)
+from sos_mj.scenario.semantics import Footprint, MudPatch, ScenarioInfo
+from sos_mj.sim import paths, rosbot
 
-# Solver settings of every sos_mj world (documented in README, "Physics").
-TIMESTEP = 0.002  # s; divides the 0.1 s control period
-INTEGRATOR = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
-AIR_DENSITY = 1.225  # kg/m³, sea level
-AIR_VISCOSITY = 1.8e-5  # Pa·s
-
-DEFAULT_CT = 0.5  # C_t of a mud geom without a ct_<name> numeric
-SLAB = 0.0005  # m, half thickness of the mud and water slabs laid on the floor
-WALL_HEIGHT = 0.3  # m, arena boundary walls
-WALL_THICKNESS = 0.05  # m
-UAV_PERCH = 0.0425 + 0.068 + 0.04 + 0.0105  # m, Crazyflie body resting on the ROSbot's LiDAR
 RELIEF_TOLERANCE = 0.005  # m, largest variation of a heightfield floor under a mud or water patch
-
-# Memory budget of the arena's maps (occupancy, cost, truth rasters): at most this many
-# MAP_RES m cells (an arena of 100 m x 100 m); larger arenas are refused before any is made.
-MAP_RES = 0.1  # m, the missions' map resolution
-MAX_MAP_CELLS = 1_000_000
 MAX_EXTENT = 1e4  # m, farthest any geom or site may lie from the origin, and largest size
 MAX_FILE_BYTES = 64 * 2**20  # largest scenario, included or asset file read
-# geom types a scenario's obstacles, mud and water may have (the floor: plane or hfield)
-SUPPORTED_GEOMS = ("box", "cylinder", "capsule", "sphere", "ellipsoid")
 # attributes that hold names or file paths, never numbers ("inf" is a fine name)
 _TEXT_ATTRIBUTES = frozenset(
     {"name", "class", "childclass", "model", "prefix", "material", "texture", "mesh", "hfield"}
@@ -68,12 +65,7 @@ _TEXT_ATTRIBUTES = frozenset(
     | {"geom2", "tendon", "actuator", "target", "objname", "refname", "key", "content_type"}
 )
 
-# Collision bits: bit 0 the world and the UGV, bit 1 the UAV (contype 2, conaffinity 1).
-WORLD_CONTYPE, WORLD_CONAFFINITY = 1, 3
-
-
-class ScenarioError(ValueError):
-    """A scenario file that cannot be used; one line for the user, starting with the path."""
+__all__ = ["Ground", "Scenario", "ScenarioError", "load_scenario", "load_scenario_text"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -118,10 +110,53 @@ def load_scenario(path: str | Path) -> Scenario:
     if not path.is_file():
         raise ScenarioError(f"{path}: no such file")
     try:
-        text = _read_text(path)
+        text = _decode(_read_bytes(path))
+    except ScenarioError as err:
+        raise ScenarioError(f"{path}: {err}") from None
+    return _load(text, path, _Folder(path.parent))
+
+
+def load_scenario_text(
+    text: str,
+    name: str = "scenario",
+    *,
+    include: Mapping[str, bytes] | None = None,
+    assets: Mapping[str, bytes] | None = None,
+) -> Scenario:
+    """Check scenario text and make a :class:`Scenario` of it, with no file read or written.
+
+    ``name`` labels the errors (as the path does for a file) and names a model
+    without a ``model`` attribute (its stem). ``include`` holds the files its
+    ``<include>`` elements name (the name as written → UTF-8 bytes) and
+    ``assets`` its asset files (MuJoCo's key: the name under the
+    ``<compiler>`` folder → bytes), as :attr:`Scenario.include` and
+    :attr:`Scenario.assets` hold them; the same rules as for files beside a
+    scenario apply (relative names that stay inside the folder, every one
+    present). Text and files equal to a file's load to an equal Scenario (its
+    ``path`` aside) and the same compiled model. Raises ScenarioError with a
+    one-line reason starting with ``name``.
+    """
+    if not isinstance(text, str):
+        raise TypeError(f"text must be str, got {type(text).__name__}")
+    try:
+        try:
+            raw = text.encode("utf-8")
+        except UnicodeEncodeError as err:
+            raise ScenarioError(
+                f"text is not valid Unicode ({err.reason} at offset {err.start})"
+            ) from None
+        _check_size(len(raw), "text")
+        text = _decode(raw, "text")
+    except ScenarioError as err:
+        raise ScenarioError(f"{name}: {err}") from None
+    return _load(text, Path(name), _Memory(include or {}, assets or {}))
+
+
+def _load(text: str, path: Path, files: _Folder | _Memory) -> Scenario:
+    try:
         root = _parse(text)
         _check_numbers(root)
-        include, assets = _referenced_files(path.parent, root)
+        include, assets = _referenced_files(files, root)
     except ScenarioError as err:
         raise ScenarioError(f"{path}: {err}") from None
     try:
@@ -141,22 +176,24 @@ def load_scenario(path: str | Path) -> Scenario:
     return Scenario(path=path, info=info, xml=text, ground=ground, include=include, assets=assets)
 
 
+def _check_size(size: int, what: str) -> None:
+    if size > MAX_FILE_BYTES:
+        raise ScenarioError(
+            f"{what} is {size / 2**20:.0f} MiB, more than the limit of "
+            f"{MAX_FILE_BYTES // 2**20} MiB"
+        )
+
+
 def _read_bytes(path: Path, what: str = "file") -> bytes:
     try:
-        size = path.stat().st_size
-        if size > MAX_FILE_BYTES:
-            raise ScenarioError(
-                f"{what} is {size / 2**20:.0f} MiB, more than the limit of "
-                f"{MAX_FILE_BYTES // 2**20} MiB"
-            )
+        _check_size(path.stat().st_size, what)
         return path.read_bytes()
     except OSError as err:
         raise ScenarioError(f"cannot read {what}: {err.strerror or err}") from None
 
 
-def _read_text(path: Path, what: str = "file") -> str:
-    """The file as text; MuJoCo reads UTF-8 only, so anything else is refused."""
-    raw = _read_bytes(path, what)
+def _decode(raw: bytes, what: str = "file") -> str:
+    """The bytes as text; MuJoCo reads UTF-8 only, so anything else is refused."""
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as err:
@@ -217,22 +254,70 @@ _ASSET_FILES = {
 }
 
 
-def _inside(folder: Path, name: str, what: str) -> Path:
-    """``folder/name``, refusing absolute names and names that leave ``folder``."""
+def _relative(name: str, what: str) -> None:
+    """Refuse absolute names (POSIX or Windows)."""
     if (
         PurePosixPath(name).is_absolute()
         or PureWindowsPath(name).is_absolute()
         or (PureWindowsPath(name).drive)
     ):
         raise ScenarioError(f"{what} {name!r}: must be a path relative to the scenario's folder")
+
+
+def _inside(folder: Path, name: str, what: str) -> Path:
+    """``folder/name``, refusing absolute names and names that leave ``folder``."""
+    _relative(name, what)
     target = (folder / name).resolve()
     if not target.is_relative_to(folder.resolve()):
         raise ScenarioError(f"{what} {name!r}: leaves the scenario's folder")
     return target
 
 
-def _referenced_files(folder: Path, root: ET.Element) -> tuple[dict, dict]:
-    """The included files and asset files of a scenario, read from its folder."""
+class _Folder:
+    """The files beside a scenario file: included and asset files are read from its folder."""
+
+    def __init__(self, folder: Path):
+        self.folder = folder
+
+    def check(self, name: str, what: str) -> None:
+        _inside(self.folder, name, what)
+
+    def get(self, name: str, kind: str) -> bytes:
+        """The file ``name`` of ``kind`` (``include file``, ``mesh file``, …)."""
+        target = _inside(self.folder, name, kind)
+        if not target.is_file():
+            raise ScenarioError(f"{kind} {name!r}: not found beside the scenario")
+        return _read_bytes(target, f"{kind} {name!r}")
+
+
+class _Memory:
+    """The files given with scenario text (:func:`load_scenario_text`), under the keys
+    :class:`Scenario` keeps them by; names obey the rules of files beside a scenario."""
+
+    def __init__(self, include: Mapping[str, bytes], assets: Mapping[str, bytes]):
+        self.include, self.assets = dict(include), dict(assets)
+
+    def check(self, name: str, what: str) -> None:
+        _relative(name, what)
+        if posixpath.normpath(name.replace("\\", "/")).split("/")[0] == "..":
+            raise ScenarioError(f"{what} {name!r}: leaves the scenario's folder")
+
+    def get(self, name: str, kind: str) -> bytes:
+        """The file ``name`` of ``kind`` (``include file``, ``mesh file``, …)."""
+        self.check(name, kind)
+        given = self.include if kind == "include file" else self.assets
+        if name not in given:
+            which = "included" if given is self.include else "asset"
+            raise ScenarioError(f"{kind} {name!r}: not among the {which} files given with the text")
+        content = given[name]
+        if not isinstance(content, bytes):
+            raise ScenarioError(f"{kind} {name!r}: given as {type(content).__name__}, not bytes")
+        _check_size(len(content), f"{kind} {name!r}")
+        return content
+
+
+def _referenced_files(files: _Folder | _Memory, root: ET.Element) -> tuple[dict, dict]:
+    """The included files and asset files of a scenario, read from ``files``."""
     include: dict[str, bytes] = {}
     trees = [root]
     pending = [root]
@@ -242,12 +327,10 @@ def _referenced_files(folder: Path, root: ET.Element) -> tuple[dict, dict]:
             name = elem.get("file")
             if name is None or name in include:
                 continue
-            target = _inside(folder, name, "include file")
-            if not target.is_file():
-                raise ScenarioError(f"include file {name!r}: not found beside the scenario")
-            text = _read_text(target, f"include file {name!r}")
+            what = f"include file {name!r}"
+            text = _decode(files.get(name, "include file"), what)
             include[name] = text.encode("utf-8")
-            sub = _parse(text, f"include file {name!r}")
+            sub = _parse(text, what)
             _check_numbers(sub)
             trees.append(sub)
             pending.append(sub)
@@ -260,7 +343,7 @@ def _referenced_files(folder: Path, root: ET.Element) -> tuple[dict, dict]:
             for key in dirs:
                 value = comp.get(key, asset_dir)
                 if value is not None:
-                    _inside(folder, value or ".", f"compiler {key}")
+                    files.check(value or ".", f"compiler {key}")
                     dirs[key] = value
     assets: dict[str, bytes] = {}
     for tree in trees:
@@ -270,12 +353,9 @@ def _referenced_files(folder: Path, root: ET.Element) -> tuple[dict, dict]:
                     name = elem.get(attr)
                     if not name:
                         continue
-                    _inside(folder, name, f"{tag} file")  # the name alone must stay inside too
+                    files.check(name, f"{tag} file")  # the name alone must stay inside too
                     key = posixpath.join(dirs[dir_key], name) if dirs[dir_key] else name
-                    target = _inside(folder, key, f"{tag} file")
-                    if not target.is_file():
-                        raise ScenarioError(f"{tag} file {key!r}: not found beside the scenario")
-                    assets[key] = _read_bytes(target, f"{tag} file {key!r}")
+                    assets[key] = files.get(key, f"{tag} file")
     return include, assets
 
 
@@ -336,39 +416,28 @@ def _check_model_finite(model: mujoco.MjModel) -> None:
             raise ScenarioError(f"numeric {num.name}: holds a non-finite number")
 
 
-def check_map_budget(width: float, depth: float) -> None:
-    """Refuse an arena (m) whose maps of MAP_RES m cells would exceed MAX_MAP_CELLS."""
-    cells = (width / MAP_RES) * (depth / MAP_RES)  # floats: an absurd size cannot overflow
-    if not cells <= MAX_MAP_CELLS:
-        side = math.sqrt(MAX_MAP_CELLS) * MAP_RES
-        raise ScenarioError(
-            f"arena {width:g} x {depth:g} m needs {cells:.3g} map cells of {MAP_RES:g} m, more "
-            f"than the limit of {MAX_MAP_CELLS:,} cells (an arena of {side:g} x {side:g} m)"
-        )
-
-
 def _extract_info(model: mujoco.MjModel, default_name: str) -> ScenarioInfo:
     data = mujoco.MjData(model)
     mujoco.mj_kinematics(model, data)
     name = model.names[: model.names.index(b"\0")].decode() or default_name
     bounds = _arena_bounds(model, data)
-    start, goal = _site_xy(model, data, "start"), _site_xy(model, data, "goal")
-    start_yaw = _yaw_of_xmat(data.site("start").xmat)
+    start, goal = _site_xy(model, data, START), _site_xy(model, data, GOAL)
+    start_yaw = _yaw_of_xmat(data.site(START).xmat)
     cts = _ct_numerics(model)
     obstacles, muds, waters = [], [], []
     for gid in range(model.ngeom):
         gname = model.geom(gid).name
-        if gname == "floor":
+        if gname == FLOOR:
             continue
-        if gname.startswith("mud"):
+        if gname.startswith(MUD):
             ct = cts.pop(gname, DEFAULT_CT)
             muds.append(MudPatch(_footprint(model, data, gid), ct))
-        elif gname.startswith("water"):
+        elif gname.startswith(WATER):
             waters.append(_footprint(model, data, gid))
-        elif gname.startswith("obstacle") or _collides(model, gid):
+        elif gname.startswith(OBSTACLE) or _collides(model, gid):
             obstacles.append(_footprint(model, data, gid))
     if cts:
-        raise ScenarioError(f"numeric ct_{next(iter(cts))} names no mud geom")
+        raise ScenarioError(f"numeric {CT}{next(iter(cts))} names no mud geom")
     return ScenarioInfo(
         name=name,
         bounds=bounds,
@@ -381,14 +450,14 @@ def _extract_info(model: mujoco.MjModel, default_name: str) -> ScenarioInfo:
 
 
 def _arena_bounds(model, data) -> tuple[float, float, float, float]:
-    if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "floor") < 0:
+    if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, FLOOR) < 0:
         raise ScenarioError("missing geom 'floor'")
-    floor = data.geom("floor")
-    gtype = model.geom("floor").type[0]
+    floor = data.geom(FLOOR)
+    gtype = model.geom(FLOOR).type[0]
     if gtype == mujoco.mjtGeom.mjGEOM_PLANE:
-        hx, hy = model.geom("floor").size[:2]
+        hx, hy = model.geom(FLOOR).size[:2]
     elif gtype == mujoco.mjtGeom.mjGEOM_HFIELD:
-        hx, hy = model.hfield_size[model.geom("floor").dataid[0]][:2]
+        hx, hy = model.hfield_size[model.geom(FLOOR).dataid[0]][:2]
     else:
         raise ScenarioError("geom 'floor' must be a plane or an hfield")
     if hx <= 0 or hy <= 0:
@@ -416,14 +485,14 @@ def _ct_numerics(model) -> dict[str, float]:
     cts = {}
     for nid in range(model.nnumeric):
         num = model.numeric(nid)
-        if not num.name.startswith("ct_"):
+        if not num.name.startswith(CT):
             continue
         if len(num.data) != 1:
             raise ScenarioError(f"numeric {num.name} must hold one value")
         ct = float(num.data[0])
         if not 0.0 < ct <= 1.0:
             raise ScenarioError(f"numeric {num.name}: C_t = {ct:g} is outside (0, 1]")
-        cts[num.name[3:]] = ct
+        cts[num.name[len(CT) :]] = ct
     return cts
 
 
@@ -499,7 +568,7 @@ def _check_info(info: ScenarioInfo) -> None:
 def _ground(model: mujoco.MjModel, info: ScenarioInfo) -> Ground:
     data = mujoco.MjData(model)
     mujoco.mj_kinematics(model, data)
-    fid = model.geom("floor").id
+    fid = model.geom(FLOOR).id
     patches = [p.footprint for p in info.mud] + list(info.water)
     if model.geom_type[fid] == mujoco.mjtGeom.mjGEOM_PLANE:
         z = float(data.geom_xpos[fid][2])
@@ -574,224 +643,3 @@ def _ugv_contacts_xy() -> tuple[tuple[float, float], ...]:
         for g in range(model.ngeom)
         if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_SPHERE and _collides(model, g)
     )
-
-
-# ---------------------------------------------------------------------------------------------
-# World composition
-
-
-@dataclasses.dataclass(frozen=True)
-class WorldOptions:
-    """Choices for composing a world from a scenario."""
-
-    with_uav: bool = True  # attach the Crazyflie (particle worlds leave it out)
-    walls: bool = True  # add the arena's boundary walls
-
-
-def build_world(scenario: Scenario, options: WorldOptions = WorldOptions()) -> mujoco.MjSpec:
-    """The full simulated world of a scenario, as an uncompiled MjSpec."""
-    spec = scenario.spec()
-    info = scenario.info
-    _set_options(spec)
-    _add_assets(spec)
-    ground = scenario.ground
-    _style_scenario_geoms(spec, info, ground)
-    if options.walls:
-        _add_walls(spec, info)
-    _add_lights_and_cameras(spec, info, ground)
-    lift = _start_lift(info, ground)
-    _attach_rosbot(spec, info, lift)
-    if options.with_uav:
-        _attach_crazyflie(spec, info, lift)
-    return spec
-
-
-def compile_world(scenario: Scenario, options: WorldOptions = WorldOptions()) -> mujoco.MjModel:
-    return build_world(scenario, options).compile()
-
-
-def _set_options(spec: mujoco.MjSpec) -> None:
-    opt = spec.option
-    opt.timestep = TIMESTEP
-    opt.integrator = INTEGRATOR
-    opt.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
-    opt.solver = mujoco.mjtSolver.mjSOL_NEWTON
-    opt.iterations = 50
-    opt.tolerance = 1e-10
-    opt.density = AIR_DENSITY
-    opt.viscosity = AIR_VISCOSITY
-    spec.visual.global_.offwidth = 1920
-    spec.visual.global_.offheight = 1080
-    spec.visual.quality.shadowsize = 2048
-    spec.visual.headlight.ambient = [0.35, 0.35, 0.35]
-    spec.visual.headlight.diffuse = [0.5, 0.5, 0.5]
-    spec.visual.headlight.specular = [0.0, 0.0, 0.0]
-
-
-def _add_assets(spec: mujoco.MjSpec) -> None:
-    spec.add_texture(
-        name="sos_sky",
-        type=mujoco.mjtTexture.mjTEXTURE_SKYBOX,
-        builtin=mujoco.mjtBuiltin.mjBUILTIN_GRADIENT,
-        rgb1=[0.55, 0.70, 0.90],
-        rgb2=[0.15, 0.20, 0.30],
-        width=256,
-        height=1536,
-    )
-    spec.add_texture(
-        name="sos_floor_tex",
-        type=mujoco.mjtTexture.mjTEXTURE_2D,
-        builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER,
-        rgb1=[0.78, 0.76, 0.70],
-        rgb2=[0.72, 0.70, 0.64],
-        width=256,
-        height=256,
-    )
-    floor = spec.add_material(name="sos_floor", texrepeat=[1, 1], texuniform=True)
-    floor.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = "sos_floor_tex"
-    spec.add_material(name="sos_obstacle", rgba=[0.30, 0.30, 0.32, 1])
-    # earth-brown mud speckled with clods, 0.5 m per texture tile
-    spec.add_texture(
-        name="sos_mud_tex",
-        type=mujoco.mjtTexture.mjTEXTURE_2D,
-        builtin=mujoco.mjtBuiltin.mjBUILTIN_FLAT,
-        mark=mujoco.mjtMark.mjMARK_RANDOM,
-        random=0.3,
-        rgb1=[0.66, 0.47, 0.29],
-        markrgb=[0.42, 0.28, 0.16],
-        width=24,
-        height=24,
-    )
-    mud_mat = spec.add_material(name="sos_mud", texrepeat=[2, 2], texuniform=True)
-    mud_mat.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = "sos_mud_tex"
-    spec.add_material(name="sos_water", rgba=[0.12, 0.42, 0.95, 0.55], specular=0.6, shininess=0.8)
-    spec.add_material(name="sos_goal", rgba=[0.10, 0.80, 0.20, 0.6])
-
-
-def _style_scenario_geoms(spec: mujoco.MjSpec, info: ScenarioInfo, ground: Ground) -> None:
-    mud_ct = {p.footprint.name: p.ct for p in info.mud}
-    water = {w.name for w in info.water}
-    obstacles = {o.name for o in info.obstacles}
-    for geom in spec.geoms:
-        if geom.name == "floor":
-            mud.style(mud.FLOOR, geom)
-            geom.group = groups.FLOOR
-            geom.material = "sos_floor"
-        elif geom.name in mud_ct:
-            _flatten(geom, ground.slabs[geom.name])
-            mud.style(mud.contact_for(mud_ct[geom.name]), geom)
-            geom.group = groups.TERRAIN
-            geom.material = "sos_mud"
-            # paler for milder mud, so a video shows C_t at a glance (tints the texture)
-            shade = 0.6 + 0.4 * mud_ct[geom.name]
-            geom.rgba = [shade, shade, shade, 1]
-        elif geom.name in water:
-            _flatten(geom, ground.slabs[geom.name])
-            geom.group, geom.contype, geom.conaffinity = groups.TERRAIN, 0, 0
-            geom.material = "sos_water"
-        elif geom.name in obstacles:
-            geom.group, geom.contype, geom.conaffinity = (
-                groups.OBSTACLE,
-                WORLD_CONTYPE,
-                WORLD_CONAFFINITY,
-            )
-            geom.material = geom.material or "sos_obstacle"
-
-
-def _flatten(geom, base: float) -> None:
-    """Lay a mud or water geom on the floor (its bottom at ``base``) as a thin slab the wheels
-    roll onto."""
-    geom.pos = [geom.pos[0], geom.pos[1], base + SLAB]
-    if geom.type == mujoco.mjtGeom.mjGEOM_BOX:
-        geom.size = [geom.size[0], geom.size[1], SLAB]
-    elif geom.type == mujoco.mjtGeom.mjGEOM_CYLINDER:
-        geom.size = [geom.size[0], SLAB, 0]
-    elif geom.type in (mujoco.mjtGeom.mjGEOM_SPHERE, mujoco.mjtGeom.mjGEOM_ELLIPSOID):
-        rx = geom.size[0]
-        ry = geom.size[1] if geom.type == mujoco.mjtGeom.mjGEOM_ELLIPSOID else rx
-        geom.type = mujoco.mjtGeom.mjGEOM_ELLIPSOID
-        geom.size = [rx, ry, SLAB]
-
-
-def _add_walls(spec: mujoco.MjSpec, info: ScenarioInfo) -> None:
-    x0, x1, y0, y1 = info.bounds
-    t, h = WALL_THICKNESS, WALL_HEIGHT
-    cx, cy = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
-    hx, hy = 0.5 * (x1 - x0) + 2 * t, 0.5 * (y1 - y0)
-    walls = {
-        "boundary_north": ([cx, y1 + t, h], [hx, t, h]),
-        "boundary_south": ([cx, y0 - t, h], [hx, t, h]),
-        "boundary_east": ([x1 + t, cy, h], [t, hy, h]),
-        "boundary_west": ([x0 - t, cy, h], [t, hy, h]),
-    }
-    for name, (pos, size) in walls.items():
-        spec.worldbody.add_geom(
-            name=name,
-            type=mujoco.mjtGeom.mjGEOM_BOX,
-            pos=pos,
-            size=size,
-            group=groups.OBSTACLE,
-            contype=WORLD_CONTYPE,
-            conaffinity=WORLD_CONAFFINITY,
-            material="sos_obstacle",
-            rgba=[0.45, 0.45, 0.48, 1],
-        )
-
-
-def _add_lights_and_cameras(spec: mujoco.MjSpec, info: ScenarioInfo, ground: Ground) -> None:
-    x0, x1, y0, y1 = info.bounds
-    cx, cy = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
-    spec.worldbody.add_light(
-        name="sun",
-        pos=[cx, cy, 10],
-        dir=[0.2, 0.3, -1],
-        type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL,
-        diffuse=[0.6, 0.6, 0.6],
-        castshadow=False,
-    )
-    # top-down: fit the arena (with walls) in a 4:3 frame
-    fovy = 45.0
-    aspect = 4.0 / 3.0
-    half_w, half_d = 0.5 * (x1 - x0) + 0.2, 0.5 * (y1 - y0) + 0.2
-    tan = math.tan(math.radians(fovy / 2))
-    height = max(half_d / tan, half_w / (aspect * tan))
-    spec.worldbody.add_camera(name="overview", pos=[cx, cy, height], quat=[1, 0, 0, 0], fovy=fovy)
-    spec.worldbody.add_site(
-        name="goal_marker",
-        type=mujoco.mjtGeom.mjGEOM_CYLINDER,
-        pos=[*info.goal, ground.goal + 0.002],
-        size=[0.2, 0.002, 0],
-        material="sos_goal",
-        group=groups.ROBOT_VISUAL,
-    )
-
-
-def _start_lift(info: ScenarioInfo, ground: Ground) -> float:
-    """Height (m) of the ground the robots start on: the floor, or a mud slab's top."""
-    start = np.array(info.start[:2])
-    lift = ground.start
-    for patch in info.mud:
-        if patch.footprint.contains(start):
-            lift = max(lift, ground.slabs[patch.footprint.name] + 2 * SLAB)
-    return lift
-
-
-def _attach_rosbot(spec: mujoco.MjSpec, info: ScenarioInfo, lift: float) -> None:
-    robot = mujoco.MjSpec.from_file(str(paths.ROSBOT_XML))
-    x, y, yaw = info.start
-    frame = spec.worldbody.add_frame(pos=[x, y, lift], quat=_yaw_quat(yaw))
-    body = frame.attach_body(robot.body("base"), "rosbot/", "")
-    # chase camera: behind and above, looking along the robot's heading
-    body.add_camera(name="chase", pos=[-1.8, 0, 1.0], xyaxes=[0, -1, 0, 0.252, 0, 0.968], fovy=60)
-
-
-def _attach_crazyflie(spec: mujoco.MjSpec, info: ScenarioInfo, lift: float) -> None:
-    quad = mujoco.MjSpec.from_file(str(paths.CRAZYFLIE_XML))
-    x, y, yaw = info.start
-    # the Crazyflie model's body sits 0.1 m above its frame
-    frame = spec.worldbody.add_frame(pos=[x, y, lift + UAV_PERCH - 0.1], quat=_yaw_quat(yaw))
-    frame.attach_body(quad.body("body"), "crazyflie/", "")
-
-
-def _yaw_quat(yaw: float) -> list[float]:
-    return [math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)]

@@ -1,6 +1,6 @@
 """Semantic description of a scenario: what is where, in plain numpy terms.
 
-The scenario loader (:mod:`sos_mj.sim.scenario`) produces a :class:`ScenarioInfo`
+The scenario loader (:mod:`sos_mj.scenario.load`) produces a :class:`ScenarioInfo`
 from the MJCF file; mapping rasterises it as ground truth and tests compare maps
 against it. Nothing here imports MuJoCo.
 

@@ -48,10 +48,10 @@ from typing import Literal
 import mujoco
 import numpy as np
 
+from sos_mj.scenario.semantics import ScenarioInfo
 from sos_mj.sensing.geometry import surface_normals
 from sos_mj.sensing.lidar import LidarParams
 from sos_mj.sensing.terrain import CAMERA_GROUPS, UNSEEN, GeomClasses, Terrain, group_mask
-from sos_mj.sim.semantics import ScenarioInfo
 
 log = logging.getLogger(__name__)
 

@@ -13,8 +13,8 @@ import enum
 import mujoco
 import numpy as np
 
+from sos_mj.scenario.semantics import ScenarioInfo
 from sos_mj.sim import groups
-from sos_mj.sim.semantics import ScenarioInfo
 
 UNSEEN = -1  # class of a geom the camera must never report (robot geoms)
 

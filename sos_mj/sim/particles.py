@@ -33,8 +33,9 @@ import numpy as np
 from mujoco import batch as mjbatch
 from scipy import ndimage
 
-from sos_mj.sim import groups, mud, rosbot, scenario
-from sos_mj.sim.semantics import ScenarioInfo
+from sos_mj.scenario import compose
+from sos_mj.scenario.semantics import ScenarioInfo
+from sos_mj.sim import mud, rosbot
 from sos_mj.sim.world import WHEELS, SimulationDiverged
 
 log = logging.getLogger(__name__)
@@ -225,19 +226,17 @@ def _belief_model(info: ScenarioInfo, grid: Grid, params: ParticleParams) -> muj
     arena = ScenarioInfo(name="belief", bounds=info.bounds, start=info.start, goal=info.goal)
     spec = mujoco.MjSpec()
     spec.modelname = "belief"
-    scenario._set_options(spec)
+    compose.set_options(spec)
     spec.option.timestep = params.timestep
-    scenario._add_assets(spec)
+    compose.add_assets(spec)
     floor = spec.worldbody.add_geom(
         name="floor",
         type=mujoco.mjtGeom.mjGEOM_PLANE,
         size=[0.5 * (x1 - x0), 0.5 * (y1 - y0), 0.1],
         pos=[0.5 * (x0 + x1), 0.5 * (y0 + y1), 0],
-        group=groups.FLOOR,
-        material="sos_floor",
     )
-    mud.style(mud.FLOOR, floor)
-    scenario._add_walls(spec, arena)
+    compose.style_floor(floor)
+    compose.add_walls(spec, arena)
     ny, nx = grid.shape
     half = (0.5 * nx * grid.res, 0.5 * ny * grid.res)
     spec.add_hfield(
@@ -247,17 +246,14 @@ def _belief_model(info: ScenarioInfo, grid: Grid, params: ParticleParams) -> muj
         size=[half[0], half[1], OBSTACLE_HEIGHT, 0.01],
         userdata=np.zeros((2 * ny + 1) * (2 * nx + 1)).tolist(),
     )
-    spec.worldbody.add_geom(
+    belief = spec.worldbody.add_geom(
         name="belief_obstacles",
         type=mujoco.mjtGeom.mjGEOM_HFIELD,
         hfieldname="belief_obstacles",
         pos=[grid.origin[0] + half[0], grid.origin[1] + half[1], -SUNK],
-        group=groups.OBSTACLE,
-        contype=scenario.WORLD_CONTYPE,
-        conaffinity=scenario.WORLD_CONAFFINITY,
-        material="sos_obstacle",
     )
-    scenario._attach_rosbot(spec, arena, lift=0.0)  # reseed() puts it where the UGV is
+    compose.style_obstacle(belief)
+    compose.attach_rosbot(spec, arena, lift=0.0)  # reseed() puts it where the UGV is
     for w in WHEELS:
         spec.joint(f"rosbot/wheel_{w}_joint").armature = params.wheel_armature
     return spec.compile()

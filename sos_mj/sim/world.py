@@ -17,8 +17,10 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from sos_mj.sim import quadrotor, rosbot, scenario
-from sos_mj.sim.semantics import ScenarioInfo
+from sos_mj.scenario.compose import WorldOptions, compile_world
+from sos_mj.scenario.load import Scenario, load_scenario
+from sos_mj.scenario.semantics import ScenarioInfo
+from sos_mj.sim import quadrotor, rosbot
 
 log = logging.getLogger(__name__)
 
@@ -41,14 +43,14 @@ class World:
 
     def __init__(
         self,
-        scen: scenario.Scenario,
+        scen: Scenario,
         with_uav: bool = True,
         control_period: float = CONTROL_PERIOD,
         limits: rosbot.DriveLimits = rosbot.DriveLimits(),
     ):
         self.scenario = scen
         self.info: ScenarioInfo = scen.info
-        self.model = scenario.compile_world(scen, scenario.WorldOptions(with_uav=with_uav))
+        self.model = compile_world(scen, WorldOptions(with_uav=with_uav))
         self.data = mujoco.MjData(self.model)
         self.substeps = _substeps(control_period, self.model.opt.timestep)
         self.control_period = control_period
@@ -64,7 +66,7 @@ class World:
 
     @classmethod
     def from_file(cls, path: str | Path, **kwargs) -> World:
-        return cls(scenario.load_scenario(path), **kwargs)
+        return cls(load_scenario(path), **kwargs)
 
     # --- state --------------------------------------------------------------------------
 

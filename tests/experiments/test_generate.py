@@ -23,7 +23,7 @@ from sos_mj.experiments.generate import (
     safe_path,
     write_scenario,
 )
-from sos_mj.sim.scenario import load_scenario
+from sos_mj.scenario.load import load_scenario
 
 SEEDS = range(30)
 

@@ -10,7 +10,7 @@ from scipy import stats as scipy_stats
 
 from sos_mj.experiments import plots
 from sos_mj.mission.runner import Event
-from sos_mj.sim.scenario import load_scenario
+from sos_mj.scenario.load import load_scenario
 
 PNG = b"\x89PNG\r\n\x1a\n"
 PDF = b"%PDF"

@@ -14,7 +14,8 @@ import pytest  # noqa: E402
 
 from sos_mj.experiments.survey import ambiguous_cells, lawnmower, run_survey, save_png  # noqa: E402
 from sos_mj.mapping.truth import grid_spec_for  # noqa: E402
-from sos_mj.sim import paths, scenario  # noqa: E402
+from sos_mj.scenario.load import load_scenario  # noqa: E402
+from sos_mj.sim import paths  # noqa: E402
 
 SHIPPED = ["fig1_blocked.xml", "fig9_hazard_mud.xml", "water_in_mud.xml"]
 
@@ -87,7 +88,7 @@ def test_cells_whose_centre_lies_on_an_outline_are_ambiguous(tmp_path):
         '<geom name="obstacle_wall" type="box" pos="0 0 0.3" size="0.15 1.0 0.3"/>'
         "</worldbody></mujoco>"
     )
-    info = scenario.load_scenario(path).info
+    info = load_scenario(path).info
     spec = grid_spec_for(info)
     ambiguous = ambiguous_cells(info, spec)
     xy = spec.cell_to_world(np.argwhere(ambiguous))

@@ -17,8 +17,9 @@ from sos_mj.interop.tap import UAV_TOPICS, UGV_TOPICS, MissionTap
 from sos_mj.mapping.grid import Terrain
 from sos_mj.mission.runner import MissionConfig
 from sos_mj.mission.uav_explore import UavExplore
+from sos_mj.scenario.load import load_scenario
 from sos_mj.sensing.lidar import Lidar, LidarParams
-from sos_mj.sim import rosbot, scenario
+from sos_mj.sim import rosbot
 from sos_mj.sim.world import World
 
 # the UAV maps a route round the wall while the UGV waits, then hands it over; over a lossy
@@ -221,7 +222,7 @@ def test_a_noise_free_scan_equals_a_fresh_lidar_cast_from_the_logged_pose(small,
     result, written, _ = interop_record.run_with_topics(small, "ugv_alone", 0, config, bag=out)
     assert written == [out] and result.outcome == "reached"
     odom = {round(t, 6): m for _, t, m in read_bag(out, ["/ugv/odom"])}
-    world = World(scenario.load_scenario(small), with_uav=False)
+    world = World(load_scenario(small), with_uav=False)
     lidar = Lidar(world.model, LidarParams())
     checked = 0
     for _, t, m in read_bag(out, ["/ugv/scan"]):

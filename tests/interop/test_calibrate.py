@@ -11,7 +11,7 @@ from sos_mj.interop import messages as msg
 from sos_mj.interop.bag import BagWriter, read_bag
 from sos_mj.interop.calibrate import calibrate
 from sos_mj.interop.record import run_with_topics
-from sos_mj.sim import scenario
+from sos_mj.scenario.load import load_scenario
 
 # three bands across the arena, each wider than the robot drives in a window or two, and
 # one small patch off the route that the log never crosses
@@ -66,7 +66,7 @@ def test_cli_recovers_each_ct_within_5_percent(recorded, capsys):
         fit = report["ct"][name]
         assert fit["value"] == pytest.approx(ct, rel=0.05), name
         assert fit["low"] <= fit["value"] <= fit["high"] and fit["windows"] >= 2
-    fitted = scenario.load_scenario(out / "unknown_calibrated.xml")
+    fitted = load_scenario(out / "unknown_calibrated.xml")
     cts = {p.footprint.name: p.ct for p in fitted.info.mud}
     for name, ct in truth.items():
         assert cts[name] == pytest.approx(ct, rel=0.05)
@@ -80,7 +80,7 @@ def test_a_real_robots_odom_frame_log_calibrates_the_same(recorded, tmp_path):
     """A ROSbot 2R's bag (Husarion's names): /odometry/filtered in its ``odom`` frame (origin
     at the start), /cmd_vel, /scan."""
     folder, bag, truth = recorded
-    unknown = scenario.load_scenario(_bands(tmp_path, "unknown", **UNKNOWN))
+    unknown = load_scenario(_bands(tmp_path, "unknown", **UNKNOWN))
     sx, sy, syaw = unknown.info.start
     real = tmp_path / "rosbot.mcap"
     writer = BagWriter(real)
@@ -148,7 +148,7 @@ def test_round_trips_over_the_range(tmp_path, strategy, cts, seed):
     scene = _bands(tmp_path, "truth", **cts)
     bag = tmp_path / "run.mcap"
     run_with_topics(scene, strategy, seed, bag=bag)
-    cal = calibrate(bag, scenario.load_scenario(_bands(tmp_path, "unknown", **UNKNOWN)))
+    cal = calibrate(bag, load_scenario(_bands(tmp_path, "unknown", **UNKNOWN)))
     assert {p.name for p in cal.patches} == {"mud_a", "mud_b", "mud_c"}
     for p in cal.patches:
         assert p.value == pytest.approx(cts[p.name[-1]], rel=0.05), p

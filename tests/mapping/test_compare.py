@@ -11,7 +11,7 @@ from sos_mj.mapping.compare import compare, survey
 from sos_mj.mapping.grid import OccupancyMap, Terrain
 from sos_mj.mapping.truth import arena_mask, grid_spec_for, rasterise
 from sos_mj.planning.grid import GridSpec
-from sos_mj.sim.semantics import Footprint, MudPatch, ScenarioInfo
+from sos_mj.scenario.semantics import Footprint, MudPatch, ScenarioInfo
 
 
 def _info() -> ScenarioInfo:

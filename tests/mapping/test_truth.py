@@ -7,7 +7,7 @@ import pytest
 
 from sos_mj.mapping.grid import FREE, OCCUPIED, Terrain
 from sos_mj.mapping.truth import arena_mask, grid_spec_for, rasterise
-from sos_mj.sim.semantics import Footprint, MudPatch, ScenarioInfo
+from sos_mj.scenario.semantics import Footprint, MudPatch, ScenarioInfo
 
 
 def _info() -> ScenarioInfo:
@@ -89,8 +89,8 @@ def test_truth_raster_is_fully_observed_and_matches_cell_centre_tests():
 
 def test_water_wins_over_mud_in_the_truth():
     from sos_mj.mapping.truth import cell_centres, terrain_truth
+    from sos_mj.scenario.load import load_scenario
     from sos_mj.sim import paths
-    from sos_mj.sim.scenario import load_scenario
 
     info = load_scenario(paths.SCENARIOS / "water_in_mud.xml").info
     spec = grid_spec_for(info)

@@ -8,7 +8,8 @@ import pytest
 from sos_mj.mission import runner
 from sos_mj.mission.proposed import Proposed
 from sos_mj.mission.uav_explore import UavExplore
-from sos_mj.sim import paths, scenario
+from sos_mj.scenario.load import load_scenario
+from sos_mj.sim import paths
 from sos_mj.sim.world import World
 
 # who may read the world: the runner, the UAV's body (its sensors and flight command),
@@ -34,7 +35,7 @@ class WatchedWorld(World):
 def test_strategies_never_read_the_world(monkeypatch, strategy):
     monkeypatch.setattr(runner, "World", WatchedWorld)
     WatchedWorld.reads_from = set()
-    scen = scenario.load_scenario(paths.SCENARIOS / "fig1_blocked.xml")
+    scen = load_scenario(paths.SCENARIOS / "fig1_blocked.xml")
     result = runner.run(scen, strategy(), 0, runner.MissionConfig(timeout_s=12.0))
     assert result.outcome == "timeout"  # ran on, the UAV flying, mapping and talking
     assert "sos_mj.mission.bodies" in WatchedWorld.reads_from  # the proxy was the world
@@ -51,7 +52,7 @@ def test_the_watch_catches_a_strategy_that_reads_the_world(monkeypatch):
             world = ctx.uav._world  # reaching round the body
             peeked["pose"] = world.ugv_pose()
 
-    scen = scenario.load_scenario(paths.SCENARIOS / "fig1_blocked.xml")
+    scen = load_scenario(paths.SCENARIOS / "fig1_blocked.xml")
     with pytest.raises(AssertionError, match="read World.ugv_pose"):
         runner.run(scen, Peeking(), 0, runner.MissionConfig(timeout_s=1.0))
     assert not peeked

@@ -10,9 +10,9 @@ from sos_mj.experiments.run import RunError, run_mission, write_json
 from sos_mj.mapping.truth import grid_spec_for
 from sos_mj.mission.runner import OUTCOMES, MissionConfig, run
 from sos_mj.mission.strategies import FixedRoute, Ideal, IdealParams, UgvAlone
+from sos_mj.scenario.load import load_scenario
 from sos_mj.sensing.lidar import LidarParams
 from sos_mj.sim import paths
-from sos_mj.sim.scenario import load_scenario
 
 CRUISE = MissionConfig().ugv.cruise_speed
 SHIPPED = sorted(paths.SCENARIOS.glob("*.xml"))

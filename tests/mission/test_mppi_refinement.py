@@ -7,7 +7,8 @@ from sos_mj.agents.ugv import UgvParams
 from sos_mj.mapping.truth import grid_spec_for, rasterise
 from sos_mj.mission.refinement import MppiRefiner
 from sos_mj.planning import astar, mppi, smoothing
-from sos_mj.sim import paths, rosbot, scenario
+from sos_mj.scenario.load import load_scenario
+from sos_mj.sim import paths, rosbot
 from sos_mj.sim.particles import ParticleParams
 from sos_mj.sim.world import World
 
@@ -24,7 +25,7 @@ def entered_water(trajectories, hazard_mask, spec) -> np.ndarray:
 @pytest.fixture(scope="module")
 def near_the_pool():
     """fig9: the UGV 1.5 m before A*'s raw route first passes within 0.5 m of water."""
-    scen = scenario.load_scenario(paths.SCENARIOS / "fig9_hazard_mud.xml")
+    scen = load_scenario(paths.SCENARIOS / "fig9_hazard_mud.xml")
     spec = grid_spec_for(scen.info)
     truth = rasterise(scen.info, spec)  # the UAV has mapped everything
     # raw A*: water impassable (eq. 3 on the robot's position), obstacles inflated

@@ -7,7 +7,8 @@ from sos_mj.experiments.run import run_mission
 from sos_mj.mapping.truth import grid_spec_for, rasterise
 from sos_mj.mission.prediction import ParticlePredictor
 from sos_mj.planning.clusters import cluster_particles, n_clusters
-from sos_mj.sim import paths, scenario
+from sos_mj.scenario.load import load_scenario
+from sos_mj.sim import paths
 from sos_mj.sim.world import World
 
 DELTA_C = 1.0  # m, δ_c
@@ -15,7 +16,7 @@ DELTA_C = 1.0  # m, δ_c
 
 def predictor_at_start(path, seed=0):
     """A predictor whose belief is the whole truth, seeded from the UGV at its start."""
-    scen = scenario.load_scenario(path)
+    scen = load_scenario(path)
     spec = grid_spec_for(scen.info)
     truth = rasterise(scen.info, spec)
     pred = ParticlePredictor(scen.info, spec, rng=np.random.default_rng(seed))

@@ -8,7 +8,8 @@ from sos_mj.mission import runner
 from sos_mj.mission.proposed import Proposed
 from sos_mj.mission.radio import Radio, RadioParams
 from sos_mj.mission.uav_explore import UavExplore
-from sos_mj.sim import paths, scenario
+from sos_mj.scenario.load import load_scenario
+from sos_mj.sim import paths
 
 
 def _msg(t=0.0):
@@ -16,7 +17,7 @@ def _msg(t=0.0):
 
 
 def mission(name, strategy, seed=0):
-    scen = scenario.load_scenario(paths.SCENARIOS / f"{name}.xml")
+    scen = load_scenario(paths.SCENARIOS / f"{name}.xml")
     return runner.run(scen, strategy, seed), strategy
 
 
@@ -169,7 +170,7 @@ def test_radio_loss_outside_0_1_is_refused(loss):
 def test_a_radio_that_loses_everything_leaves_the_ugv_as_ugv_alone_leaves_it():
     from sos_mj.mission.strategies import UgvAlone
 
-    scen = scenario.load_scenario(paths.SCENARIOS / "fig10_hazard.xml")
+    scen = load_scenario(paths.SCENARIOS / "fig10_hazard.xml")
     alone = runner.run(scen, UgvAlone(), 0)
     deaf = runner.run(scen, Proposed(), 0, runner.MissionConfig(radio_loss=1.0))
     assert (deaf.outcome, deaf.mission_time_s) == (alone.outcome, alone.mission_time_s)
@@ -184,7 +185,7 @@ def test_proposed_stays_dry_when_most_messages_are_lost():
     # fig10: the pool lies across the straight line; the rendezvous that saves the UGV has to
     # get through a radio that loses 80 % of the messages
     config = runner.MissionConfig(radio_loss=0.8)
-    scen = scenario.load_scenario(paths.SCENARIOS / "fig10_hazard.xml")
+    scen = load_scenario(paths.SCENARIOS / "fig10_hazard.xml")
     strategy = Proposed()
     result = runner.run(scen, strategy, 0, config)
     assert result.outcome == "reached" and result.hazard_entries == 0, result.summary()
@@ -201,7 +202,7 @@ def test_a_uav_lost_early_leaves_the_ugv_to_finish_on_its_own():
     # sweep below does every shipped scenario, fig1's dead end included)
     config = runner.MissionConfig(uav_fail_at=2.0)
     for strategy in (Proposed(), UavExplore()):  # UAV Explore's UGV must stop waiting
-        scen = scenario.load_scenario(paths.SCENARIOS / "suite" / "env01_open_field.xml")
+        scen = load_scenario(paths.SCENARIOS / "suite" / "env01_open_field.xml")
         result = runner.run(scen, strategy, 0, config)
         assert result.outcome == "reached" and result.hazard_entries == 0, result.summary()
         lost = [e for e in result.events if e.kind == "uav_lost"]
@@ -219,7 +220,7 @@ SHIPPED = sorted(paths.SCENARIOS.glob("*.xml")) + sorted(paths.SCENARIOS.glob("s
 @pytest.mark.slow
 @pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.stem)
 def test_proposed_never_enters_water_with_radio_loss_over_10_seeds(path):
-    scen = scenario.load_scenario(path)
+    scen = load_scenario(path)
     config = runner.MissionConfig(radio_loss=0.3)
     for seed in range(10):
         result = runner.run(scen, Proposed(), seed, config)
@@ -232,7 +233,7 @@ def test_proposed_never_enters_water_with_radio_loss_over_10_seeds(path):
 def test_with_a_lost_uav_the_ugv_reaches_wherever_ugv_alone_does(path, fail_at):
     from sos_mj.mission.strategies import UgvAlone
 
-    scen = scenario.load_scenario(path)
+    scen = load_scenario(path)
     if runner.run(scen, UgvAlone(), 0).outcome != "reached":
         pytest.skip("UGV Alone does not reach the goal here")
     result = runner.run(scen, Proposed(), 0, runner.MissionConfig(uav_fail_at=fail_at))

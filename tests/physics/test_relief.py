@@ -11,7 +11,9 @@ import numpy as np
 import pytest
 
 from sos_mj.experiments.generate import MAX_SLOPE_DEG, generate_scenario, safe_path
-from sos_mj.sim import scenario
+from sos_mj.scenario.compose import SLAB, WorldOptions, compile_world
+from sos_mj.scenario.format import ScenarioError
+from sos_mj.scenario.load import Ground, Scenario, load_scenario
 from sos_mj.sim.quadrotor import Setpoint
 from sos_mj.sim.world import WHEELS, SimulationDiverged, World
 from tests.physics.helpers import drive, speed_over
@@ -24,10 +26,10 @@ def _generated(seed: int, **options) -> str:
     return generate_scenario(seed, relief=RELIEF, **options)
 
 
-def _load(tmp_path, text: str, name: str = "relief") -> scenario.Scenario:
+def _load(tmp_path, text: str, name: str = "relief") -> Scenario:
     path = tmp_path / f"{name}.xml"
     path.write_text(text)
-    return scenario.load_scenario(path)
+    return load_scenario(path)
 
 
 def _hfield_scene(height, half=(8.0, 3.0), cell=0.1, features: str = "", custom: str = "") -> str:
@@ -171,7 +173,7 @@ def test_generated_relief_is_deterministic_gentle_and_valid(tmp_path, seed):
 
 
 @pytest.fixture(scope="module")
-def relief_mud(tmp_path_factory) -> tuple[float, scenario.Scenario, World]:
+def relief_mud(tmp_path_factory) -> tuple[float, Scenario, World]:
     """(speed ratio, scenario, world after the drive) of a C_t 0.5 strip on a raised plateau."""
     custom = '<numeric name="ct_mud_strip" data="0.5"/>'
     text = _hfield_scene(_ramp_to_plateau(-8.0), features=MUD_STRIP, custom=custom)
@@ -216,7 +218,7 @@ def test_water_on_relief_makes_no_force_and_the_hazard_fires_within_one_period(t
     )
     world = World(_load(tmp_path, text), with_uav=False)
     water = world.model.geom("water_pool").id
-    assert world.model.geom_pos[water][2] == pytest.approx(0.035 + scenario.SLAB, abs=1e-4)
+    assert world.model.geom_pos[water][2] == pytest.approx(0.035 + SLAB, abs=1e-4)
     front_half, edge = 0.0985, -1.0
     first_entry = None
     while world.time < 16.0:
@@ -241,7 +243,7 @@ def test_mud_on_uneven_floor_is_refused_in_one_line(tmp_path):
         lambda x, y: 0.02 * (1 + np.sin(x)),
         features='<geom name="mud_hill" type="cylinder" pos="0 0 0.003" size="1 0.003"/>',
     )
-    with pytest.raises(scenario.ScenarioError) as err:
+    with pytest.raises(ScenarioError) as err:
         _load(tmp_path, text)
     message = str(err.value)
     assert "\n" not in message and message.startswith(str(tmp_path))
@@ -254,10 +256,10 @@ def test_plane_floor_keeps_its_slabs_and_start_height(make_scenario):
         '<site name="goal" pos="2 0 0"/>'
         '<geom name="mud_a" type="box" pos="0 0 0.004" size="0.5 0.5 0.004"/>'
     )
-    assert scen.ground == scenario.Ground(slabs={"mud_a": 0.0})
-    model = scenario.compile_world(scen, scenario.WorldOptions(with_uav=False))
-    assert model.geom("mud_a").pos[2] == scenario.SLAB
-    assert model.body("rosbot/base").pos[2] == pytest.approx(0.0425 + 2 * scenario.SLAB)
+    assert scen.ground == Ground(slabs={"mud_a": 0.0})
+    model = compile_world(scen, WorldOptions(with_uav=False))
+    assert model.geom("mud_a").pos[2] == SLAB
+    assert model.body("rosbot/base").pos[2] == pytest.approx(0.0425 + 2 * SLAB)
 
 
 def test_diverged_relief_world_still_raises(tmp_path):
@@ -273,5 +275,5 @@ def test_shipped_relief_demo_is_the_generators_text_under_its_own_comment():
     shipped = (paths.SCENARIOS / "relief_demo.xml").read_text()
     text = generate_scenario(7, relief=0.05, name="relief_demo")
     assert shipped.split("-->\n", 1)[1] == text.split("-->\n", 1)[1]
-    scen = scenario.load_scenario(paths.SCENARIOS / "relief_demo.xml")
+    scen = load_scenario(paths.SCENARIOS / "relief_demo.xml")
     assert scen.info.mud and scen.info.water

@@ -6,7 +6,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from sos_mj.sim import paths, scenario
+from sos_mj.scenario.load import Scenario, load_scenario
+from sos_mj.sim import paths
 from sos_mj.sim.quadrotor import Setpoint
 from sos_mj.sim.world import SimulationDiverged, World
 
@@ -47,7 +48,7 @@ def test_scenario_world_steps_10_s_of_random_controls_without_warnings(path: Pat
     assert world.time == pytest.approx(10.0)
 
 
-def run_seeded(scen: scenario.Scenario, seed: int) -> np.ndarray:
+def run_seeded(scen: Scenario, seed: int) -> np.ndarray:
     world = World(scen)
     rng = np.random.default_rng(seed)
     world.command_uav(Setpoint(z=1.5, xy=(0.0, 0.0)))
@@ -58,7 +59,7 @@ def run_seeded(scen: scenario.Scenario, seed: int) -> np.ndarray:
 
 
 def test_same_seed_and_controls_give_bit_identical_state_after_10_s():
-    scen = scenario.load_scenario(paths.SCENARIOS / "fig1_blocked.xml")
+    scen = load_scenario(paths.SCENARIOS / "fig1_blocked.xml")
     first, second = run_seeded(scen, 7), run_seeded(scen, 7)
     assert first.tobytes() == second.tobytes()
     assert run_seeded(scen, 8).tobytes() != first.tobytes()

@@ -9,7 +9,7 @@ choose_backend()
 import mujoco  # noqa: E402
 import pytest  # noqa: E402
 
-from sos_mj.sim import scenario  # noqa: E402
+from sos_mj.scenario.load import Scenario, load_scenario  # noqa: E402
 
 # Water, two mud patches of different C_t, a yawed wall and a post, in a 16 x 10 m arena.
 HAZARD_WORLDBODY = """
@@ -65,5 +65,5 @@ def backend() -> str:
     return "ray" if egl_reason() else "render"
 
 
-def load(path) -> scenario.Scenario:
-    return scenario.load_scenario(path)
+def load(path) -> Scenario:
+    return load_scenario(path)

@@ -8,11 +8,12 @@ import pytest
 
 from sos_mj.mapping.grid import OccupancyMap
 from sos_mj.mapping.truth import grid_spec_for
+from sos_mj.scenario.compose import compile_world
 from sos_mj.sensing import camera as camera_mod
 from sos_mj.sensing.camera import CameraParams, DownCamera, RenderUnavailable
 from sos_mj.sensing.geometry import surface_normals
 from sos_mj.sensing.terrain import Terrain
-from sos_mj.sim import paths, scenario
+from sos_mj.sim import paths
 
 from .conftest import egl_reason, load
 
@@ -24,7 +25,7 @@ EMPTY = (
 
 def _world(path):
     scen = load(path)
-    model = scenario.compile_world(scen)
+    model = compile_world(scen)
     return scen.info, model, mujoco.MjData(model)
 
 

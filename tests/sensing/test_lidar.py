@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 from mujoco import batch as mjbatch
 
+from sos_mj.scenario.compose import compile_world
 from sos_mj.sensing.lidar import BatchLidar, Lidar, LidarParams
-from sos_mj.sim import groups, scenario
+from sos_mj.sim import groups
 
 from .conftest import load
 
@@ -112,7 +113,7 @@ def test_water_mud_and_floor_give_no_returns(write_scenario):
     )
     scen = load(path)
     assert len(scen.info.water) == 2 and len(scen.info.mud) == 2
-    model = scenario.compile_world(scen)
+    model = compile_world(scen)
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
     scan = Lidar(model).scan(data)
@@ -128,7 +129,7 @@ def test_the_uav_hovering_in_the_beam_plane_is_not_seen(write_scenario):
         '<geom name="floor" type="plane" size="4 4 0.1"/>'
         '<site name="start" pos="0 0 0"/><site name="goal" pos="3 3 0"/>'
     )
-    model = scenario.compile_world(load(path))
+    model = compile_world(load(path))
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
     origin = data.site("rosbot/lidar").xpos.copy()

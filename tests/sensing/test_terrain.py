@@ -5,9 +5,10 @@ from __future__ import annotations
 import numpy as np
 
 from sos_mj.mapping.grid import Terrain as MapTerrain
+from sos_mj.scenario.compose import compile_world
 from sos_mj.sensing.rate import Throttle
 from sos_mj.sensing.terrain import UNSEEN, GeomClasses, Terrain
-from sos_mj.sim import groups, scenario
+from sos_mj.sim import groups
 
 from .conftest import load
 
@@ -18,7 +19,7 @@ def test_terrain_codes_equal_the_mapping_codes():
 
 def test_geom_lookup_classifies_by_group_and_scenario_names(hazard_path):
     scen = load(hazard_path)
-    model = scenario.compile_world(scen)
+    model = compile_world(scen)
     lookup = GeomClasses.build(model, scen.info)
     by_name = {
         model.geom(g).name: (int(lookup.classes[g]), lookup.ct[g]) for g in range(model.ngeom)

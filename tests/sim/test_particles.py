@@ -6,7 +6,8 @@ import pytest
 
 from sos_mj.experiments import fidelity
 from sos_mj.mapping.truth import grid_spec_for, rasterise
-from sos_mj.sim import paths, scenario
+from sos_mj.scenario.load import load_scenario
+from sos_mj.sim import paths
 from sos_mj.sim.particles import ParticleEngine, ParticleParams
 from sos_mj.sim.world import World
 
@@ -26,7 +27,7 @@ def engine_for(scen, **overrides):
 def field(tmp_path_factory):
     path = tmp_path_factory.mktemp("s") / "field.xml"
     path.write_text(f'<mujoco model="field"><worldbody>{OPEN_FIELD}</worldbody></mujoco>')
-    return scenario.load_scenario(path)
+    return load_scenario(path)
 
 
 def run_both(scen, engine, seconds=5.0, control=None):
@@ -61,7 +62,7 @@ def test_noisy_particle_mean_tracks_the_full_world_within_5_cm_after_5_s(field):
 
 
 def test_mapped_obstacles_rise_from_the_heightfield_and_stop_particles():
-    scen = scenario.load_scenario(paths.SCENARIOS / "fig1_blocked.xml")
+    scen = load_scenario(paths.SCENARIOS / "fig1_blocked.xml")
     engine = engine_for(scen, n_particles=8)
     truth = rasterise(scen.info, grid_spec_for(scen.info))
     engine.set_belief(truth.occupancy == 1, truth.ct)
@@ -81,7 +82,7 @@ def test_mapped_obstacles_rise_from_the_heightfield_and_stop_particles():
 def test_particles_on_mapped_mud_slow_to_its_ct(tmp_path):
     path = tmp_path / "mudfield.xml"
     path.write_text(f'<mujoco model="mudfield"><worldbody>{OPEN_FIELD}</worldbody></mujoco>')
-    scen = scenario.load_scenario(path)
+    scen = load_scenario(path)
     engine = engine_for(scen, n_particles=4, sigma_v=0, sigma_omega=0)
     spec = grid_spec_for(scen.info)
     ct = np.ones(spec.shape)

@@ -1,18 +1,14 @@
 """Scenario loading: files resolve beside the scenario, maps fit a budget, numbers are finite."""
 
 import shutil
+from pathlib import Path
 
 import pytest
 
-from sos_mj.sim import scenario
-from sos_mj.sim.scenario import (
-    MAP_RES,
-    MAX_MAP_CELLS,
-    ScenarioError,
-    check_map_budget,
-    compile_world,
-    load_scenario,
-)
+from sos_mj.scenario import load
+from sos_mj.scenario.compose import compile_world
+from sos_mj.scenario.format import MAP_RES, MAX_MAP_CELLS, ScenarioError, check_map_budget
+from sos_mj.scenario.load import load_scenario, load_scenario_text
 from tests.test_cli import BAD
 
 INCLUDE = BAD.parent / "include"
@@ -109,8 +105,52 @@ def test_names_that_read_as_numbers_are_still_names(make_scenario):
 
 
 def test_an_oversized_file_is_refused_before_it_is_read(tmp_path, monkeypatch):
-    monkeypatch.setattr(scenario, "MAX_FILE_BYTES", 100)
+    monkeypatch.setattr(load, "MAX_FILE_BYTES", 100)
     path = tmp_path / "big.xml"
     path.write_text("<mujoco>" + " " * 200 + "</mujoco>")
     with pytest.raises(ScenarioError, match="more than the limit"):
         load_scenario(path)
+
+
+def _model_bytes(model) -> bytes:
+    import mujoco
+    import numpy as np
+
+    buf = np.zeros(mujoco.mj_sizeModel(model), dtype=np.uint8)
+    mujoco.mj_saveModel(model, None, buf)
+    return buf.tobytes()
+
+
+SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
+
+
+@pytest.mark.parametrize(
+    "path",
+    [
+        INCLUDE / "crates_on_hfield.xml",
+        SCENARIOS / "fig10_hazard.xml",
+        SCENARIOS / "relief_demo.xml",
+    ],
+    ids=lambda p: p.name,
+)
+def test_text_with_its_files_loads_as_the_file_does(path):
+    scen = load_scenario(path)
+    again = load_scenario_text(scen.xml, path.name, include=scen.include, assets=scen.assets)
+    assert again.info == scen.info and again.ground == scen.ground
+    assert dict(again.include) == dict(scen.include) and dict(again.assets) == dict(scen.assets)
+    assert _model_bytes(compile_world(again)) == _model_bytes(compile_world(scen))
+
+
+def test_text_names_missing_and_escaping_files_and_its_own_label():
+    scen = load_scenario(INCLUDE / "crates_on_hfield.xml")
+    with pytest.raises(ScenarioError, match=r"^mine\.xml: include file 'parts/crates.xml': not"):
+        load_scenario_text(scen.xml, "mine.xml", assets=scen.assets)
+    with pytest.raises(ScenarioError, match=r"hfield file 'parts/flat.bin': not among the asset"):
+        load_scenario_text(scen.xml, "mine.xml", include=scen.include)
+    escaping = scen.xml.replace('file="parts/crates.xml"', 'file="../crates.xml"')
+    with pytest.raises(ScenarioError, match="leaves the scenario's folder"):
+        load_scenario_text(escaping, "mine.xml", include={"../crates.xml": b"<mujoco/>"})
+    with pytest.raises(ScenarioError, match=r"^x: malformed XML"):
+        load_scenario_text("<mujoco>", "x")
+    with pytest.raises(ScenarioError, match="NUL"):
+        load_scenario_text("<mujoco/>\0", "x")
