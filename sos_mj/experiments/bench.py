@@ -36,7 +36,6 @@ import io
 import logging
 import math
 import signal
-import tempfile
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from multiprocessing import get_context
@@ -50,7 +49,7 @@ from sos_mj.files import write_text_atomic
 from sos_mj.mission.runner import MissionConfig, run
 from sos_mj.mission.strategies import STRATEGIES
 from sos_mj.scenario.format import ScenarioError
-from sos_mj.scenario.load import load_scenario
+from sos_mj.scenario.load import load_scenario, load_scenario_text
 from sos_mj.sim import paths
 
 log = logging.getLogger(__name__)
@@ -249,13 +248,9 @@ def run_task(task: Task) -> dict:
 
 
 def _run_task(task: Task) -> dict:
-    with tempfile.TemporaryDirectory(prefix="sos-mj-bench-") as tmp:
-        path = Path(tmp) / task.file_name
-        path.write_text(task.xml, encoding="utf-8")
-        for name, content in task.include + task.assets:  # names checked inside the folder
-            (Path(tmp) / name).parent.mkdir(parents=True, exist_ok=True)
-            (Path(tmp) / name).write_bytes(content)
-        scen = load_scenario(path)
+    scen = load_scenario_text(
+        task.xml, task.file_name, include=dict(task.include), assets=dict(task.assets)
+    )
     result = run(scen, STRATEGIES[task.strategy](), task.seed, task.config or MissionConfig())
     record = result.to_json_dict()
     return {c: record.get(c, "") for c in COLUMNS}
@@ -263,7 +258,7 @@ def _run_task(task: Task) -> dict:
 
 def _ignore_sigint() -> None:
     """Worker initialiser: Ctrl-C is the parent's to handle (no traceback from every worker);
-    the parent stops a worker with SIGTERM, which unwinds it (its temporary folder removed)."""
+    the parent stops a worker with SIGTERM, which unwinds it."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, _exit_quietly)
 

@@ -2,6 +2,7 @@
 
 import csv
 import shutil
+from pathlib import Path
 
 import pytest
 
@@ -253,3 +254,23 @@ def test_a_suite_of_garbage_is_a_summary_of_errors_and_one_error_line(tmp_path, 
         "(byte 0xff at offset 1): save it as UTF-8)"
     ]
     assert "## Errors (2 runs)" in (tmp_path / "o" / "summary.md").read_text()
+
+
+def test_a_task_loads_its_scenario_and_files_from_memory(tmp_path, monkeypatch):
+    """A worker needs no files: the scenario text, its include and its heightfield travel in
+    the task, and nothing is written to load them."""
+    include = Path(__file__).resolve().parents[1] / "data" / "include"
+    shutil.copytree(include, tmp_path / "src")
+    tasks, failed = bench.plan_tasks([tmp_path / "src" / "crates_on_hfield.xml"], ["ugv_alone"], 1)
+    assert not failed and tasks[0].include and tasks[0].assets
+    shutil.rmtree(tmp_path / "src")
+    monkeypatch.chdir(tmp_path)
+
+    def no_files(*args, **kwargs):
+        raise AssertionError("a task wrote a file to load its scenario")
+
+    monkeypatch.setattr("tempfile.TemporaryDirectory", no_files)
+    monkeypatch.setattr("pathlib.Path.write_bytes", no_files)
+    monkeypatch.setattr("pathlib.Path.write_text", no_files)
+    row = bench._run_task(tasks[0])
+    assert row["outcome"] != bench.ERROR and row["scenario"] == tasks[0].scenario
