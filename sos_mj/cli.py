@@ -66,7 +66,8 @@ def _cmd_validate(args: argparse.Namespace) -> int:
 
 
 def _cmd_generate(args: argparse.Namespace) -> int:
-    from sos_mj.experiments.generate import GenerationError, generate_scenario, write_scenario
+    from sos_mj.experiments.generate import generate_scenario
+    from sos_mj.scenario.generate import GenerationError, write_scenario
     from sos_mj.scenario.load import load_scenario
 
     out = _output(args.output)
@@ -595,7 +596,7 @@ def _size(text: str) -> tuple[float, float]:
 
 
 def _relief(text: str) -> float:
-    from sos_mj.experiments.generate import MAX_RELIEF
+    from sos_mj.scenario.generate import MAX_RELIEF
 
     value = _number(text)
     if not 0.0 <= value <= MAX_RELIEF:

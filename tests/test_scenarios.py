@@ -9,9 +9,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sos_mj.experiments.generate import CLEARANCE, safe_cost_map, safe_path
+from sos_mj.experiments.safe_route import safe_cost_map, safe_path
 from sos_mj.planning.astar import plan
 from sos_mj.scenario.compose import WorldOptions, compile_world
+from sos_mj.scenario.generate import CLEARANCE
 from sos_mj.scenario.load import load_scenario
 from sos_mj.sim import rosbot
 

@@ -26,11 +26,14 @@ around it, and blended back to the relief over :data:`PLATEAU_BLEND` m. No
 slope exceeds :data:`MAX_SLOPE_DEG`°. The layout is the one the same seed gives
 on a plane; only the floor changes.
 
-A draw is kept only if it loads with :func:`~sos_mj.sim.scenario.load_scenario`
-and :func:`safe_path` finds a route from start to goal with :data:`CLEARANCE`
-m of room (a corridor at least :data:`GAP` m wide) that never enters water.
-Otherwise the layout is drawn again from the same generator, up to
-``max_attempts`` times, and then :class:`GenerationError` is raised.
+A draw is kept only if it loads (:func:`~sos_mj.scenario.load.load_scenario_text`,
+in memory) and the route check it is given finds a route from start to goal with
+:data:`CLEARANCE` m of room (a corridor at least :data:`GAP` m wide) that never
+enters water: the check is injected, since it plans on the ground truth, above
+this package (:func:`sos_mj.experiments.safe_route.safe_path`, wired in by
+:mod:`sos_mj.experiments.generate`). Otherwise the layout is drawn again from the
+same generator, up to ``max_attempts`` times, and then :class:`GenerationError`
+is raised.
 """
 
 from __future__ import annotations
@@ -39,19 +42,16 @@ import dataclasses
 import math
 import os
 import re
-import tempfile
+from collections.abc import Callable
 from pathlib import Path
 from typing import Literal
 
 import numpy as np
 
 from sos_mj.files import write_text_atomic
-from sos_mj.mapping.truth import cell_centres, grid_spec_for, rasterise
-from sos_mj.planning.astar import GridPath, plan
 from sos_mj.scenario.format import ScenarioError, check_map_budget
-from sos_mj.scenario.load import load_scenario
+from sos_mj.scenario.load import load_scenario_text
 from sos_mj.scenario.semantics import ScenarioInfo
-from sos_mj.sim import rosbot
 
 GAP = 0.8  # m, narrowest corridor a generated scenario relies on
 # m, room kept on each side of the guaranteed route: half the gap, plus half a
@@ -71,7 +71,6 @@ MAX_ATTEMPTS = 200  # layouts tried before giving up
 FEATURE_DENSITY = 0.2  # per m²
 MAX_FEATURES = 40
 PLACE_TRIES = 60  # positions tried for one feature before the layout is drawn again
-SAFE_RES = 0.1  # m, truth raster resolution of the safe-route check
 MAX_RELIEF = 0.1  # m, largest peak-to-peak relief accepted
 RELIEF_CELL = 0.2  # m, heightfield grid spacing (about)
 RELIEF_WAVES = 4  # sinusoids summed into the relief
@@ -83,43 +82,12 @@ MAX_SLOPE_DEG = 5.0  # steepest slope of generated relief
 RELIEF_TRIES = 20  # reliefs drawn for one layout before the layout is drawn again
 
 ShapeKind = Literal["box", "cylinder"]
+# the route check a draw must pass: (its semantics, the room needed, m) -> has a route
+RouteCheck = Callable[[ScenarioInfo, float], bool]
 
 
 class GenerationError(RuntimeError):
     """No valid scenario was found for the seed and options; the message is one line."""
-
-
-# ---------------------------------------------------------------------------------------------
-# Safe route on the ground truth
-
-
-def safe_cost_map(info: ScenarioInfo, clearance: float = rosbot.RADIUS, res: float = SAFE_RES):
-    """Truth raster of ``info`` and its cost map for a UGV that needs ``clearance`` m of room.
-
-    Returns ``(spec, cost)``: cost per metre (ny, nx), inf on obstacles and
-    water grown by ``clearance`` and on the cells within ``clearance`` of the
-    arena's edge (its walls); 1/C_t elsewhere.
-    """
-    spec = grid_spec_for(info, res)
-    truth = rasterise(info, spec)
-    cost = truth.cost_map(inflate=clearance, water_impassable=True, water_inflate=clearance)
-    cost[~info.in_bounds(cell_centres(spec), pad=clearance)] = np.inf
-    return spec, cost
-
-
-def safe_path(
-    info: ScenarioInfo, clearance: float = rosbot.RADIUS, res: float = SAFE_RES
-) -> GridPath | None:
-    """Least-cost route start→goal on the truth that keeps ``clearance`` m from obstacles,
-    water and walls, or None when there is none.
-
-    The ends may snap to a passable cell up to one cell diagonal away (a start
-    exactly ``clearance`` from an obstacle sits on an inflated cell).
-    """
-    spec, cost = safe_cost_map(info, clearance, res)
-    return plan(
-        cost, spec, np.asarray(info.start[:2]), np.asarray(info.goal), snap_radius=res * 1.5
-    )
 
 
 # ---------------------------------------------------------------------------------------------
@@ -410,11 +378,8 @@ def _draw_relief(
 
 
 def _load_text(text: str, name: str) -> ScenarioInfo:
-    """Check MJCF text with the scenario loader (which reads files) and return its semantics."""
-    with tempfile.TemporaryDirectory(prefix="sos_mj_generate_") as tmp:
-        path = Path(tmp) / f"{name}.xml"
-        path.write_text(text, encoding="utf-8")
-        return load_scenario(path).info
+    """Check MJCF text with the scenario loader, in memory, and return its semantics."""
+    return load_scenario_text(text, f"{name}.xml").info
 
 
 # ---------------------------------------------------------------------------------------------
@@ -431,20 +396,25 @@ def generate_scenario(
     name: str | None = None,
     max_attempts: int = MAX_ATTEMPTS,
     relief: float = 0.0,
+    route: RouteCheck,
 ) -> str:
-    """MJCF text of a random scenario drawn from ``seed``.
+    """MJCF text of a random scenario drawn from ``seed``, whose route ``route`` accepts.
 
     size: arena (width along x, depth along y), m, at least :data:`MIN_SIZE`, its maps
-    within :data:`~sos_mj.sim.scenario.MAX_MAP_CELLS`.
+    within :data:`~sos_mj.scenario.format.MAX_MAP_CELLS`.
     n_obstacles, n_mud, n_water: how many geoms of each class.
     name: the model name (default ``random_<seed>``).
     max_attempts: layouts drawn before :class:`GenerationError` is raised.
     relief: peak-to-peak height (m, 0 to :data:`MAX_RELIEF`) of a heightfield floor;
     0 (the default) gives the plane floor.
 
-    The text always loads with :func:`~sos_mj.sim.scenario.load_scenario` and
-    always has a :func:`safe_path` with :data:`CLEARANCE` m of room. Raises
-    ValueError for bad arguments.
+    route: the check a draw must pass, called as ``route(info, CLEARANCE)``; the
+    command line's generator (:func:`sos_mj.experiments.generate.generate_scenario`)
+    gives the ground-truth A* of :func:`sos_mj.experiments.safe_route.safe_path`.
+
+    The text always loads with :func:`~sos_mj.scenario.load.load_scenario` and
+    ``route`` accepts it with :data:`CLEARANCE` m of room. Raises ValueError for
+    bad arguments.
     """
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
@@ -486,6 +456,7 @@ def generate_scenario(
         + (f", name={name!r})" if name else ")")
     )
     header = (
+        # the public entry point the call above names (the shipped suite's files say so too)
         f"Random scenario from sos_mj.experiments.generate:\n{call}\n"
         f"Start near the west end facing the goal near the east end; a route at least "
         f"{GAP:g} m wide avoids all water."
@@ -507,7 +478,7 @@ def generate_scenario(
             info = _load_text(text, model)
         except ScenarioError:
             continue
-        if safe_path(info, clearance=CLEARANCE) is None:
+        if not route(info, CLEARANCE):
             continue
         if not relief:
             return text

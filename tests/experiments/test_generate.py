@@ -13,14 +13,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sos_mj.experiments.generate import (
+from sos_mj.experiments.generate import generate_scenario
+from sos_mj.experiments.safe_route import safe_path
+from sos_mj.scenario.generate import (
     CLEARANCE,
     CT_RANGE,
     KEEP_OUT,
     MUD_KEEP_OUT,
     GenerationError,
-    generate_scenario,
-    safe_path,
     write_scenario,
 )
 from sos_mj.scenario.load import load_scenario
@@ -260,7 +260,7 @@ def test_cli_generate_relief(tmp_path, capsys):
     ],
 )
 def test_too_many_geoms_for_the_arena_are_refused_at_once(size, counts, limit):
-    from sos_mj.experiments.generate import FEATURE_DENSITY, MAX_FEATURES
+    from sos_mj.scenario.generate import FEATURE_DENSITY, MAX_FEATURES
 
     assert limit == min(MAX_FEATURES, int(FEATURE_DENSITY * size[0] * size[1]))
     with pytest.raises(ValueError, match=f"too many for a .* arena: at most {limit} "):
@@ -281,3 +281,22 @@ def test_write_scenario_never_replaces_what_is_not_a_regular_file(tmp_path):
     with pytest.raises(OutputError, match="is a FIFO"):
         write_scenario(_text(0), tmp_path / "pipe.xml")
     assert [p.name for p in tmp_path.iterdir()] == ["pipe.xml"]
+
+
+def test_the_package_generator_keeps_only_draws_its_route_check_accepts(monkeypatch):
+    from sos_mj.scenario import generate
+
+    def no_files(*args, **kwargs):
+        raise AssertionError("the generator wrote a file to check a draw")
+
+    monkeypatch.setattr("tempfile.TemporaryDirectory", no_files)
+    seen = []
+
+    def route(info, clearance):
+        seen.append((info.name, clearance))
+        return len(seen) >= 2  # refuse the first loadable draw
+
+    generate.generate_scenario(3, route=route)
+    assert seen[0] == ("random_3", CLEARANCE) and len(seen) == 2
+    with pytest.raises(GenerationError, match="no valid scenario for seed 3 after 5 attempts"):
+        generate.generate_scenario(3, max_attempts=5, route=lambda info, clearance: False)

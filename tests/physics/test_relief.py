@@ -10,9 +10,11 @@ import mujoco
 import numpy as np
 import pytest
 
-from sos_mj.experiments.generate import MAX_SLOPE_DEG, generate_scenario, safe_path
+from sos_mj.experiments.generate import generate_scenario
+from sos_mj.experiments.safe_route import safe_path
 from sos_mj.scenario.compose import SLAB, WorldOptions, compile_world
 from sos_mj.scenario.format import ScenarioError
+from sos_mj.scenario.generate import MAX_SLOPE_DEG
 from sos_mj.scenario.load import Ground, Scenario, load_scenario
 from sos_mj.sim.quadrotor import Setpoint
 from sos_mj.sim.world import WHEELS, SimulationDiverged, World
