@@ -183,7 +183,7 @@ def test_run_checks_its_outputs_before_the_mission(option, make, pattern, tmp_pa
     target = tmp_path / "target"
     make(target)
     before = sorted(p.name for p in tmp_path.iterdir())
-    scen = paths.SCENARIOS / "fig10_hazard.xml"
+    scen = paths.SCENARIOS / "fig1_blocked.xml"  # a mission far longer than the wait
     assert cli.main(["run", str(scen), "--strategy", "proposed", option, str(target)]) == 2
     _one_error_line(capsys, pattern)
     assert sorted(p.name for p in tmp_path.iterdir()) == before
@@ -278,7 +278,7 @@ def test_a_full_disk_is_one_error_line_and_leaves_nothing(tmp_path):
 
 def test_survey_png_on_a_full_disk_leaves_no_empty_file(tmp_path):
     out, png = tmp_path / "s.json", tmp_path / "s.png"
-    scen = paths.SCENARIOS / "fig10_hazard.xml"
+    scen = paths.SCENARIOS / "fig1_blocked.xml"  # a mission far longer than the wait
     proc = _cli(
         ["survey", str(scen), "--backend", "ray", "--json", str(out), "--png", str(png)],
         preexec_fn=_limited_file_size(20_000),
@@ -318,7 +318,7 @@ def test_ctrl_c_during_a_mission_is_one_line_and_exit_130(tmp_path):
 
     t0 = time.monotonic()
     out = tmp_path / "r.json"
-    scen = paths.SCENARIOS / "fig10_hazard.xml"
+    scen = paths.SCENARIOS / "fig1_blocked.xml"  # a mission far longer than the wait
     code, err = _interrupt(
         ["run", str(scen), "--strategy", "proposed", "--json", str(out)],
         lambda: time.monotonic() > t0 + 4,
@@ -346,7 +346,9 @@ def test_ctrl_c_during_a_campaign_keeps_the_finished_rows(tmp_path):
         "interrupted: out/results.csv keeps the finished runs; run again to resume"
     )
     rows = results.read_text().splitlines()
-    assert 2 <= len(rows) < 9 and all(r.count(",") == 11 for r in rows)  # 12 columns
+    from sos_mj.experiments.bench import COLUMNS
+
+    assert 2 <= len(rows) < 9 and all(r.count(",") == len(COLUMNS) - 1 for r in rows)
     assert not (tmp_path / "out" / "summary.md").exists()
 
 
