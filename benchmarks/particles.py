@@ -3,8 +3,9 @@
     python benchmarks/particles.py [--json OUT]
 
 1. Particle engine steps/s ÷ raw ``mujoco.rollout`` steps/s on the same belief
-   model, batch (64) and threads (2): the cost of closed-loop stepping through
-   ``mujoco.batch`` (target ≥ 0.9).
+   model, batch (64) and threads (2), under the same wheel targets (those the engine's
+   noisy closed loop applied, replayed open loop): the cost of closed-loop stepping
+   through ``mujoco.batch`` (target ≥ 0.9).
 2. One MPPI refinement, 256 samples × 2 s horizon, on particle rollouts, against a raw
    ``mujoco.rollout`` of the same 256 × 2 s on the world's UGV model (the 2 ms fidelity
    model, same threads; target ≤ 0.15).
@@ -54,22 +55,30 @@ def engine_and_state():
     spec = grid_spec_for(scen.info)
     truth = rasterise(scen.info, spec)
     engine = ParticleEngine(scen.info, spec, ParticleParams(n_particles=N, nthread=THREADS))
-    engine.set_belief(truth.occupancy == 1, truth.ct)
+    # fig1's obstacles, and floor everywhere: the raw rollout below runs one model for all
+    # particles, so the engine's particles must all stand on the same ground
+    engine.set_belief(truth.occupancy == 1, np.ones_like(truth.ct))
     world = World(scen, with_uav=False)
     return engine, *world.ugv_state()
 
 
-def particle_steps_per_second(engine, qpos, qvel) -> float:
+def particle_steps_per_second(engine, qpos, qvel) -> tuple[float, np.ndarray]:
+    """The engine's closed loop (a straight drive, with eq. 8's noise on every command);
+    returns steps/s and the wheel targets it applied, (N, PERIODS, nu)."""
     engine.reseed(qpos, qvel, np.zeros(2))
     straight = lambda p: (np.full(len(p), 0.5), np.zeros(len(p)))  # noqa: E731
+    applied = []
     start = time.perf_counter()
     for _ in range(PERIODS):
         engine.advance(straight)
+        applied.append(engine._ctrl.copy())
     steps = N * PERIODS * engine._substeps
-    return steps / (time.perf_counter() - start)
+    return steps / (time.perf_counter() - start), np.stack(applied, axis=1)
 
 
-def rollout_steps_per_second(engine, qpos, qvel) -> float:
+def rollout_steps_per_second(engine, qpos, qvel, applied: np.ndarray) -> float:
+    """Raw ``mujoco.rollout`` of the same N × PERIODS periods under the same wheel targets
+    (held over each period's substeps): the same physics without the closed loop."""
     model = engine.model
     data = [mujoco.MjData(model) for _ in range(THREADS)]
     d = mujoco.MjData(model)
@@ -78,7 +87,8 @@ def rollout_steps_per_second(engine, qpos, qvel) -> float:
     state = np.empty(size)
     mujoco.mj_getState(model, d, state, mujoco.mjtState.mjSTATE_FULLPHYSICS)
     nstep = PERIODS * engine._substeps
-    control = np.tile(rosbot.wheel_targets(0.5, 0.0), (N, nstep, 1))
+    control = np.repeat(applied, engine._substeps, axis=1)  # (N, nstep, nu)
+    assert control.shape[1] == nstep
     with rollout.Rollout(nthread=THREADS) as pool:
         start = time.perf_counter()
         pool.rollout([model] * N, data, np.tile(state, (N, 1)), control)
@@ -147,8 +157,8 @@ def main(argv=None) -> dict:
     )
     args = parser.parse_args(argv)
     engine, qpos, qvel = engine_and_state()
-    ours = particle_steps_per_second(engine, qpos, qvel)
-    raw = rollout_steps_per_second(engine, qpos, qvel)
+    ours, applied = particle_steps_per_second(engine, qpos, qvel)
+    raw = rollout_steps_per_second(engine, qpos, qvel, applied)
     print(f"particle engine           {ours:10.0f} steps/s")
     print(f"raw mujoco.rollout        {raw:10.0f} steps/s")
     ratio = ours / raw
