@@ -280,7 +280,10 @@ class UavAgent:
         self.delivered: np.ndarray | None = None
         self.time, self.cycle_index = first_report.time, 0
         self._frame_every = max(1, int(round(brief.control_rate / params.camera.rate)))
-        self._replay_due, self._last_replay = False, -np.inf
+        # s: when the prediction is to be made again from the last meeting (None: not due);
+        # at most every replay_every, from the last replay
+        self._replay_at: float | None = None
+        self._last_replay = -np.inf
         self._checked = 0  # particle periods already checked for water
         self._handover: _Handover | None = None  # the check before a meeting (CHECK_HANDOVER)
         self._refined: np.ndarray | None = None  # waypoints to send again (RESEND)
@@ -305,12 +308,12 @@ class UavAgent:
         if self._look():
             fresh = self.predictor.set_belief(self.map.occupancy == OCCUPIED, self.map.ct)
             if fresh.any() and self._crosses_prediction_waypoints(fresh):
-                self._replay_due = True
-        if self._replay_due and time >= self._last_replay + self.p.replay_every:
+                self._replay_at = self._last_replay + self.p.replay_every
+        if self._replay_at is not None and time >= self._replay_at:
             self._log("replay", "a newly mapped obstacle crosses the UGV's waypoints")
             self.predictor.replay(time)
             self._checked = 0
-            self._replay_due, self._last_replay = False, time
+            self._replay_at, self._last_replay = None, time
         if self.phase in MEETING_PHASES:
             self._fly_to_meet(report)
         elif self.phase is Phase.CHECK_HANDOVER:
