@@ -24,7 +24,7 @@ choose_backend()
 import numpy as np  # noqa: E402
 
 from sos_mj.mapping.truth import grid_spec_for, terrain_truth  # noqa: E402
-from sos_mj.mission.overlay import OverlayFrame  # noqa: E402
+from sos_mj.mission.video_frame import OverlayFrame  # noqa: E402
 from sos_mj.render.overlay import UgvView  # noqa: E402
 from sos_mj.render.recorder import FrameRenderer, VideoOptions  # noqa: E402
 from sos_mj.render.video import RenderUnavailable  # noqa: E402

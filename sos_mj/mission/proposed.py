@@ -23,10 +23,10 @@ import numpy as np
 
 from sos_mj.agents.messages import StateReport
 from sos_mj.agents.uav import UavAgent, UavParams
-from sos_mj.mission.overlay import OverlayFrame
 from sos_mj.mission.prediction import ParticlePredictor, PredictionParams
 from sos_mj.mission.refinement import MppiRefiner
 from sos_mj.mission.runner import MissionContext
+from sos_mj.mission.video_frame import OverlayFrame
 from sos_mj.planning import mppi
 from sos_mj.planning.clusters import cluster_particles
 

@@ -42,8 +42,8 @@ from sos_mj.agents.uav import MissionBrief, UavParams
 from sos_mj.agents.ugv import UgvAgent, UgvCommand, UgvParams, UgvStatus
 from sos_mj.mapping.truth import grid_spec_for
 from sos_mj.mission.bodies import UavBody
-from sos_mj.mission.overlay import OverlayFrame
 from sos_mj.mission.radio import Radio, RadioParams, Transmission
+from sos_mj.mission.video_frame import OverlayFrame
 from sos_mj.planning.grid import GridSpec
 from sos_mj.scenario.load import Scenario
 from sos_mj.scenario.semantics import ScenarioInfo

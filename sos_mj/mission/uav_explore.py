@@ -10,9 +10,9 @@ from __future__ import annotations
 
 from sos_mj.agents.uav import UavState
 from sos_mj.agents.uav_explore import ExploreAgent
-from sos_mj.mission.overlay import OverlayFrame
 from sos_mj.mission.proposed import ProposedParams, UavLoss, first_report
 from sos_mj.mission.runner import MissionContext
+from sos_mj.mission.video_frame import OverlayFrame
 
 
 class UavExplore:

@@ -24,7 +24,7 @@ import hashlib
 import mujoco
 import numpy as np
 
-from sos_mj.mission.overlay import OverlayFrame
+from sos_mj.mission.video_frame import OverlayFrame
 from sos_mj.planning.grid import GridSpec
 
 # Terrain codes of mapping.grid.Terrain (FREE, OBSTACLE, MUD, WATER) → tile colour of the

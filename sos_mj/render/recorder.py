@@ -17,8 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from sos_mj.mission.overlay import OverlayFrame
 from sos_mj.mission.runner import MissionRun
+from sos_mj.mission.video_frame import OverlayFrame
 from sos_mj.render import overlay as overlay_colours
 from sos_mj.render import video
 from sos_mj.render.overlay import OverlayDrawer, OverlayStyle, UgvView, robot_marks

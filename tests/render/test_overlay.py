@@ -97,7 +97,7 @@ def test_legend_names_the_world_and_each_overlay_once_seen(world):
     labels = [label for _, label in frames.legend()]
     assert labels[:1] == ["UGV"] and {"mud", "water", "goal"} <= set(labels)
     assert "A*" not in labels
-    from sos_mj.mission.overlay import OverlayFrame
+    from sos_mj.mission.video_frame import OverlayFrame
 
     with_legend = frames.render(world.data, None, OverlayFrame(astar=np.array([[0, 0], [1, 1]])))
     frames.close()

@@ -15,7 +15,7 @@ import pytest
 
 from sos_mj import cli
 from sos_mj.mapping.truth import grid_spec_for, terrain_truth
-from sos_mj.mission.overlay import OverlayFrame
+from sos_mj.mission.video_frame import OverlayFrame
 from sos_mj.render import video
 from sos_mj.render.overlay import OverlayDrawer, UgvView, merge_cells
 from sos_mj.render.recorder import FrameRenderer, VideoOptions
