@@ -91,7 +91,7 @@ def _cmd_generate(args: argparse.Namespace) -> int:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from sos_mj.experiments.run import RunError, run_mission, write_json
+    from sos_mj.experiments.run import RunError, run_mission
     from sos_mj.mission.runner import MissionConfig
 
     config = MissionConfig(radio_loss=args.radio_loss, uav_fail_at=args.uav_fail_at)
@@ -125,10 +125,17 @@ def _cmd_run(args: argparse.Namespace) -> int:
             )
         else:
             result = run_mission(args.path, args.strategy, args.seed, config)
-        if args.json:
-            write_json(result, args.json)
+        return _report_run(args, result, written)
     except RunError as err:
         raise UsageError(str(err)) from None
+
+
+def _report_run(args: argparse.Namespace, result, written) -> int:
+    """Write ``--json`` (RunError if it cannot be), print the summary and what was written."""
+    from sos_mj.experiments.run import write_json
+
+    if args.json:
+        write_json(result, args.json)
     print(result.summary())
     for path in written:
         print(f"wrote {path}")
@@ -137,7 +144,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 def _run_with_topics(args: argparse.Namespace, config) -> int:
     """``run`` with ``--bag`` and/or ``--foxglove`` (and the video and plots if asked)."""
-    from sos_mj.experiments.run import RunError, write_json
+    from sos_mj.experiments.run import RunError
     from sos_mj.interop.live import DEFAULT_PORT
     from sos_mj.interop.record import run_with_topics
     from sos_mj.render.recorder import VideoOptions
@@ -158,14 +165,9 @@ def _run_with_topics(args: argparse.Namespace, config) -> int:
             video_options=VideoOptions(view=args.view, fps=args.fps, size=args.size),
             plot_dir=args.plot,
         )
-        if args.json:
-            write_json(result, args.json)
+        return _report_run(args, result, written)
     except RunError as err:
         raise UsageError(str(err)) from None
-    print(result.summary())
-    for path in written:
-        print(f"wrote {path}")
-    return 0
 
 
 def _cmd_calibrate(args: argparse.Namespace) -> int:

@@ -38,12 +38,9 @@ Outputs in DIR: ``calibration.json`` (``{"ct": {"<mud geom name>": {"value": v, 
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
-import io
 import json
 import logging
-import time
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -385,26 +382,8 @@ def calibrate(
             sysid_fit._custom_ts(times, m, labels),
         )
 
-    residual_fn = sysid.build_residual_fn(
-        models_sequences=[ms], modify_residual=modify_residual, n_threads=1
-    )
-    t_start = time.perf_counter()
-    trace = io.StringIO()  # mujoco.minimize prints its iterations: they go to the log
-    with contextlib.redirect_stdout(trace):
-        opt_params, result = sysid.optimize(
-            initial_params=params,
-            residual_fn=residual_fn,
-            optimizer="mujoco",
-            verbose=False,
-            max_iters=settings.max_iters,
-            xtol=settings.xtol,
-            mu_factor=10.0,
-        )
-    log.debug("%s", trace.getvalue())
-    seconds = time.perf_counter() - t_start
-    residuals, _, _ = residual_fn(opt_params.as_vector(), opt_params)
-    _, intervals = sysid.calculate_intervals(residuals, result.jac)
-    r = np.concatenate([np.ravel(x) for x in residuals])
+    solution = sysid_fit.optimize(params, ms, modify_residual, settings.max_iters, settings.xtol)
+    opt_params, intervals = solution.params, solution.intervals
     fits = []
     for k, name in enumerate(observed):
         value = float(opt_params[f"ct_{name}"].value[0])
@@ -416,13 +395,13 @@ def calibrate(
         value, half = float(opt_params[name].value[0]), float(intervals[k])
         drive.append(PatchFit(name, value, value - half, value + half, len(floor)))
         log.info("%s: %.4f ± %.2g (%d floor windows)", name, value, half, len(floor))
-    run = sysid_fit.SysidRun([ms], params, opt_params, result, residual_fn)
+    run = sysid_fit.SysidRun([ms], params, opt_params, solution.result, solution.residual_fn)
     return Calibration(
         f"calibration_{scen.info.name}",
         tuple(fits),
         unobserved,
-        float(np.sqrt(np.mean(r**2))),
-        seconds,
+        solution.rms_residual,
+        solution.seconds,
         run,
         tuple(drive),
     )

@@ -96,13 +96,10 @@ def astar(
     (m of free-floor travel), or ``(None, inf)`` when the goal is unreachable or
     either end is off the grid or impassable.
     """
-    cost = validate_cost(cost)
-    ny, nx = cost.shape
-    start = (int(start[0]), int(start[1]))
-    goal = (int(goal[0]), int(goal[1]))
-    if not (_passable(cost, start) and _passable(cost, goal)):
+    cost, start, goal = _ends(cost, start, goal)
+    if start is None:
         return None, np.inf
-
+    ny, nx = cost.shape
     steps = np.ascontiguousarray(edge_costs(cost, res).reshape(len(NEIGHBOUR_STEPS), -1).T)
     h = heuristic(cost, goal, res).ravel()
     offsets = np.array([diy * nx + dix for diy, dix in NEIGHBOUR_STEPS], dtype=np.int64)
@@ -122,13 +119,10 @@ def astar_reference(
 ) -> tuple[np.ndarray | None, float]:
     """:func:`astar` in plain Python (heapq and dicts): the reference its compiled search
     is tested against, step for step (same heap order, same ties, same path)."""
-    cost = validate_cost(cost)
-    ny, nx = cost.shape
-    start = (int(start[0]), int(start[1]))
-    goal = (int(goal[0]), int(goal[1]))
-    if not (_passable(cost, start) and _passable(cost, goal)):
+    cost, start, goal = _ends(cost, start, goal)
+    if start is None:
         return None, np.inf
-
+    ny, nx = cost.shape
     steps = edge_costs(cost, res).reshape(len(NEIGHBOUR_STEPS), -1).T.tolist()
     h = heuristic(cost, goal, res).ravel().tolist()
     offsets = [diy * nx + dix for diy, dix in NEIGHBOUR_STEPS]
@@ -239,6 +233,17 @@ def snap_to_passable(
     if not np.isfinite(dist[best]):
         return None
     return int(window[best][0]), int(window[best][1])
+
+
+def _ends(cost, start, goal):
+    """The validated cost map and the end cells as int tuples; (cost, None, None) when
+    either end is off the grid or impassable."""
+    cost = validate_cost(cost)
+    start = (int(start[0]), int(start[1]))
+    goal = (int(goal[0]), int(goal[1]))
+    if not (_passable(cost, start) and _passable(cost, goal)):
+        return cost, None, None
+    return cost, start, goal
 
 
 def _passable(cost: np.ndarray, cell: tuple[int, int]) -> bool:

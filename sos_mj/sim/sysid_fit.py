@@ -33,7 +33,9 @@ seconds carry no information about C_t).
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
+import io
 import logging
 import pathlib
 import time
@@ -162,31 +164,61 @@ def _custom_ts(times: np.ndarray, data: np.ndarray, names: Sequence[str]) -> sys
     return sysid.TimeSeries(times, data, mapping)
 
 
-def _optimize(name, label, params, ms, modify_residual, settings) -> Fit:
+@dataclasses.dataclass(frozen=True)
+class Solution:
+    """What :func:`optimize` found: the fitted parameters, sysid's result, the residual
+    function, the residuals at the fit, each parameter's 95 % interval half width (in the
+    ParameterDict's order) and the wall time."""
+
+    params: sysid.ParameterDict
+    result: object
+    residual_fn: Callable
+    residuals: list
+    intervals: np.ndarray
+    seconds: float
+
+    @property
+    def rms_residual(self) -> float:
+        r = np.concatenate([np.ravel(x) for x in self.residuals])
+        return float(np.sqrt(np.mean(r**2)))
+
+
+def optimize(params, ms, modify_residual, max_iters: int, xtol: float) -> Solution:
+    """``mujoco.sysid``'s fit of ``params`` over the model sequences ``ms`` (one thread),
+    with mujoco.minimize's iteration printout sent to the debug log, not stdout."""
     residual_fn = sysid.build_residual_fn(
         models_sequences=[ms], modify_residual=modify_residual, n_threads=1
     )
     start = time.perf_counter()
-    opt_params, result = sysid.optimize(
-        initial_params=params,
-        residual_fn=residual_fn,
-        optimizer="mujoco",
-        verbose=False,
-        max_iters=settings.max_iters,
-        xtol=settings.xtol,
-        mu_factor=10.0,  # coarser regulariser steps: fewer rollouts once converged
-    )
+    trace = io.StringIO()  # mujoco.minimize prints its iterations even when not verbose
+    with contextlib.redirect_stdout(trace):
+        opt_params, result = sysid.optimize(
+            initial_params=params,
+            residual_fn=residual_fn,
+            optimizer="mujoco",
+            verbose=False,
+            max_iters=max_iters,
+            xtol=xtol,
+            mu_factor=10.0,  # coarser regulariser steps: fewer rollouts once converged
+        )
+    log.debug("%s", trace.getvalue())
     seconds = time.perf_counter() - start
     residuals, _, _ = residual_fn(opt_params.as_vector(), opt_params)
     _, intervals = sysid.calculate_intervals(residuals, result.jac)
-    r = np.concatenate(residuals)
+    return Solution(opt_params, result, residual_fn, residuals, np.asarray(intervals), seconds)
+
+
+def _optimize(name, label, params, ms, modify_residual, settings) -> Fit:
+    solution = optimize(params, ms, modify_residual, settings.max_iters, settings.xtol)
+    opt_params, result, residual_fn = solution.params, solution.result, solution.residual_fn
+    seconds, intervals = solution.seconds, solution.intervals
     fit = Fit(
         name=name,
         parameter=label,
         value=float(opt_params[label].value[0]),
         interval=float(intervals[0]),
         initial=float(params[label].value[0]),
-        rms_residual=float(np.sqrt(np.mean(r**2))),
+        rms_residual=solution.rms_residual,
         seconds=seconds,
         run=SysidRun([ms], params, opt_params, result, residual_fn),
     )
