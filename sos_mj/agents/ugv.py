@@ -175,14 +175,18 @@ class UgvAgent:
         if isinstance(message, Waypoints):
             self.receive_waypoints(message.waypoints)
 
-    def receive_waypoints(self, waypoints) -> None:
-        """Take an ordered waypoint list X_g (k, 2) m from the UAV; the last one should be x_d."""
+    def receive_waypoints(self, waypoints, source: str = "the UAV") -> None:
+        """Take an ordered waypoint list X_g (k, 2) m; the last one should be x_d.
+
+        source: who planned them, for the state event (the UAV, or the ground-truth plan
+        the runner hands the ``ideal`` bound).
+        """
         waypoints = np.asarray(waypoints, dtype=float).reshape(-1, 2)
         if len(waypoints) == 0:
             return
         self.waypoints = waypoints.copy()
         self.events.append(("waypoints", f"{len(waypoints)} waypoints received"))
-        self._set_state(UgvState.WAYPOINT_TRACKING, "rerouted by the UAV")
+        self._set_state(UgvState.WAYPOINT_TRACKING, f"rerouted by {source}")
         self._route = None
 
     @property

@@ -412,7 +412,7 @@ def _plan_on_truth(
     if len(plans) > 1:
         best, detail = _rehearse(plans, scen, seed, ctx.config, strategy.name)
     ctx.log_event("plan", f"ground-truth route with {len(plans[best])} waypoints{detail}")
-    ugv.receive_waypoints(plans[best])
+    ugv.receive_waypoints(plans[best], source="the ground-truth plan")
 
 
 def _rehearse(
