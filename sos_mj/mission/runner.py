@@ -236,6 +236,9 @@ class MissionResult:
     transmissions: tuple[Transmission, ...] = ()  # every message's fate, in order
     dropped_deliveries: int = 0  # waypoint sets the UGV gave up (a new obstacle crossed them)
     replays: int = 0  # predictions the UAV made again from the last meeting (replay events)
+    # the resolved parameters the mission ran with (resolved_config), enough with the scenario
+    # and the seed to run it again
+    config: dict = dataclasses.field(default_factory=dict)
 
     @property
     def realtime_factor(self) -> float:
@@ -254,6 +257,7 @@ class MissionResult:
             "reroutes": self.reroutes,
             "dropped_deliveries": self.dropped_deliveries,
             "replays": self.replays,
+            "config": self.config,
             "sim_steps": self.sim_steps,
             "wall_time_s": round(self.wall_time_s, 3),
             "realtime_factor": round(self.realtime_factor, 2),
@@ -369,6 +373,7 @@ def run(
         reroutes=sum(e.kind == "waypoints" for e in ctx.events),
         dropped_deliveries=ugv.dropped,
         replays=sum(e.kind == "replay" for e in ctx.events),
+        config=resolved_config(config, strategy),
         sim_steps=ctx.cycle * world.substeps,
         wall_time_s=time.perf_counter() - wall0,
         events=tuple(ctx.events),
@@ -387,6 +392,21 @@ def _brief(info: ScenarioInfo, spec: GridSpec, config: MissionConfig) -> Mission
     return MissionBrief(
         arena, spec, config.ugv, config.control_rate, config.goal_tolerance, config.comm_radius
     )
+
+
+PROFILE = "default"  # the method's parameter set: ours (a paper profile is yet to come)
+
+
+def resolved_config(config: MissionConfig, strategy: Strategy) -> dict:
+    """The mission's parameters as JSON values: the profile, the MissionConfig (rates,
+    sensors, the UGV's planner, radio and faults) and the strategy's own parameters."""
+    params = getattr(strategy, "params", None)
+    return {
+        "profile": PROFILE,
+        "strategy": strategy.name,
+        "mission": dataclasses.asdict(config),
+        "strategy_params": dataclasses.asdict(params) if dataclasses.is_dataclass(params) else {},
+    }
 
 
 def _plan_on_truth(

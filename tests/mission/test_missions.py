@@ -20,7 +20,7 @@ SUITE = sorted((paths.SCENARIOS / "suite").glob("*.xml"))
 JSON_KEYS = {
     "scenario", "strategy", "seed", "outcome", "mission_time_s", "path_length_m",
     "hazard_entries", "reroutes", "sim_steps", "wall_time_s", "realtime_factor", "events",
-    "radio_loss", "uav_fail_at", "radio", "dropped_deliveries", "replays",
+    "radio_loss", "uav_fail_at", "radio", "dropped_deliveries", "replays", "config",
 }  # fmt: skip
 
 OPEN_FIELD = """<mujoco model="open_field"><worldbody>
@@ -176,6 +176,28 @@ def test_json_has_the_documented_keys(open_field_run, tmp_path):
     assert {"t", "kind", "detail"} == set(data["events"][0])
     assert open_field_run.realtime_factor > 1.0
     assert "reached" in open_field_run.summary()
+
+
+def test_the_json_config_reruns_the_mission_exactly(open_field):
+    """`config` holds every parameter: a MissionConfig rebuilt from it gives the same run."""
+    config = MissionConfig(radio_loss=0.25, timeout_s=30.0, lidar=LidarParams(noise_std=0.02))
+    first = run_mission(open_field, "ideal", seed=5, config=config).to_json_dict()
+    saved = json.loads(json.dumps(first["config"], allow_nan=False))  # strict JSON
+    assert saved["profile"] == "default" and saved["strategy"] == "ideal"
+    assert saved["strategy_params"]["clearance"] == 0.25
+    mission = saved["mission"]
+    rebuilt = MissionConfig(
+        **{
+            **mission,
+            "lidar": LidarParams(**mission["lidar"]),
+            "ugv": dataclasses.replace(MissionConfig().ugv, **mission["ugv"]),
+        }
+    )
+    assert rebuilt == config
+    again = run_mission(open_field, "ideal", seed=5, config=rebuilt).to_json_dict()
+    for key in ("wall_time_s", "realtime_factor"):
+        first.pop(key), again.pop(key)
+    assert again == first
 
 
 def test_timeout_ends_the_mission(open_field):
