@@ -11,7 +11,7 @@ from sos_mj.sim import paths
 from sos_mj.sim.quadrotor import Setpoint
 from sos_mj.sim.world import SimulationDiverged, World
 
-SHIPPED = sorted(paths.SCENARIOS.glob("*.xml")) + sorted(paths.SCENARIOS.glob("suite/*.xml"))
+SHIPPED = sorted(paths.SCENARIOS.glob("*.xml")) + sorted(paths.SCENARIOS.glob("*/*.xml"))
 
 
 def random_controls(model: mujoco.MjModel, rng: np.random.Generator) -> np.ndarray:
