@@ -42,6 +42,7 @@ from sos_mj.agents.uav_decisions import (
     cap_waypoints,
     delta_x,
     first_unknown,
+    last_safe_mean,
     particles_in_hazard,
     polyline_cost,
 )
@@ -403,14 +404,14 @@ class UavAgent:
         return bool(self.map.observed[cells[inside, 0], cells[inside, 1]].all())
 
     def _last_safe_mean(self) -> np.ndarray:
-        """x_c: the last mean position before the particles split or met water."""
-        water = self.map.water
-        for positions in reversed(self.predictor.history):
-            labels = cluster_particles(positions, self.p.delta_c)
-            dry = not particles_in_hazard(positions, water, self.spec).any()
-            if n_clusters(labels) == 1 and dry:
-                return positions.mean(axis=0)
-        return self.predictor.history[0].mean(axis=0)
+        """x_c: the last mean position before the particles first split or met water."""
+        water, spec, delta_c = self.map.water, self.spec, self.p.delta_c
+
+        def unsafe(positions: np.ndarray) -> bool:
+            split = n_clusters(cluster_particles(positions, delta_c)) > 1
+            return split or bool(particles_in_hazard(positions, water, spec).any())
+
+        return last_safe_mean(self.predictor.history, unsafe)
 
     def _follow_and_compare(self, traj_xy, traj_t, labels) -> None:
         p, m = self.p, self.world_map

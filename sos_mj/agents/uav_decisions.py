@@ -7,6 +7,8 @@ fit a message.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
+
 import numpy as np
 
 from sos_mj.agents.ugv import distance_to_polyline
@@ -106,3 +108,20 @@ def cap_waypoints(waypoints: np.ndarray, limit: int) -> np.ndarray:
         return waypoints
     keep = np.unique(np.round(np.linspace(0, len(waypoints) - 1, limit)).astype(int))
     return waypoints[keep]
+
+
+def last_safe_mean(
+    history: Sequence[np.ndarray], unsafe: Callable[[np.ndarray], bool]
+) -> np.ndarray:
+    """x_c (2,) m: the particles' mean in the last period before the first ``unsafe`` one.
+
+    history: particle positions (n, 2) per period since the last meeting, in order;
+    unsafe(positions): the particles split or met water. The *first* trouble counts, not
+    the latest calm: particles are not stopped by water they do not know of, so after
+    driving through a pool they are dry again, and a checkpoint taken there, or at a fork
+    found later, would lie past the hazard. With no trouble, the newest mean.
+    """
+    for k, positions in enumerate(history):
+        if unsafe(positions):
+            return np.asarray(history[max(k - 1, 0)]).mean(axis=0)
+    return np.asarray(history[-1]).mean(axis=0)

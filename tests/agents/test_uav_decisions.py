@@ -2,7 +2,13 @@
 
 import numpy as np
 
-from sos_mj.agents.uav_decisions import delta_x, first_unknown, keeps_clearance, polyline_cost
+from sos_mj.agents.uav_decisions import (
+    delta_x,
+    first_unknown,
+    keeps_clearance,
+    last_safe_mean,
+    polyline_cost,
+)
 from sos_mj.planning.grid import GridSpec
 
 SPEC = GridSpec(origin=(0.0, 0.0), res=0.1, shape=(20, 40))
@@ -47,3 +53,21 @@ def test_a_refinement_may_not_run_closer_to_an_obstacle_than_needed_or_than_x_st
     tight = np.array([[0.0, 0.9], [4.0, 0.9]])  # X* itself only 0.1 m off
     assert keeps_clearance(rock, tight, tight, 0.25)
     assert keeps_clearance(np.zeros((0, 2)), tight, route, 0.25)
+
+
+def test_the_checkpoint_is_the_last_safe_mean_before_the_first_trouble():
+    """Particles that drove through unmapped water come out dry: x_c stays before the pool."""
+    x = np.arange(8.0)  # the particles' mean x, one period apart
+    history = [np.array([[xi, 0.0], [xi, 0.2]]) for xi in x]
+    wet = {3, 4}  # periods 3 and 4 in the pool, then dry again
+
+    def unsafe(positions):
+        return int(positions[0, 0]) in wet
+
+    np.testing.assert_allclose(last_safe_mean(history, unsafe), [2.0, 0.1])
+    # a fork found later does not move x_c past the pool either
+    np.testing.assert_allclose(
+        last_safe_mean(history, lambda p: unsafe(p) or p[0, 0] >= 6), [2.0, 0.1]
+    )
+    np.testing.assert_allclose(last_safe_mean(history, lambda p: False), [7.0, 0.1])
+    np.testing.assert_allclose(last_safe_mean(history, lambda p: True), [0.0, 0.1])
