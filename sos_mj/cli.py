@@ -419,13 +419,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="video size of one view, WxH px, at most {}x{} (640x480)".format(*MAX_PIXELS),
     )
     p.add_argument("--plot", metavar="DIR", help="write the mission figures (PNG) into this folder")
-    p.add_argument(
-        "--radio-loss",
-        type=_probability,
-        default=0.0,
-        metavar="P",
-        help="lose each radio message between the robots with probability P, 0 <= P <= 1 (0)",
-    )
+    _add_radio_loss(p)
     p.add_argument(
         "--uav-fail-at",
         type=_time,
@@ -475,13 +469,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--seeds", type=_positive_int, default=1, help="seeds 0 .. K-1 per run (default 1)"
     )
     p.add_argument("--out", default="bench", help="output folder (default ./bench)")
-    p.add_argument(
-        "--radio-loss",
-        type=_probability,
-        default=0.0,
-        metavar="P",
-        help="lose each radio message between the robots with probability P, 0 <= P <= 1 (0)",
-    )
+    _add_radio_loss(p)
     p.add_argument(
         "--workers",
         type=_positive_int,
@@ -652,6 +640,16 @@ def _fps(text: str) -> float:
     if not MIN_FPS <= value <= MAX_FPS:
         raise argparse.ArgumentTypeError(f"must lie between {MIN_FPS:g} and {MAX_FPS:g}: {text!r}")
     return value
+
+
+def _add_radio_loss(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--radio-loss",
+        type=_probability,
+        default=0.0,
+        metavar="P",
+        help="lose each radio message between the robots with probability P, 0 <= P <= 1 (0)",
+    )
 
 
 def _probability(text: str) -> float:
