@@ -86,10 +86,10 @@ class Ideal:
         self, info: ScenarioInfo, spec: GridSpec, config: MissionConfig
     ) -> list[np.ndarray]:
         """The distinct candidate waypoint sets (k, 2) m, the cautious plan first."""
-        p = self.params
+        p, truth = self.params, rasterise(info, spec)
         plans: list[np.ndarray] = []
         for clearance, reach in [(p.clearance, None), *p.alternatives]:
-            waypoints = self.plan_on_truth(info, spec, config, clearance, reach)
+            waypoints = self._plan(truth, info, spec, config, clearance, reach)
             if waypoints is not None and not any(_same(waypoints, q) for q in plans):
                 plans.append(waypoints)
         return plans
@@ -107,8 +107,12 @@ class Ideal:
         clearance: m beyond the UGV's radius (default ``params.clearance``);
         reach: m of terrain reach (default the UGV's own).
         """
+        return self._plan(rasterise(info, spec), info, spec, config, clearance, reach)
+
+    def _plan(self, truth, info, spec, config, clearance, reach) -> np.ndarray | None:
+        """:meth:`plan_on_truth` on the rasterised truth ``truth`` (one per scenario)."""
         inflate = rosbot.RADIUS + (self.params.clearance if clearance is None else clearance)
-        cost = rasterise(info, spec).cost_map(
+        cost = truth.cost_map(
             inflate=inflate,
             water_impassable=True,
             water_inflate=inflate,
