@@ -78,10 +78,6 @@ COLUMNS = (
     "suite_version",  # the suite's content hash (suite_version): results of one suite only
 )
 ERROR = "error"  # the outcome of a run that could not be made
-# column counts of the results.csv files of earlier versions, which are still resumed:
-# before the reason column, and before the dropped_deliveries and replays counts
-_EARLIER_WIDTHS = (len(COLUMNS) - 4, len(COLUMNS) - 3, len(COLUMNS) - 1)
-_TEXT_COLUMNS = ("reason", "suite_version")  # may be empty (no error; made before versions)
 WALL_COLUMNS = ("wall_time_s", "realtime_factor")  # the only columns that vary run to run
 KEY = ("scenario", "strategy", "seed")
 MAX_SEEDS = 1000  # seeds per scenario and strategy one campaign runs
@@ -381,14 +377,15 @@ def read_rows(path: Path) -> list[dict]:
     if reader.fieldnames is None:
         return []
     fields = tuple(reader.fieldnames)
-    # earlier versions: without the reason column, or without the two counts after it
-    missing = next((COLUMNS[k:] for k in _EARLIER_WIDTHS if fields == COLUMNS[:k]), None)
-    if fields != COLUMNS and missing is None:
+    if fields != COLUMNS and fields == COLUMNS[: len(fields)]:  # an earlier version's columns
+        raise BenchError(
+            f"{path}: holds results of suite version none (the file predates suite versions): "
+            "write to another --out"
+        )
+    if fields != COLUMNS:
         raise BenchError(f"{path}: not a results file of this version (columns differ)")
     rows = []
     for raw in reader:
-        for column in missing or ():  # rows from before a column: none seen (counted 0)
-            raw[column] = "" if column in _TEXT_COLUMNS else "0"
         try:
             rows.append(_typed(raw))
         except (TypeError, ValueError):
@@ -397,7 +394,7 @@ def read_rows(path: Path) -> list[dict]:
 
 
 def _typed(raw: dict) -> dict:
-    if None in raw or any(raw.get(c) in (None, "") for c in COLUMNS if c not in _TEXT_COLUMNS):
+    if None in raw or any(raw.get(c) in (None, "") for c in COLUMNS if c != "reason"):
         raise ValueError("incomplete row")
     if raw.get("reason") is None:
         raise ValueError("incomplete row")
@@ -510,12 +507,11 @@ def run_campaign(
 
 def _check_one_suite(results: Path, rows: Sequence[dict], version: str) -> None:
     """BenchError unless every row of ``results`` was made on this version of the suite."""
-    others = sorted({r["suite_version"] or "none" for r in rows} - {version})
+    others = sorted({r["suite_version"] for r in rows} - {version})
     if others:
         raise BenchError(
             f"{results}: holds results of suite version {', '.join(others)}, not this suite's "
-            f"{version} (a scenario changed, or the file predates versions): "
-            "write to another --out"
+            f"{version} (a scenario was edited, added or removed): write to another --out"
         )
 
 

@@ -240,7 +240,7 @@ def test_results_of_earlier_versions_are_refused_not_mixed(pool_campaign, suite,
     lines = pool_campaign.results.read_text().splitlines()
     (tmp_path / "results.csv").write_text("\n".join(line.rsplit(",", cut)[0] for line in lines))
     options = bench.CampaignOptions(strategies=STRATS, seeds=1, workers=1, progress=False)
-    with pytest.raises(bench.BenchError, match="suite version none, not this suite's"):
+    with pytest.raises(bench.BenchError, match="holds results of suite version none"):
         bench.run_campaign(suite, tmp_path, options)
 
 
