@@ -314,29 +314,23 @@ def calibrate(
     model = spec.compile()
     rest = _rest_offset(model) + float(model.qpos0[2])  # base height at rest on the start
     start_ground = compose.start_lift(scen.info, scen.ground)  # the surface it rests on
+    # (label, the ground's height under the robot, windows): each patch's slab, then the floor
+    grounds = [
+        (name, scen.ground.slabs[name] + 2 * compose.SLAB, found[name]) for name in observed
+    ]
+    grounds.append(("floor", scen.ground.start, floor))
     pieces, names = [], []
-    for name in observed:
-        z = rest - start_ground + scen.ground.slabs[name] + 2 * compose.SLAB
-        for k, w in enumerate(found[name]):
-            i = w.start
+    for label, ground, group in grounds:
+        z = rest - start_ground + ground
+        for k, w in enumerate(group):
             pieces.append(
                 (
-                    _initial_state(model, log_, i, z),
+                    _initial_state(model, log_, w.start, z),
                     _control(model, log_, w),
                     _measured(model, log_, w, z),
                 )
             )
-            names.append(f"{name}_window_{k}")
-    for k, w in enumerate(floor):
-        z = rest - start_ground + scen.ground.start
-        pieces.append(
-            (
-                _initial_state(model, log_, w.start, z),
-                _control(model, log_, w),
-                _measured(model, log_, w, z),
-            )
-        )
-        names.append(f"floor_window_{k}")
+            names.append(f"{label}_window_{k}")
     params = sysid.ParameterDict()
     for name in observed:
 
