@@ -109,15 +109,10 @@ def topics_for(with_uav: bool) -> dict[str, str]:
     return dict(UGV_TOPICS) | (dict(UAV_TOPICS) if with_uav else {})
 
 
-def radio_records(radio) -> list[RadioRecord]:
-    """Every message ``radio`` (:class:`~sos_mj.mission.radio.Radio`, or None for a
-    mission without a UAV) carried or lost so far, in the order sent: its type, sender,
-    send time, encoded size and whether it arrived (lost and out of range: not)."""
-    if radio is None:
-        return []
-    return [
-        RadioRecord(e.type, e.sender, e.time, e.size, e.fate == "delivered") for e in radio.log
-    ]
+def radio_record(entry) -> RadioRecord:
+    """``/radio``'s record of one :class:`~sos_mj.mission.radio.Transmission`: its type,
+    sender, send time, encoded size and whether it arrived (lost and out of range: not)."""
+    return RadioRecord(entry.type, entry.sender, entry.time, entry.size, entry.fate == "delivered")
 
 
 @dataclasses.dataclass
@@ -213,10 +208,10 @@ class MissionTap:
             self._emit(e.t, "/events", msg.event(e.t, e.kind, e.detail), window=False)
         self._events = len(ctx.events)
         if "/radio" in self.topics:
-            records = radio_records(run.radio)
-            for r in records[self._radio :]:
+            sent = run.radio.log if run.radio is not None else []
+            for r in map(radio_record, sent[self._radio :]):  # only what is new since
                 self._emit(r.t, "/radio", msg.radio(r), window=False)
-            self._radio = len(records)
+            self._radio = len(sent)
 
     # ------------------------------------------------------------------ samples
 
