@@ -109,6 +109,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     try:
         if args.bag or args.foxglove:
             return _run_with_topics(args, config)
+        profile = args.profile
         if args.video or args.plot:
             from sos_mj.experiments.record import run_recorded
             from sos_mj.render.recorder import VideoOptions
@@ -122,9 +123,10 @@ def _cmd_run(args: argparse.Namespace) -> int:
                 video=args.video,
                 video_options=options,
                 plot_dir=args.plot,
+                profile=profile,
             )
         else:
-            result = run_mission(args.path, args.strategy, args.seed, config)
+            result = run_mission(args.path, args.strategy, args.seed, config, profile=profile)
         return _report_run(args, result, written)
     except RunError as err:
         raise UsageError(str(err)) from None
@@ -164,6 +166,7 @@ def _run_with_topics(args: argparse.Namespace, config) -> int:
             video=args.video,
             video_options=VideoOptions(view=args.view, fps=args.fps, size=args.size),
             plot_dir=args.plot,
+            profile=args.profile,
         )
         return _report_run(args, result, written)
     except RunError as err:
@@ -196,7 +199,22 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _report_ablation(report) -> int:
+    print(
+        f"{report.ran} runs made, {report.skipped} already done; wrote {report.results}, "
+        f"{report.csv} and {report.markdown}"
+    )
+    if report.errors:
+        first = report.errors[0]
+        raise UsageError(
+            f"{len(report.errors)} runs failed with an error (first: {first['scenario']} "
+            f"{first['strategy']} seed {first['seed']}: {first['reason']})"
+        )
+    return 0
+
+
 def _cmd_bench(args: argparse.Namespace) -> int:
+    from sos_mj.experiments.ablation import run_ablation
     from sos_mj.experiments.bench import CampaignOptions, run_campaign
     from sos_mj.experiments.run import RunError
     from sos_mj.mission.runner import MissionConfig
@@ -205,11 +223,12 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     if args.strategies is not None:
         strategies = tuple(s.strip() for s in args.strategies.split(",") if s.strip())
     out = _output_dir(args.out)
-    for name in ("results.csv", "summary.md", "fig8.png"):
+    for name in ("results.csv", "summary.md", "fig8.png", "ablation.csv", "ablation.md"):
         if (out / name).exists():
             _output(out / name)
     try:
         options = CampaignOptions(
+            profile=args.profile,
             strategies=strategies,
             seeds=args.seeds,
             workers=args.workers,
@@ -218,6 +237,8 @@ def _cmd_bench(args: argparse.Namespace) -> int:
             config=MissionConfig(radio_loss=args.radio_loss) if args.radio_loss else None,
         )
         _kept[0] = f"{out / 'results.csv'} keeps the finished runs; run again to resume"
+        if args.ablate:
+            return _report_ablation(run_ablation(args.suite, args.out, options))
         report = run_campaign(args.suite, args.out, options)
     except RunError as err:
         raise UsageError(str(err)) from None
@@ -318,13 +339,13 @@ def _cmd_view(args: argparse.Namespace) -> int:
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
-    from sos_mj.experiments.demo import run_demo, run_headline
+    from sos_mj.experiments.demo import HeadlineOptions, run_demo, run_headline
 
     _output(args.out, ".mp4")
     if args.first_look:
         print(f"wrote {run_demo(out=args.out, duration=args.duration)}")
         return 0
-    out, results = run_headline(out=Path(args.out))
+    out, results = run_headline(Path(args.out), HeadlineOptions.for_profile(args.profile))
     for r in results:
         print(f"{r.strategy:>10} on {r.scenario}: {r.outcome} in {r.mission_time_s:.1f} s")
     proposed, alone, _ = results
@@ -419,6 +440,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="video size of one view, WxH px, at most {}x{} (640x480)".format(*MAX_PIXELS),
     )
     p.add_argument("--plot", metavar="DIR", help="write the mission figures (PNG) into this folder")
+    _add_profile(p)
     _add_radio_loss(p)
     p.add_argument(
         "--uav-fail-at",
@@ -469,6 +491,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--seeds", type=_positive_int, default=1, help="seeds 0 .. K-1 per run (default 1)"
     )
     p.add_argument("--out", default="bench", help="output folder (default ./bench)")
+    _add_profile(p)
+    p.add_argument(
+        "--ablate",
+        action="store_true",
+        help="run Proposed with each of the default's switches flipped back to the paper's "
+        "choice, one at a time; write ablation.csv and ablation.md",
+    )
     _add_radio_loss(p)
     p.add_argument(
         "--workers",
@@ -549,6 +578,7 @@ def build_parser() -> argparse.ArgumentParser:
         default=8.0,
         help="simulated seconds of the --first-look clip (default 8)",
     )
+    _add_profile(p)
     p.set_defaults(func=_cmd_demo)
 
     p = sub.add_parser(
@@ -608,9 +638,7 @@ def _pixels(text: str) -> tuple[int, int]:
     if min(width, height) < 16 or width % 2 or height % 2:
         raise argparse.ArgumentTypeError(f"need even sizes of at least 16 px: {text!r}")
     if width > MAX_PIXELS[0] or height > MAX_PIXELS[1]:
-        raise argparse.ArgumentTypeError(
-            "at most {}x{} px: {!r}".format(*MAX_PIXELS, text)
-        )
+        raise argparse.ArgumentTypeError("at most {}x{} px: {!r}".format(*MAX_PIXELS, text))
     return width, height
 
 
@@ -640,6 +668,27 @@ def _fps(text: str) -> float:
     if not MIN_FPS <= value <= MAX_FPS:
         raise argparse.ArgumentTypeError(f"must lie between {MIN_FPS:g} and {MAX_FPS:g}: {text!r}")
     return value
+
+
+def _add_profile(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--profile",
+        type=_profile,
+        default="default",
+        metavar="NAME",
+        help="parameter set: default (our method), paper (the paper's definitions) or lab "
+        "(the paper's method with its lab experiments' sensor ranges and speeds)",
+    )
+
+
+def _profile(text: str) -> str:
+    from sos_mj.mission.profiles import PROFILES
+
+    if text not in PROFILES:
+        raise argparse.ArgumentTypeError(
+            f"unknown profile {text!r} (choose from {', '.join(PROFILES)})"
+        )
+    return text
 
 
 def _add_radio_loss(p: argparse.ArgumentParser) -> None:

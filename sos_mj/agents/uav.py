@@ -122,6 +122,30 @@ class UavParams:
     # s between predictions replayed from the last meeting (a replay costs every period
     # since then; the camera maps a wall across the waypoints over several frames)
     replay_every: float = 2.0
+    # Where this method departs from the paper (each a switch of sos_mj.mission.profiles;
+    # the README's "Profiles and switches" gives the measured effect):
+    # Δ_X (eq. 13) scores X̂ and X* on to x_d ("goal"); the paper ends X* at the
+    # prediction's front x̂_g(N_k) ("front"), which misses a prediction heading into a dead end
+    delta_x_to: str = "goal"
+    # the Optimal Path Check before a rendezvous flies the unknown cells of the route's first
+    # path_check_reach m for path_check_s at most ("near"); the paper checks every unknown
+    # cell of the route ("route"), which can keep the UAV away until the UGV has passed x_c
+    path_check: str = "near"
+    # at a fork the event trigger fires only when the branches cost more than δ_X over X*
+    # ("weighed"); the paper fires at every fork ("always"), and most particle forks rejoin
+    fork_trigger: str = "weighed"
+    # predict again from the last meeting when an obstacle mapped later crosses the
+    # delivered waypoints (True); the paper has no replay (False)
+    replay: bool = True
+    # route costs charge each cell the worst 1/C_t within the UGV's terrain reach
+    # ("reach": its slowest wheel sets its speed); the paper charges the cell's own ("cell")
+    terrain_cost: str = "reach"
+
+    def __post_init__(self) -> None:
+        _choose("delta_x_to", self.delta_x_to, ("goal", "front"))
+        _choose("path_check", self.path_check, ("near", "route"))
+        _choose("fork_trigger", self.fork_trigger, ("weighed", "always"))
+        _choose("terrain_cost", self.terrain_cost, ("reach", "cell"))
 
     @property
     def altitude(self) -> float:
@@ -132,6 +156,11 @@ class UavParams:
     def sensor_range(self) -> float:
         """R_a, m: the camera's footprint radius on the ground."""
         return self.camera.radius
+
+
+def _choose(name: str, value: str, allowed: tuple[str, ...]) -> None:
+    if value not in allowed:
+        raise ValueError(f"{name} must be one of {', '.join(allowed)}, got {value!r}")
 
 
 class Body(Protocol):
@@ -203,7 +232,7 @@ class UavMap:
         self.map = OccupancyMap(self.spec)
         self.goal = brief.goal
         self.inflate = brief.ugv.inflate + params.clearance
-        self.terrain_reach = brief.ugv.terrain_reach
+        self.terrain_reach = brief.ugv.terrain_reach if params.terrain_cost == "reach" else 0.0
         # The arena's bounds are part of the mission, known to both robots: its walls stand
         # on them, so a route keeps its inflation from them even where the UAV has not yet
         # seen a wall (the grid's margin beyond the bounds is unknown, not free).
@@ -308,7 +337,7 @@ class UavAgent:
         report = reports[-1] if reports else None
         if self._look():
             fresh = self.predictor.set_belief(self.map.occupancy == OCCUPIED, self.map.ct)
-            if fresh.any() and self._crosses_prediction_waypoints(fresh):
+            if self.p.replay and fresh.any() and self._crosses_prediction_waypoints(fresh):
                 self._replay_at = self._last_replay + self.p.replay_every
         if self._replay_at is not None and time >= self._replay_at:
             self._log("replay", "a newly mapped obstacle crosses the UGV's waypoints")
@@ -336,10 +365,7 @@ class UavAgent:
 
     def _look(self) -> bool:
         """Fold a camera frame into the map at the camera's rate; True if one was taken."""
-        if (
-            self.cycle_index % self._frame_every
-            or self.body.position()[2] < 0.5 * self.p.altitude
-        ):
+        if self.cycle_index % self._frame_every or self.body.position()[2] < 0.5 * self.p.altitude:
             return False
         self.world_map.fold(self.body.camera_frame())
         return True
@@ -429,19 +455,28 @@ class UavAgent:
         # also counts a prediction that heads the wrong way (into a dead end).
         ahead = traj_xy[np.searchsorted(traj_t, r.time) :]
         predicted = polyline_cost(np.vstack([r.point, ahead]), self.map.ct, self.spec)
-        dx = delta_x(predicted + onward[1], best[1], self.brief.ugv.cruise_speed)
+        dx = self._delta_x(predicted, onward[1], best[1], r.point, traj_xy[-1])
+        if dx is None:
+            return
         self.series.setdefault("delta_x", []).append([self.time, dx])
         if self.trigger.update(dx):
             self._log(
                 "self_trigger", f"ΔX = {dx:.1f} s below its peak {self.trigger.delta_max:.1f} s"
             )
             self._prepare("self trigger")
-        elif self.fork is Fork.SPLIT and event_trigger(
-            self.checkpoint, r.point, p.trigger.delta_t
-        ):
+        elif self.fork is Fork.SPLIT and event_trigger(self.checkpoint, r.point, p.trigger.delta_t):
             self._weigh_fork(traj_t, labels, best)
         elif self._predicted_reaches_goal(traj_xy) and dx <= p.trigger.delta_x:
             self._enter(Phase.DONE, "the UGV is on a safe, efficient route")
+
+    def _delta_x(self, predicted, onward, optimal, start, front) -> float | None:
+        """Δ_X in s from the costs (m of floor) of X̂ from x_r to x̂_g(N_k), of the best
+        route on from there and of X* from x_r to x_d (:attr:`UavParams.delta_x_to`)."""
+        cruise = self.brief.ugv.cruise_speed
+        if self.p.delta_x_to == "goal":
+            return delta_x(predicted + onward, optimal, cruise)
+        to_front = self.world_map.route(start, front)  # eq. 13: X* ends at x̂_g(N_k)
+        return None if to_front is None else delta_x(predicted, to_front[1], cruise)
 
     def _weigh_fork(self, traj_t, labels, best) -> None:
         """Event trigger at a fork, unless every branch is about as good as X*.
@@ -456,9 +491,10 @@ class UavAgent:
         """
         r = self.rendezvous
         self.fork = Fork.WEIGHED
-        if self.predictor.waypoints is not None:
+        if self.predictor.waypoints is not None or self.p.fork_trigger == "always":
+            why = "fork off the delivered route" if self.predictor.waypoints is not None else "fork"
             self._log("event_trigger", f"‖x_c − x_r‖ < δ_t at a fork ({_fmt(r.point)})")
-            self._prepare("event trigger (fork off the delivered route)")
+            self._prepare(f"event trigger ({why})")
             return
         k0 = int(np.searchsorted(traj_t, r.time))
         history = np.stack(self.predictor.history[k0:])  # (K, n, 2)
@@ -511,9 +547,10 @@ class UavAgent:
         A hazard's safe route is checked before its event trigger fires, and the
         UGV is closing on the hazard then: it goes straight to the rendezvous.
         """
+        whole = self.p.path_check == "route"
         self._handover = _Handover(
             why=why,
-            until=self.time + (self.p.path_check_s if check else 0.0),
+            until=self.time + (0.0 if not check else np.inf if whole else self.p.path_check_s),
             meet_at=self.checkpoint if self.fork is not Fork.NONE and check else None,
         )
         self._check_handover()
@@ -522,14 +559,15 @@ class UavAgent:
         """Fly over the first unmapped point near the start of the route the UGV will get.
 
         The route runs from where the UGV is predicted now to the goal; once its
-        first ``path_check_reach`` m are mapped (or the check's time is up) the
-        UAV goes to meet the UGV.
+        first ``path_check_reach`` m (all of it with ``path_check`` "route") are
+        mapped, or the check's time is up, the UAV goes to meet the UGV.
         """
         m, h = self.world_map, self._handover
         planned = m.route(self._predicted_now(), self.goal)
         gap = None
         if planned is not None and self.time < h.until and self._can_wait(h.meet_at):
-            gap = first_unknown(planned[0], m.known, self.spec, self.p.path_check_reach)
+            reach = np.inf if self.p.path_check == "route" else self.p.path_check_reach
+            gap = first_unknown(planned[0], m.known, self.spec, reach)
         if gap is not None:
             self._enter(Phase.CHECK_HANDOVER, f"unknown cells at {_fmt(gap)}")
             self.body.fly(gap)

@@ -47,8 +47,9 @@ from pathlib import Path
 import numpy as np
 
 from sos_mj.experiments import plots, stats
-from sos_mj.experiments.run import RunError, check_strategy
+from sos_mj.experiments.run import RunError, check_strategy, resolve_method
 from sos_mj.files import write_text_atomic
+from sos_mj.mission.profiles import DEFAULT_PROFILE
 from sos_mj.mission.runner import MissionConfig, run
 from sos_mj.mission.strategies import STRATEGIES
 from sos_mj.scenario.format import ScenarioError
@@ -76,6 +77,7 @@ COLUMNS = (
     "dropped_deliveries",  # waypoint sets the UGV gave up
     "replays",  # predictions the UAV made again
     "suite_version",  # the suite's content hash (suite_version): results of one suite only
+    "profile",  # the parameter set and any switches flipped (Resolved.label): one per file
 )
 ERROR = "error"  # the outcome of a run that could not be made
 WALL_COLUMNS = ("wall_time_s", "realtime_factor")  # the only columns that vary run to run
@@ -105,8 +107,11 @@ class CampaignOptions:
     ray_address: str | None = None
     config: MissionConfig | None = None
     progress: bool = True
+    profile: str = DEFAULT_PROFILE  # the parameter set (sos_mj.mission.profiles)
+    paper_switches: tuple[str, ...] = ()  # switches flipped to the paper's choice beyond it
 
     def __post_init__(self) -> None:
+        resolve_method(self.profile, self.paper_switches)  # a bad name is a one-line error
         if not 1 <= self.seeds <= MAX_SEEDS:
             raise BenchError(f"seeds must lie between 1 and {MAX_SEEDS}, got {self.seeds}")
         if not 1 <= self.workers <= MAX_WORKERS:
@@ -125,6 +130,8 @@ class Task:
     config: MissionConfig | None = None
     include: tuple[tuple[str, bytes], ...] = ()  # the scenario's included files, by name
     assets: tuple[tuple[str, bytes], ...] = ()  # its asset files, by name
+    profile: str = DEFAULT_PROFILE
+    paper_switches: tuple[str, ...] = ()
 
     @property
     def key(self) -> tuple[str, str, int]:
@@ -191,7 +198,12 @@ def suite_version(files: Sequence[Path], tasks: Sequence[Task]) -> str:
 
 
 def plan_tasks(
-    files: Sequence[Path], strategies: Sequence[str], seeds: int, config=None
+    files: Sequence[Path],
+    strategies: Sequence[str],
+    seeds: int,
+    config=None,
+    profile: str = DEFAULT_PROFILE,
+    paper_switches: tuple[str, ...] = (),
 ) -> tuple[list[Task], list[dict]]:
     """Every file × strategy × seed as a :class:`Task`, and the error rows of the files that
     do not load (named by their file stem); two files of one name are a BenchError."""
@@ -224,6 +236,8 @@ def plan_tasks(
                         config,
                         tuple(sorted(scen.include.items())),
                         tuple(sorted(scen.assets.items())),
+                        profile,
+                        tuple(paper_switches),
                     )
                 )
     keys = {t.key for t in tasks}
@@ -253,6 +267,7 @@ def error_row(key: tuple[str, str, int], reason: str) -> dict:
         "dropped_deliveries": 0,
         "replays": 0,
         "suite_version": "",  # set by the campaign
+        "profile": "",  # likewise
     }
 
 
@@ -273,7 +288,15 @@ def _run_task(task: Task) -> dict:
     scen = load_scenario_text(
         task.xml, task.file_name, include=dict(task.include), assets=dict(task.assets)
     )
-    result = run(scen, STRATEGIES[task.strategy](), task.seed, task.config or MissionConfig())
+    method = resolve_method(task.profile, task.paper_switches, task.config)
+    result = run(
+        scen,
+        method.method.strategy(task.strategy),
+        task.seed,
+        method.method.mission,
+        profile=method.profile,
+        switches=method.switches(),
+    )
     record = result.to_json_dict()
     return {c: record.get(c, "") for c in COLUMNS}
 
@@ -377,11 +400,14 @@ def read_rows(path: Path) -> list[dict]:
     if reader.fieldnames is None:
         return []
     fields = tuple(reader.fieldnames)
-    if fields != COLUMNS and fields == COLUMNS[: len(fields)]:  # an earlier version's columns
+    if "suite_version" not in fields and fields == COLUMNS[: len(fields)]:
         raise BenchError(
             f"{path}: holds results of suite version none (the file predates suite versions): "
             "write to another --out"
         )
+    if fields != COLUMNS and fields == COLUMNS[: len(fields)]:  # an earlier version's columns
+        missing = ", ".join(COLUMNS[len(fields) :])
+        raise BenchError(f"{path}: predates the columns {missing}: write to another --out")
     if fields != COLUMNS:
         raise BenchError(f"{path}: not a results file of this version (columns differ)")
     rows = []
@@ -452,10 +478,13 @@ def run_campaign(
     """Run the missing runs of ``suite`` × strategies × seeds and write the three outputs."""
     strategies = resolve_strategies(options.strategies)
     files = suite_files(suite)
-    tasks, failed = plan_tasks(files, strategies, options.seeds, options.config)
+    tasks, failed = plan_tasks(
+        files, strategies, options.seeds, options.config, options.profile, options.paper_switches
+    )
     version = suite_version(files, tasks)
+    label = resolve_method(options.profile, options.paper_switches).label
     for row in failed:
-        row["suite_version"] = version
+        row["suite_version"], row["profile"] = version, label
     out_dir = Path(out_dir)
     try:
         out_dir.mkdir(parents=True, exist_ok=True)
@@ -466,6 +495,7 @@ def run_campaign(
     # error rows are made again: the file may have been fixed, the failure passing
     existing = read_rows(results)
     _check_one_suite(results, existing, version)
+    _check_one_profile(results, existing, label)
     found = {_row_key(r): r for r in existing if r["outcome"] != ERROR}
     todo = [t for t in tasks if t.key not in found]
     total = len(tasks) + len(failed)
@@ -480,7 +510,7 @@ def run_campaign(
             stream = _pool_results(todo, options.workers)
         with contextlib.closing(stream), _progress(len(todo), options.progress) as bar:
             for row in stream:
-                row["suite_version"] = version
+                row["suite_version"], row["profile"] = version, label
                 appender.add(row)
                 rows[_row_key(row)] = row
                 bar.set_postfix_str(
@@ -512,6 +542,16 @@ def _check_one_suite(results: Path, rows: Sequence[dict], version: str) -> None:
         raise BenchError(
             f"{results}: holds results of suite version {', '.join(others)}, not this suite's "
             f"{version} (a scenario was edited, added or removed): write to another --out"
+        )
+
+
+def _check_one_profile(results: Path, rows: Sequence[dict], label: str) -> None:
+    """BenchError unless every row of ``results`` was made under this profile."""
+    others = sorted({r["profile"] for r in rows} - {label})
+    if others:
+        raise BenchError(
+            f"{results}: holds results of profile {', '.join(others)}, not {label}: "
+            "write to another --out"
         )
 
 
@@ -620,7 +660,7 @@ def summary_markdown(rows: Sequence[dict], strategies: Sequence[str]) -> str:
     lines = [
         "# Campaign summary",
         "",
-        f"Suite version {_versions(rows)}. "
+        f"Suite version {_versions(rows)}, profile {_profiles(rows)}. "
         f"{len(envs)} environments × {len(strategies)} strategies × {len(seeds)} seeds "
         f"({len(rows)} runs). Times are means over the seeds; a failed seed is marked "
         "H (hazard), T (timeout), U (unreachable) or E (error: see below). T* = ideal, "
@@ -684,6 +724,10 @@ def summary_markdown(rows: Sequence[dict], strategies: Sequence[str]) -> str:
             reason = str(r.get("reason", "")).replace("|", "\\|")
             lines.append(f"| {r['scenario']} | {r['strategy']} | {r['seed']} | {reason} |")
     return "\n".join(lines) + "\n"
+
+
+def _profiles(rows: Sequence[dict]) -> str:
+    return ", ".join(sorted({str(r.get("profile") or "none") for r in rows})) or "none"
 
 
 def _versions(rows: Sequence[dict]) -> str:

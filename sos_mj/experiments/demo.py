@@ -30,6 +30,8 @@ from sos_mj.sim.world import World
 log = logging.getLogger(__name__)
 
 DEMO_SCENARIO = paths.SCENARIOS / "suite" / "env08_wet_pocket.xml"
+# the lab profile's sensor ranges suit the lab-scale arenas (paper Fig. 10, at its scale)
+LAB_DEMO_SCENARIO = paths.SCENARIOS / "lab" / "fig10_lab.xml"
 FIRST_LOOK_SCENARIO = paths.SCENARIOS / "fig1_blocked.xml"
 HOVER_HEIGHT = 1.5  # m, the UAV's working altitude
 
@@ -49,6 +51,14 @@ class HeadlineOptions:
     title_s: float = 2.0
     results_s: float = 4.0
     progress: bool = True  # progress bars on stderr
+    profile: str = "default"  # the parameter set (sos_mj.mission.profiles)
+
+    @classmethod
+    def for_profile(cls, profile: str) -> HeadlineOptions:
+        """The headline of ``profile``: the lab profile on its lab-scale arena."""
+        return cls(
+            scenario=LAB_DEMO_SCENARIO if profile == "lab" else DEMO_SCENARIO, profile=profile
+        )
 
 
 def run_headline(
@@ -61,7 +71,7 @@ def run_headline(
     o = options
     results = []
     with tempfile.TemporaryDirectory(prefix="sos_mj_demo_") as tmp:
-        ideal = run_mission(o.scenario, "ideal", o.seed)
+        ideal = run_mission(o.scenario, "ideal", o.seed, profile=o.profile)
         clips = []
         for name in HEADLINE:
             clip = Path(tmp) / f"{name}.mp4"
@@ -95,7 +105,13 @@ def _film(strategy: str, clip: Path, guess_s: float, o: HeadlineOptions):
 
     try:
         result, _ = run_recorded(
-            o.scenario, strategy, o.seed, video=clip, video_options=video_options, progress=progress
+            o.scenario,
+            strategy,
+            o.seed,
+            video=clip,
+            video_options=video_options,
+            progress=progress,
+            profile=o.profile,
         )
     finally:
         bar.total = bar.n

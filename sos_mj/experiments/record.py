@@ -32,6 +32,7 @@ def run_recorded(
     plot_dir: str | Path | None = None,
     progress=None,
     observer: MissionObserver | None = None,
+    profile: str = "default",
 ) -> tuple[MissionResult, list[Path]]:
     """Run the mission; return its result and the files written (video first, then plots).
 
@@ -48,7 +49,12 @@ def run_recorded(
     watchers = [o for o in (recorder, observer) if o is not None]
     try:
         result = run_mission(
-            path, strategy, seed, config, observer=_Both(*watchers) if watchers else None
+            path,
+            strategy,
+            seed,
+            config,
+            observer=_Both(*watchers) if watchers else None,
+            profile=profile,
         )
     except BaseException:
         if recorder is not None:

@@ -11,9 +11,11 @@ from __future__ import annotations
 import json
 import logging
 import numbers
+from collections.abc import Sequence
 from pathlib import Path
 
 from sos_mj.files import OutputError, write_text_atomic
+from sos_mj.mission.profiles import DEFAULT_PROFILE, Resolved, resolve
 from sos_mj.mission.runner import MissionConfig, MissionObserver, MissionResult, Strategy, run
 from sos_mj.mission.strategies import STRATEGIES
 from sos_mj.scenario.format import ScenarioError
@@ -32,24 +34,55 @@ def run_mission(
     seed: int = 0,
     config: MissionConfig | None = None,
     observer: MissionObserver | None = None,
+    profile: str = DEFAULT_PROFILE,
+    paper_switches: Sequence[str] = (),
 ) -> MissionResult:
     """Run ``strategy`` on the scenario at ``path`` with ``seed``; raise RunError on bad input.
 
-    ``strategy``: a name of :data:`STRATEGIES`, or one made from it (an observer that
-    reads the strategy, such as a ROS bag's radio topic, needs the instance).
-    ``observer`` (a video recorder, :mod:`sos_mj.experiments.record`) watches the mission.
+    ``strategy``: a name of :data:`STRATEGIES`, or one made from it with
+    :func:`make_strategy` (an observer that reads the strategy, such as a ROS bag's
+    radio topic, needs the instance). ``profile`` and ``paper_switches`` choose the
+    parameter set (:mod:`sos_mj.mission.profiles`), applied on ``config`` (faults,
+    timeouts). ``observer`` (a video recorder, :mod:`sos_mj.experiments.record`)
+    watches the mission.
     """
     name = strategy if isinstance(strategy, str) else strategy.name
     check_strategy(name)
     seed = _check_seed(seed)
+    method = resolve_method(profile, paper_switches, config)
     try:
         scen = load_scenario(path)
     except ScenarioError as err:
         raise RunError(str(err)) from None
-    log.info("running %s on %s with seed %d", name, scen.info.name, seed)
+    log.info("running %s on %s with seed %d (profile %s)", name, scen.info.name, seed, profile)
     if isinstance(strategy, str):
-        strategy = STRATEGIES[name]()
-    return run(scen, strategy, seed, config or MissionConfig(), observer=observer)
+        strategy = method.method.strategy(name)
+    return run(
+        scen,
+        strategy,
+        seed,
+        method.method.mission,
+        observer=observer,
+        profile=method.profile,
+        switches=method.switches(),
+    )
+
+
+def resolve_method(
+    profile: str = DEFAULT_PROFILE,
+    paper_switches: Sequence[str] = (),
+    config: MissionConfig | None = None,
+) -> Resolved:
+    """:func:`sos_mj.mission.profiles.resolve`, with RunError (one line) for a bad name."""
+    try:
+        return resolve(profile, tuple(paper_switches), config)
+    except ValueError as err:
+        raise RunError(str(err)) from None
+
+
+def make_strategy(name: str, profile: str = DEFAULT_PROFILE, paper_switches=()) -> Strategy:
+    """The strategy ``name`` with the parameters of ``profile``; RunError for bad names."""
+    return resolve_method(profile, paper_switches).method.strategy(check_strategy(name))
 
 
 def check_strategy(name: str) -> str:

@@ -15,12 +15,11 @@ from collections.abc import Callable
 from pathlib import Path
 
 from sos_mj.experiments.record import run_recorded
-from sos_mj.experiments.run import check_strategy
+from sos_mj.experiments.run import make_strategy
 from sos_mj.interop.bag import BagWriter
 from sos_mj.interop.live import LiveServer
 from sos_mj.interop.tap import MissionTap, TapRates, topics_for
 from sos_mj.mission.runner import MissionConfig, MissionResult
-from sos_mj.mission.strategies import STRATEGIES
 from sos_mj.render.recorder import VideoOptions
 
 log = logging.getLogger(__name__)
@@ -39,12 +38,13 @@ def run_with_topics(
     plot_dir: str | Path | None = None,
     rates: TapRates = TapRates(),
     pace: float | None = 1.0,
+    profile: str = "default",
 ) -> tuple[MissionResult, list[Path], dict[str, int]]:
     """Run the mission; return its result, the files written (video, plots, bag) and the
     messages per topic. ``live_port`` (0: any free port) serves the topics on Foxglove,
-    held to ``pace`` × real time; ``on_live(server)`` hears where, before the mission."""
-    check_strategy(strategy)
-    instance = STRATEGIES[strategy]()
+    held to ``pace`` × real time; ``on_live(server)`` hears where, before the mission.
+    ``profile``: the parameter set (:mod:`sos_mj.mission.profiles`)."""
+    instance = make_strategy(strategy, profile)
     sinks = []
     writer = server = None
     try:
@@ -66,6 +66,7 @@ def run_with_topics(
             video_options=video_options,
             plot_dir=plot_dir,
             observer=tap,
+            profile=profile,
         )
         counts = tap.finish(result.mission_time_s)
         if writer is not None:

@@ -40,6 +40,10 @@ class ProposedParams:
     # s of wall time for one refinement; None runs all n_iter iterations, which keeps
     # a mission bit-identical per seed on any machine (a wall-clock cut would not)
     mppi_budget_s: float | None = None
+    # a refinement that brings the waypoints closer to a mapped obstacle than the UGV's drop
+    # rule tolerates is discarded for X* (True, ours: the UGV would drop them at once);
+    # the paper always delivers X' (False)
+    mppi_guard: bool = True
 
 
 class UavLoss:
@@ -92,6 +96,7 @@ class Proposed:
             p.mppi_horizon,
             np.random.default_rng(ctx.rng.integers(2**32)),
             budget_s=p.mppi_budget_s,
+            guard=p.mppi_guard,
         )
         self.lost = UavLoss()
 

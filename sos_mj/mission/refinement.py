@@ -43,8 +43,12 @@ class MppiRefiner:
         horizon: float,
         rng: np.random.Generator,
         budget_s: float | None = None,
+        guard: bool = True,
     ):
+        """guard: discard a refinement that brings the waypoint path closer to a mapped
+        obstacle than the UGV's drop rule tolerates (ours; the paper always hands X' over)."""
         self.params, self.ugv_params, self.spec = params, ugv_params, spec
+        self.guard = guard
         self.horizon, self.budget_s = horizon, budget_s
         self.rng = rng
         self.engine = ParticleEngine(
@@ -91,7 +95,9 @@ class MppiRefiner:
             time_budget_s=budget,
             movable=movable,
         )
-        return refined if self._keeps_clear(uav_map, refined, route) else route
+        if self.guard and not self._keeps_clear(uav_map, refined, route):
+            return route
+        return refined
 
     def _keeps_clear(self, uav_map: OccupancyMap, refined: np.ndarray, route: np.ndarray) -> bool:
         """Whether the refined waypoints keep the clearance the UGV checks them against.

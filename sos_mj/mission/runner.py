@@ -288,11 +288,15 @@ def run(
     seed: int,
     config: MissionConfig | None = None,
     observer: MissionObserver | None = None,
+    profile: str = "default",
+    switches: dict[str, str] | None = None,
 ) -> MissionResult:
     """Run one mission of ``strategy`` on ``scen`` to its end; ``seed`` drives all randomness.
 
     ``observer`` (e.g. a video recorder) watches every physics substep; it does
-    not change the result.
+    not change the result. ``profile`` and ``switches`` name the parameter set
+    ``config`` and the strategy came from (:mod:`sos_mj.mission.profiles`), for
+    the JSON's ``config``.
     """
     wall0 = time.perf_counter()
     config = config or MissionConfig()
@@ -373,7 +377,7 @@ def run(
         reroutes=sum(e.kind == "waypoints" for e in ctx.events),
         dropped_deliveries=ugv.dropped,
         replays=sum(e.kind == "replay" for e in ctx.events),
-        config=resolved_config(config, strategy),
+        config=resolved_config(config, strategy, profile, switches),
         sim_steps=ctx.cycle * world.substeps,
         wall_time_s=time.perf_counter() - wall0,
         events=tuple(ctx.events),
@@ -394,15 +398,19 @@ def _brief(info: ScenarioInfo, spec: GridSpec, config: MissionConfig) -> Mission
     )
 
 
-PROFILE = "default"  # the method's parameter set: ours (a paper profile is yet to come)
-
-
-def resolved_config(config: MissionConfig, strategy: Strategy) -> dict:
-    """The mission's parameters as JSON values: the profile, the MissionConfig (rates,
-    sensors, the UGV's planner, radio and faults) and the strategy's own parameters."""
+def resolved_config(
+    config: MissionConfig,
+    strategy: Strategy,
+    profile: str = "default",
+    switches: dict[str, str] | None = None,
+) -> dict:
+    """The mission's parameters as JSON values: the profile (:mod:`sos_mj.mission.profiles`)
+    and its switches, the MissionConfig (rates, sensors, the UGV's planner, radio and
+    faults) and the strategy's own parameters."""
     params = getattr(strategy, "params", None)
     return {
-        "profile": PROFILE,
+        "profile": profile,
+        "switches": dict(switches or {}),
         "strategy": strategy.name,
         "mission": dataclasses.asdict(config),
         "strategy_params": dataclasses.asdict(params) if dataclasses.is_dataclass(params) else {},

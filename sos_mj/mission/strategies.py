@@ -64,6 +64,21 @@ class IdealParams:
         (0.15, None),
         (0.15, rosbot.RADIUS),
     )
+    # "rehearsed" (ours): the plans above, each rehearsed, the fastest dry one delivered;
+    # "single" (the paper's A* on the full map): one plan, with the clearance the UAV keeps
+    # from obstacles and water (single_clearance) and each cell's own 1/C_t, not rehearsed.
+    # A single cautious plan is not a lower bound: on env13 it is slower than UGV Alone.
+    plan: str = "rehearsed"
+    single_clearance: float = 0.2  # m beyond the radius: UgvParams.clearance + UavParams.clearance
+    # as UavParams.terrain_cost: the worst 1/C_t within the terrain reach ("reach") or each
+    # cell's own ("cell", the paper's)
+    terrain_cost: str = "reach"
+
+    def __post_init__(self) -> None:
+        if self.plan not in ("rehearsed", "single"):
+            raise ValueError(f"plan must be rehearsed or single, got {self.plan!r}")
+        if self.terrain_cost not in ("reach", "cell"):
+            raise ValueError(f"terrain_cost must be reach or cell, got {self.terrain_cost!r}")
 
 
 class Ideal:
@@ -87,6 +102,9 @@ class Ideal:
     ) -> list[np.ndarray]:
         """The distinct candidate waypoint sets (k, 2) m, the cautious plan first."""
         p, truth = self.params, rasterise(info, spec)
+        if p.plan == "single":
+            one = self._plan(truth, info, spec, config, p.single_clearance, None)
+            return [] if one is None else [one]
         plans: list[np.ndarray] = []
         for clearance, reach in [(p.clearance, None), *p.alternatives]:
             waypoints = self._plan(truth, info, spec, config, clearance, reach)
@@ -112,11 +130,12 @@ class Ideal:
     def _plan(self, truth, info, spec, config, clearance, reach) -> np.ndarray | None:
         """:meth:`plan_on_truth` on the rasterised truth ``truth`` (one per scenario)."""
         inflate = rosbot.RADIUS + (self.params.clearance if clearance is None else clearance)
+        reach = config.ugv.terrain_reach if reach is None else reach
         cost = truth.cost_map(
             inflate=inflate,
             water_impassable=True,
             water_inflate=inflate,
-            terrain_reach=config.ugv.terrain_reach if reach is None else reach,
+            terrain_reach=0.0 if self.params.terrain_cost == "cell" else reach,
         )
         start, goal = np.asarray(info.start[:2]), np.asarray(info.goal)
         path = astar.plan(cost, spec, start, goal, snap_radius=self.params.snap_radius)

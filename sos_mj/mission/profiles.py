@@ -1,0 +1,279 @@
+"""Parameter profiles: our method, the paper's, and the paper's lab experiments.
+
+A :class:`Method` is everything a profile decides: the mission's configuration
+(rates, sensors, the UGV's planner) and each strategy's own parameters. Every
+place where our default departs from the paper is one :class:`Switch` of
+:data:`SWITCHES`, which names what the paper does, what we do and why, and
+flips a method back to the paper's choice; ``bench --ablate`` flips them one at
+a time (:mod:`sos_mj.experiments.ablation`).
+
+``default``  our method (all switches ours).
+``paper``    the paper's definitions wherever it gives one (all switches the paper's):
+             the frontier UGV in both states (Sec. V-A/B), Δ_X per eq. 13, the
+             Optimal Path Check over every unexplored cell of the route, an event
+             trigger at every fork, no replays, each cell's own 1/C_t, MPPI's X'
+             always delivered, and the ideal bound as one A* plan on the full map.
+``lab``      the paper's method with its lab experiments' parameters (Sec. VI-B):
+             LiDAR range 1 m, UAV sensor range 1.6 m, the UAV 4 × the UGV's speed;
+             for the lab-scale arenas of ``scenarios/lab``.
+
+:func:`resolve` gives a profile's method, with further switches flipped;
+:func:`rebuild` the method a mission JSON's ``config`` records, so that any
+row of a campaign can be run again exactly.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import types
+import typing
+from collections.abc import Callable, Sequence
+
+from sos_mj.mission.proposed import ProposedParams
+from sos_mj.mission.runner import MissionConfig, Strategy
+from sos_mj.mission.strategies import STRATEGIES, Ideal, IdealParams
+
+
+@dataclasses.dataclass(frozen=True)
+class Method:
+    """The mission's configuration and the parameters of the strategies that have any."""
+
+    mission: MissionConfig = MissionConfig()
+    proposed: ProposedParams = ProposedParams()  # Proposed's and UAV Explore's UAV
+    ideal: IdealParams = IdealParams()
+
+    def strategy(self, name: str) -> Strategy:
+        """The strategy ``name`` of :data:`STRATEGIES` with this method's parameters."""
+        if name == "ideal":
+            return Ideal(self.ideal)
+        if name in ("proposed", "uav_explore"):
+            return _uav_strategy(name)(self.proposed)
+        return STRATEGIES[name]()
+
+    def with_uav(self, **changes) -> Method:
+        """This method with ``changes`` to the UAV's parameters."""
+        uav = dataclasses.replace(self.proposed.uav, **changes)
+        return dataclasses.replace(self, proposed=dataclasses.replace(self.proposed, uav=uav))
+
+
+def _uav_strategy(name: str):
+    if name == "proposed":
+        from sos_mj.mission.proposed import Proposed
+
+        return Proposed
+    from sos_mj.mission.uav_explore import UavExplore
+
+    return UavExplore
+
+
+@dataclasses.dataclass(frozen=True)
+class Switch:
+    """One place where our default departs from the paper."""
+
+    name: str
+    paper: str  # what the paper does
+    ours: str  # what the default does
+    why: str  # why we depart
+    to_paper: Callable[[Method], Method]  # the method with this switch flipped to the paper's
+
+
+def _ugv(method: Method, **changes) -> Method:
+    mission = method.mission
+    return dataclasses.replace(
+        method,
+        mission=dataclasses.replace(mission, ugv=dataclasses.replace(mission.ugv, **changes)),
+    )
+
+
+def _terrain_per_cell(method: Method) -> Method:
+    method = method.with_uav(terrain_cost="cell")
+    return dataclasses.replace(method, ideal=dataclasses.replace(method.ideal, terrain_cost="cell"))
+
+
+def _single_ideal_plan(method: Method) -> Method:
+    return dataclasses.replace(method, ideal=dataclasses.replace(method.ideal, plan="single"))
+
+
+def _mppi_unguarded(method: Method) -> Method:
+    return dataclasses.replace(
+        method, proposed=dataclasses.replace(method.proposed, mppi_guard=False)
+    )
+
+
+SWITCHES: tuple[Switch, ...] = (
+    Switch(
+        "ugv_navigation",
+        "the frontier method (eq. 4–6) in both UGV states, over known free cells",
+        "A* with unknown cells free; a frontier point only when no such route exists",
+        "the optimistic route heads for the goal through the unknown at once instead of "
+        "edging from frontier point to frontier point",
+        lambda m: _ugv(m, navigation="frontier"),
+    ),
+    Switch(
+        "delta_x_to",
+        "Δ_X (eq. 13) compares X̂ and X* from x_r to the prediction's front x̂_g(N_k)",
+        "both are scored on to x_d (X̂ plus the best route on from its front)",
+        "a prediction that heads into a dead end looks as good as X* up to its front",
+        lambda m: m.with_uav(delta_x_to="front"),
+    ),
+    Switch(
+        "path_check",
+        "the Optimal Path Check flies over every unexplored cell of the new route",
+        "only the route's first 6 m, for at most 4 s",
+        "checking a long route's far end keeps the UAV away while the UGV closes on x_c",
+        lambda m: m.with_uav(path_check="route"),
+    ),
+    Switch(
+        "fork_trigger",
+        "the event trigger fires at every particle split when ‖x_c − x_r‖ < δ_t",
+        "only when the branches are expected to cost more than δ_X over X*",
+        "particles part around any obstacle and most such forks rejoin",
+        lambda m: m.with_uav(fork_trigger="always"),
+    ),
+    Switch(
+        "replay",
+        "no replays: the prediction restarts only at a meeting",
+        "predict again from the last meeting when an obstacle mapped later crosses the "
+        "delivered waypoints",
+        "particles may already have driven past the obstacle the UGV will drop its waypoints at",
+        lambda m: m.with_uav(replay=False),
+    ),
+    Switch(
+        "terrain_cost",
+        "each cell costs its own 1/C_t",
+        "each cell costs the worst 1/C_t within the UGV's terrain reach",
+        "the robot is as slow as its slowest wheel: a route along a mud edge drags one wheel",
+        _terrain_per_cell,
+    ),
+    Switch(
+        "mppi_guard",
+        "MPPI's X' is always delivered",
+        "X' is discarded for X* when it brings the waypoints closer to a mapped obstacle "
+        "than the UGV's drop rule tolerates",
+        "the UGV would drop such waypoints as soon as its LiDAR saw the obstacle",
+        _mppi_unguarded,
+    ),
+    Switch(
+        "ideal_plan",
+        "T*_f: one A* plan on the full map",
+        "four plans (two clearances, two terrain reaches), each rehearsed, the fastest dry one",
+        "full knowledge includes the dynamics; a single cautious plan was slower than UGV "
+        "Alone on env13, so it was no lower bound",
+        _single_ideal_plan,
+    ),
+)
+SWITCH_NAMES = tuple(s.name for s in SWITCHES)
+
+
+def _lab(method: Method) -> Method:
+    """The paper's lab experiments (Sec. VI-B): LiDAR 1 m, UAV sensing 1.6 m, UAV 4 × UGV."""
+    mission = method.mission
+    lidar = dataclasses.replace(mission.lidar, max_range=1.0)
+    mission = dataclasses.replace(mission, lidar=lidar)
+    proposed = method.proposed
+    prediction = dataclasses.replace(
+        proposed.prediction, lidar=dataclasses.replace(proposed.prediction.lidar, max_range=1.0)
+    )
+    proposed = dataclasses.replace(proposed, prediction=prediction)
+    method = dataclasses.replace(method, mission=mission, proposed=proposed)
+    camera = dataclasses.replace(method.proposed.uav.camera, radius=1.6)
+    return method.with_uav(camera=camera, speed=4.0 * mission.ugv.cruise_speed)
+
+
+def _paper(method: Method) -> Method:
+    for switch in SWITCHES:
+        method = switch.to_paper(method)
+    return method
+
+
+PROFILES = {
+    "default": "our method",
+    "paper": "the paper's definitions wherever it gives one",
+    "lab": "the paper's method with its lab experiments' parameters",
+}
+DEFAULT_PROFILE = "default"
+
+
+@dataclasses.dataclass(frozen=True)
+class Resolved:
+    """A profile's name, the switches flipped to the paper's beyond it, and its method."""
+
+    profile: str
+    paper_switches: tuple[str, ...]
+    method: Method
+
+    @property
+    def label(self) -> str:
+        """The profile's name, with the switches flipped beyond it: ``default+paper:replay``."""
+        if not self.paper_switches:
+            return self.profile
+        return f"{self.profile}+paper:{','.join(self.paper_switches)}"
+
+    def switches(self) -> dict[str, str]:
+        """Each switch's setting, "ours" or "paper"."""
+        paper = set(self.paper_switches) | (
+            set(SWITCH_NAMES) if self.profile != "default" else set()
+        )
+        return {name: "paper" if name in paper else "ours" for name in SWITCH_NAMES}
+
+
+def resolve(
+    profile: str = DEFAULT_PROFILE,
+    paper_switches: Sequence[str] = (),
+    mission: MissionConfig | None = None,
+) -> Resolved:
+    """The method of ``profile`` with ``paper_switches`` flipped to the paper's choice.
+
+    ``mission``: a MissionConfig to start from instead of the default one (faults,
+    timeouts); the profile's changes are made on it. ValueError (one line) for an
+    unknown profile or switch.
+    """
+    if profile not in PROFILES:
+        raise ValueError(f"unknown profile {profile!r} (choose from {', '.join(PROFILES)})")
+    unknown = [s for s in paper_switches if s not in SWITCH_NAMES]
+    if unknown:
+        raise ValueError(f"unknown switch {unknown[0]!r} (choose from {', '.join(SWITCH_NAMES)})")
+    base = Method() if mission is None else Method(mission=mission)
+    method = _apply_profile(profile, base)
+    for switch in SWITCHES:
+        if switch.name in paper_switches:
+            method = switch.to_paper(method)
+    return Resolved(profile, tuple(s for s in SWITCH_NAMES if s in paper_switches), method)
+
+
+def _apply_profile(profile: str, base: Method) -> Method:
+    if profile == "paper":
+        return _paper(base)
+    if profile == "lab":
+        return _lab(_paper(base))
+    return base
+
+
+def rebuild(config: dict) -> tuple[MissionConfig, Strategy]:
+    """The MissionConfig and the strategy a mission JSON's ``config`` records."""
+    mission = _from_json(MissionConfig, config["mission"])
+    name = config["strategy"]
+    params = config.get("strategy_params") or {}
+    if name == "ideal":
+        return mission, Ideal(_from_json(IdealParams, params))
+    if name in ("proposed", "uav_explore"):
+        return mission, _uav_strategy(name)(_from_json(ProposedParams, params))
+    return mission, STRATEGIES[name]()
+
+
+def _from_json(kind, values):
+    """``values`` (JSON: dicts and lists) as the type ``kind`` (a dataclass, tuple, ...)."""
+    if dataclasses.is_dataclass(kind):
+        hints = typing.get_type_hints(kind)
+        known = {f.name for f in dataclasses.fields(kind) if f.init}
+        return kind(**{k: _from_json(hints[k], v) for k, v in values.items() if k in known})
+    origin = typing.get_origin(kind)
+    if origin is tuple:
+        inner = typing.get_args(kind)
+        if len(inner) == 2 and inner[1] is Ellipsis:
+            return tuple(_from_json(inner[0], v) for v in values)
+        return tuple(_from_json(t, v) for t, v in zip(inner, values, strict=True))
+    if origin in (typing.Union, types.UnionType):
+        options = [t for t in typing.get_args(kind) if t is not type(None)]
+        return None if values is None else _from_json(options[0], values)
+    return values
