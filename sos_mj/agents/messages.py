@@ -11,6 +11,10 @@ command in force), the waypoints it still holds and the obstacle cells of its
 LiDAR map, which the UAV needs to simulate the UGV's own planner in its
 particles (Sec. V-D: each particle is the UGV navigating alone, so it must
 start from what the UGV knows). The map travels as packed bits, compressed.
+A UGV navigating by the frontier (``UgvParams.navigation == "frontier"``) adds
+its known (observed) cells, a second such layer after the first: its particles
+must know which cells it may plan through. A report without it encodes to
+exactly the bytes it did before the layer existed.
 
 ``Waypoints`` (UAV → UGV) carries at most K waypoints (Sec. III: a small
 number of waypoint coordinates).
@@ -41,6 +45,7 @@ class StateReport:
     command: np.ndarray  # (2,) (v m/s, ω rad/s) the drive is executing
     waypoints: np.ndarray  # (k, 2) m the UGV still tracks; (0, 2) in Final Goal
     obstacles: np.ndarray  # (ny, nx) bool, occupied cells of the UGV's map
+    known: np.ndarray | None = None  # (ny, nx) bool, its observed cells (frontier navigation)
 
     type = "state_report"
 
@@ -76,19 +81,17 @@ def encode(message: Message) -> bytes:
     head = _HEADER.pack(_TYPES.index(type(message)), _SENDERS.index(message.sender), message.time)
     if isinstance(message, Waypoints):
         return head + _array(message.waypoints)
-    mask = np.asarray(message.obstacles, dtype=bool)
-    bits = zlib.compress(np.packbits(mask).tobytes(), 6)
-    return b"".join(
-        [
-            head,
-            _array(message.qpos),
-            _array(message.qvel),
-            _array(message.command),
-            _array(message.waypoints),
-            struct.pack("<IIi", *mask.shape, len(bits)),
-            bits,
-        ]
-    )
+    parts = [
+        head,
+        _array(message.qpos),
+        _array(message.qvel),
+        _array(message.command),
+        _array(message.waypoints),
+        _mask(message.obstacles),
+    ]
+    if message.known is not None:
+        parts.append(_mask(message.known))  # trailing: its absence keeps the old bytes
+    return b"".join(parts)
 
 
 def decode(data: bytes) -> Message:
@@ -102,13 +105,25 @@ def decode(data: bytes) -> Message:
     qvel, at = _read_array(data, at)
     command, at = _read_array(data, at)
     waypoints, at = _read_array(data, at)
+    obstacles, at = _read_mask(data, at)
+    known = _read_mask(data, at)[0] if at < len(data) else None
+    return StateReport(
+        _SENDERS[sender], time, qpos, qvel, command, waypoints.reshape(-1, 2), obstacles, known
+    )
+
+
+def _mask(mask) -> bytes:
+    """A bool layer (ny, nx) as its shape, then its packed bits compressed."""
+    mask = np.asarray(mask, dtype=bool)
+    bits = zlib.compress(np.packbits(mask).tobytes(), 6)
+    return struct.pack("<IIi", *mask.shape, len(bits)) + bits
+
+
+def _read_mask(data: bytes, at: int) -> tuple[np.ndarray, int]:
     ny, nx, n = struct.unpack_from("<IIi", data, at)
     at += 12
     bits = np.frombuffer(zlib.decompress(data[at : at + n]), dtype=np.uint8)
-    obstacles = np.unpackbits(bits, count=ny * nx).astype(bool).reshape(ny, nx)
-    return StateReport(
-        _SENDERS[sender], time, qpos, qvel, command, waypoints.reshape(-1, 2), obstacles
-    )
+    return np.unpackbits(bits, count=ny * nx).astype(bool).reshape(ny, nx), at + n
 
 
 def _array(values) -> bytes:

@@ -18,6 +18,12 @@ control cycle :meth:`UgvAgent.step` turns the robot pose into a (v, ω) command:
    the frontier point x_f* of eq. 4–6 (distance to the target against the
    turn needed) among the frontier cells it can reach, and drives there. With
    no reachable frontier left either, the agent reports ``UNREACHABLE``.
+   With ``UgvParams.navigation == "frontier"`` the robot navigates as the
+   paper's UGV does (Sec. V-B): A* runs over *known* free cells only (unknown
+   impassable), so the target is in reach only once the map has free cells all
+   the way to it, and otherwise the robot drives the known-free route to x_f*,
+   selected again when it is reached, stops being a frontier cell (the LiDAR
+   saw past it), the route is blocked, or every ``replan_every`` cycles.
 3. **Drive.** A carrot point ``lookahead`` m along the route, moved closer
    until the straight segment to it crosses only *known* free cells (inflated),
    is tracked by a proportional heading controller; speed falls with the
@@ -38,7 +44,7 @@ import numpy as np
 from scipy import ndimage
 
 from sos_mj.agents.messages import Message, StateReport, Waypoints
-from sos_mj.mapping.grid import OCCUPIED, OccupancyMap
+from sos_mj.mapping.grid import FREE, OCCUPIED, UNKNOWN, OccupancyMap
 from sos_mj.planning import astar, frontier, smoothing
 from sos_mj.planning.grid import GridSpec
 
@@ -47,6 +53,9 @@ log = logging.getLogger(__name__)
 # The ROSbot's circumscribed radius (sim.rosbot.RADIUS); agents may not import the
 # simulator, so the mission layer passes the real value and this is only the default.
 ROSBOT_RADIUS = 0.15  # m
+
+
+NAVIGATION = ("route", "frontier")  # UgvParams.navigation's values
 
 
 class UgvState(enum.Enum):
@@ -87,6 +96,20 @@ class UgvParams:
     # to follow briefly, and A* is the costliest step of a cycle
     replan_min: int = 3
     snap_radius: float = 0.5  # m, start/target may move this far to a passable cell
+    # How the robot gets to its target (x_d or the next waypoint). The paper's UGV
+    # (Sec. V-B) drives, every control cycle, to the frontier point x_f* of eq. 4–6
+    # (free cells next to unknown ones, nearest the target against the turn needed) and
+    # to the target itself once known free cells reach it. "frontier" does that: A*
+    # only over known free cells, x_f* among the frontier cells they reach. "route"
+    # (the default, what the shipped results use) plans A* through unknown cells as if
+    # free and falls back on x_f* only when even that fails: in the open it drives the
+    # straight line the paper's UGV converges to anyway, without stopping at the edge
+    # of its 2 m LiDAR map every few metres, so a mission costs fewer replans.
+    navigation: str = "route"
+
+    def __post_init__(self) -> None:
+        if self.navigation not in NAVIGATION:
+            raise ValueError(f"navigation must be one of {NAVIGATION}, got {self.navigation!r}")
 
     @property
     def inflate(self) -> float:
@@ -166,8 +189,11 @@ class UgvAgent:
         if self.estimate is None:
             raise RuntimeError("the UGV has no state estimate yet")
         qpos, qvel, command = self.estimate
+        # the particles of a frontier UGV need its known cells; a route UGV's report
+        # stays what it always was, byte for byte
+        known = self.map.occupancy != UNKNOWN if self.params.navigation == "frontier" else None
         return StateReport(
-            "ugv", time, qpos, qvel, command, self.waypoints, self.map.occupancy == OCCUPIED
+            "ugv", time, qpos, qvel, command, self.waypoints, self.map.occupancy == OCCUPIED, known
         )
 
     def receive(self, message: Message) -> None:
@@ -217,6 +243,8 @@ class UgvAgent:
         ):
             self._mark_visited(self._route_target)
             self._route = None
+        if self._frontier_explored():
+            self._route = None  # x_f* is no frontier any more: the cycle selects another
         if self._needs_plan():
             self._plan(pose)
         if self._route is None:
@@ -257,9 +285,11 @@ class UgvAgent:
     # ------------------------------------------------------------------ route planning
 
     def cost(self) -> np.ndarray:
-        """Optimistic route cost: seen obstacles and the arena edge inflated, unknown = free."""
+        """Route cost: seen obstacles and the arena edge inflated; unknown cells free
+        ("route" navigation, optimistic) or impassable ("frontier", the paper's)."""
         if self._cost is None:
-            cost = self.map.cost_map(inflate=self.params.inflate, unknown_cost=1.0)
+            unknown = np.inf if self.params.navigation == "frontier" else 1.0
+            cost = self.map.cost_map(inflate=self.params.inflate, unknown_cost=unknown)
             cost[_edge_band(self.map.spec, self.params.inflate)] = np.inf
             self._cost = cost
         return self._cost
@@ -286,7 +316,12 @@ class UgvAgent:
         self._blocked_check = False
         cost, spec, p = self.cost(), self.map.spec, self.params
         target = self.target()
-        path = astar.plan(cost, spec, pose[:2], target, snap_radius=p.snap_radius)
+        if p.navigation == "frontier" and not self._known(target):
+            # no known free cells lead into the unknown: snapping an unknown target to
+            # the nearest known cell would end the route with a leg through the unknown
+            path = None
+        else:
+            path = astar.plan(cost, spec, pose[:2], target, snap_radius=p.snap_radius)
         exploring = path is None
         if exploring:
             goal_xy = self.select_frontier(pose, target, cost)
@@ -337,6 +372,19 @@ class UgvAgent:
         )
         return points[best]
 
+    def _known(self, xy: np.ndarray) -> bool:
+        """Whether the cell holding ``xy`` (2,) m is on the grid and observed."""
+        cell = self.map.spec.world_to_cell(xy)
+        if not self.map.spec.in_bounds(cell):
+            return False
+        return bool(self.map.occupancy[cell[0], cell[1]] != UNKNOWN)
+
+    def _frontier_explored(self) -> bool:
+        """Frontier navigation driving to an x_f* that is no longer a frontier cell."""
+        if self.params.navigation != "frontier" or not self._exploring or self._route is None:
+            return False
+        return not is_frontier(self.map.occupancy, self.map.spec.world_to_cell(self._route_target))
+
     def _mark_visited(self, xy: np.ndarray) -> None:
         cell = self.map.spec.world_to_cell(xy)
         if self.map.spec.in_bounds(cell):
@@ -370,6 +418,16 @@ def steer(pose, carrot, params: UgvParams = UgvParams()) -> tuple[np.ndarray, np
     shaped = params.cruise_speed * np.cos(error * (0.5 * np.pi / params.turn_in_place))
     v = np.where(np.abs(error) >= params.turn_in_place, 0.0, shaped)
     return v, omega
+
+
+def is_frontier(occupancy: np.ndarray, cell) -> bool:
+    """Whether ``cell`` [iy, ix] is FREE with an UNKNOWN 4-neighbour (planning.frontier's F)."""
+    ny, nx = occupancy.shape
+    iy, ix = int(cell[0]), int(cell[1])
+    if not (0 <= iy < ny and 0 <= ix < nx) or occupancy[iy, ix] != FREE:
+        return False
+    around = ((iy - 1, ix), (iy + 1, ix), (iy, ix - 1), (iy, ix + 1))
+    return any(0 <= y < ny and 0 <= x < nx and occupancy[y, x] == UNKNOWN for y, x in around)
 
 
 def _edge_band(spec: GridSpec, width: float) -> np.ndarray:
