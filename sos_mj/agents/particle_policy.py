@@ -8,15 +8,50 @@ from every cell at once is the descent of one cost-to-go field
 seeded plus what the particles' own LiDARs have seen since, so a particle that
 senses a wall replans around it, and particles either side of a fork part.
 Mud and water never enter: the UGV cannot sense them.
+
+Frontier navigation (``UgvParams.navigation == "frontier"``, the paper's
+Sec. V-B, :class:`~sos_mj.agents.ugv.UgvAgent`'s frontier mode) plans over
+*known* free cells only. The policy then also keeps the known cells: the UGV's
+at seeding (its report's ``known`` layer) plus every cell the particles' beams
+have swept since (:meth:`ParticlePolicy.see`), shared by all particles as the
+obstacles are. Each particle, at its own replans, drives to its target when
+the target's cell is known and the known-free cost-to-go field from it reaches
+the particle; otherwise it selects its own x_f* by eq. 4–6 among the frontier
+cells in its known-free component that it has not driven to yet, all particles
+at once as one (particles × frontier cells) cost matrix, normalised per row
+over the cells each may take — the agent's :meth:`UgvAgent.select_frontier`
+exactly, tested equal. It then descends a cost-to-go field from x_f* (one per
+distinct x_f*, kept until obstacles appear) and steers at a carrot in straight
+sight, as towards the target. A particle re-selects when it comes within
+``frontier_tolerance`` of x_f* (which it then counts visited), when x_f* stops
+being a frontier cell, when its target changes, when new obstacles appear and
+every ``replan_every`` cycles, as the agent does. Where this differs from the
+agent: the known map is the union over all particles, rebuilt into the
+planning snapshot only when a particle replans; a particle replans on any new
+obstacle, not only one across its route; its visited cells start empty (the
+agent's are not reported); a start inside inflation snaps to the nearest
+passable cell by cell distance; and a field kept from an older snapshot may
+miss a shortcut through cells swept since (it still runs over known free
+cells only).
 """
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 from scipy import ndimage
 
-from sos_mj.agents.ugv import UgvParams, _edge_band, blocks_waypoints, drop_reach, steer
-from sos_mj.mapping.grid import OCCUPIED, OccupancyMap
+from sos_mj.agents.ugv import (
+    UgvParams,
+    _edge_band,
+    blocks_waypoints,
+    drop_reach,
+    is_frontier,
+    steer,
+)
+from sos_mj.mapping.grid import FREE, OCCUPIED, UNKNOWN, OccupancyMap
+from sos_mj.planning import frontier
 from sos_mj.planning.astar import edge_costs
 from sos_mj.planning.grid import GridSpec
 from sos_mj.planning.navfield import cost_to_go, descent_paths
@@ -35,18 +70,29 @@ class ParticlePolicy:
         target: np.ndarray,
         waypoints: np.ndarray | None = None,
         params: UgvParams = UgvParams(),
+        known: np.ndarray | None = None,
     ):
         """known_obstacles: (ny, nx) bool, the UGV's occupied cells at seeding.
 
         target: x_d (2,) m. waypoints: (m, 2) m still to be tracked, in order, or
-        None in the *Final Goal* state.
+        None in the *Final Goal* state. known: (ny, nx) bool, the UGV's observed
+        cells at seeding; read only with frontier navigation, where None means
+        only its obstacle cells are known until the particles' beams sweep more.
         """
         self.spec, self.params = spec, params
         self.obstacles = np.asarray(known_obstacles, dtype=bool).copy()
+        self.frontier = params.navigation == "frontier"
+        self.known = self.obstacles.copy()
+        if known is not None:
+            self.known |= np.asarray(known, dtype=bool)
+        self._known_version = 0  # bumped whenever see() adds cells
+        self._snapshot: _Snapshot | None = None  # the known-free map replans read
+        self._per: _Particles | None = None  # each particle's frontier bookkeeping
         self.goal = np.asarray(target, dtype=float)
         self.waypoints = None if waypoints is None else np.asarray(waypoints, dtype=float)
         self._next = None  # (n,) index of each particle's next waypoint
-        self._fields: dict[int, np.ndarray] = {}
+        # cost-to-go fields: per target key (int), and per x_f* cell ("f", flat index)
+        self._fields: dict[int | tuple[str, int], np.ndarray] = {}
         self._cost_now: np.ndarray | None = None
         self._edges_now: np.ndarray | None = None
         self._edge = _edge_band(spec, params.inflate)
@@ -64,8 +110,12 @@ class ParticlePolicy:
         if len(new) == 0:
             return False
         self.obstacles[new[:, 0], new[:, 1]] = True
+        self.known[new[:, 0], new[:, 1]] = True
         self._fields.clear()
         self._cost_now = self._edges_now = None
+        self._snapshot = None
+        if self._per is not None:
+            self._per.replan[:] = True  # a route may be blocked: replan, as the UGV does
         if xy is not None:
             self._drop_blocked(self.spec.cell_to_world(new), np.asarray(xy, dtype=float))
         return True
@@ -81,7 +131,18 @@ class ParticlePolicy:
             if blocks_waypoints(centres, xy[i], left, self.goal, reach, self.params):
                 self._dropped[i] = True
 
+    def see(self, seen: np.ndarray) -> bool:
+        """Add cells (ny, nx) bool the particles' beams swept; True if any was unknown."""
+        fresh = np.asarray(seen, dtype=bool) & ~self.known
+        if not fresh.any():
+            return False
+        self.known |= fresh
+        self._known_version += 1
+        return True
+
     def __call__(self, poses: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        if self.frontier:
+            return self._frontier_step(np.asarray(poses, dtype=float))
         targets = self._targets(poses[:, :2])
         carrots = np.empty((len(poses), 2))
         for key in np.unique(targets):
@@ -89,16 +150,32 @@ class ParticlePolicy:
             carrots[mine] = self._carrots(int(key), poses[mine, :2])
         return steer(poses, carrots, self.params)
 
-    def _carrots(self, key: int, xy: np.ndarray) -> np.ndarray:
+    def _carrots(
+        self,
+        key,
+        xy: np.ndarray,
+        field: np.ndarray | None = None,
+        toward: np.ndarray | None = None,
+        start: np.ndarray | None = None,
+    ) -> np.ndarray:
         """``lookahead`` m towards the farthest point of each descent path in straight sight.
 
         The UGV smooths its A* route by line of sight (planning.smoothing) and
         steers at a point ``lookahead`` along it; this is the same, per particle.
+        field, toward: the cost-to-go field and the point it leads to, when not the
+        target ``key``'s; start: (n, 2) m where the descents start, when not ``xy``.
         """
         steps = int(round(SIGHT / self.spec.res))
-        toward = self.goal if key < 0 else self.waypoints[key]
+        if field is None:
+            field, toward = self._field(key), (self.goal if key < 0 else self.waypoints[key])
         paths = descent_paths(
-            self._field(key), self._cost(), self.spec, xy, steps, toward, self._edges()
+            field,
+            self._cost(),
+            self.spec,
+            xy if start is None else start,
+            steps,
+            toward,
+            self._edges(),
         )  # (n, K, 2)
         n, k, _ = paths.shape
         starts = np.repeat(xy, k, axis=0)
@@ -135,7 +212,12 @@ class ParticlePolicy:
         return self._fields[key]
 
     def _cost(self) -> np.ndarray:
-        """The UGV's own route cost (UgvAgent.cost) over the particles' obstacle cells."""
+        """The UGV's own route cost (UgvAgent.cost) over the particles' obstacle cells.
+
+        With frontier navigation: over their known cells as of the last snapshot.
+        """
+        if self.frontier:
+            return self._snap().cost
         if self._cost_now is None:
             belief = OccupancyMap(self.spec)
             belief.occupancy[self.obstacles] = OCCUPIED
@@ -144,8 +226,165 @@ class ParticlePolicy:
             self._cost_now = cost
         return self._cost_now
 
+    # ------------------------------------------------------------------ frontier navigation
+
+    def occupancy(self) -> np.ndarray:
+        """The particles' map (ny, nx) int8: unknown, free where known, their obstacles."""
+        occ = np.where(self.known, FREE, UNKNOWN).astype(np.int8)
+        occ[self.obstacles] = OCCUPIED
+        return occ
+
+    def _snap(self, refresh: bool = False) -> _Snapshot:
+        """The known-free planning map: rebuilt when obstacles changed, and when known
+        cells did if ``refresh`` (a replan). Driving between replans keeps the one it
+        planned on, so the per-cycle cost stays that of the carrot search."""
+        snap = self._snapshot
+        if snap is None or (refresh and snap.version != self._known_version):
+            belief = OccupancyMap(self.spec)
+            belief.occupancy[:] = self.occupancy()
+            cost = belief.cost_map(inflate=self.params.inflate, unknown_cost=np.inf)
+            cost[self._edge] = np.inf
+            passable = np.isfinite(cost)
+            labels, _ = ndimage.label(passable)  # 4-connected, as UgvAgent.select_frontier
+            _, near = ndimage.distance_transform_edt(~passable, return_indices=True)
+            cells = frontier.frontier_cells(belief.occupancy)
+            snap = _Snapshot(
+                self._known_version,
+                cost,
+                edge_costs(cost, self.spec.res),
+                labels,
+                np.stack(near, axis=-1),
+                cells,
+                belief.occupancy != UNKNOWN,
+            )
+            self._snapshot = snap
+            for key in [k for k in self._fields if not isinstance(k, tuple)]:
+                del self._fields[key]  # target fields: the target may be in reach now
+        return snap
+
+    def _start_cells(self, xy: np.ndarray) -> np.ndarray:
+        """Each point's cell (n, 2), or the nearest passable one within ``snap_radius``."""
+        snap, spec = self._snap(), self.spec
+        cells = np.clip(spec.world_to_cell(xy), 0, np.array(spec.shape) - 1)
+        near = snap.near[cells[:, 0], cells[:, 1]]
+        far = np.linalg.norm(spec.cell_to_world(near) - xy, axis=1) > self.params.snap_radius
+        own = np.isfinite(snap.cost[cells[:, 0], cells[:, 1]])
+        out = np.where(own[:, None], cells, near)
+        out[~own & far] = -1  # nothing passable near: no start
+        return out
+
+    def select_frontiers(
+        self, poses: np.ndarray, targets_xy: np.ndarray, visited: np.ndarray | None = None
+    ) -> np.ndarray:
+        """x_f* (n, 2) m of eq. 4–6 per pose (n, 3) and target (n, 2); NaN where none.
+
+        :meth:`UgvAgent.select_frontier` for every particle at once: the frontier
+        cells of the particles' map in each one's known-free component, less its
+        ``visited`` (n, ny·nx) bool cells, each row min-max normalised over its own.
+        """
+        snap, p = self._snap(refresh=True), self.params
+        poses = np.asarray(poses, dtype=float).reshape(-1, 3)
+        n = len(poses)
+        out = np.full((n, 2), np.nan)
+        start = self._start_cells(poses[:, :2])
+        has = start[:, 0] >= 0
+        cells = snap.frontier
+        if len(cells) == 0 or not has.any():
+            return out
+        mine = np.where(has, snap.labels[start[:, 0], start[:, 1]], 0)
+        ok = (snap.labels[cells[:, 0], cells[:, 1]][None, :] == mine[:, None]) & (mine[:, None] > 0)
+        if visited is not None:
+            flat = cells[:, 0] * self.spec.shape[1] + cells[:, 1]
+            ok &= ~visited[:, flat]
+        points = self.spec.cell_to_world(cells)  # (m, 2)
+        dist = np.linalg.norm(points[None] - np.asarray(targets_xy, float)[:, None], axis=-1)
+        theta = frontier.heading_angles(points[None], poses[:, None, :2], poses[:, 2:3])
+        cost = p.w_d * _row_normalise(dist, ok) + p.w_theta * _row_normalise(theta, ok)
+        cost = np.where(ok, cost, np.inf)
+        best = np.argmin(cost, axis=1)
+        found = ok.any(axis=1)
+        out[found] = points[best[found]]
+        return out
+
+    def _frontier_step(self, poses: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """One cycle of frontier navigation for every particle (see the module docstring)."""
+        n, xy, p, spec = len(poses), poses[:, :2], self.params, self.spec
+        keys = self._targets(xy)
+        per = self._per
+        if per is None or len(per.mode) != n:
+            per = self._per = _Particles.empty(n, spec.shape[0] * spec.shape[1])
+        per.age += 1
+        goals = np.where((keys < 0)[:, None], self.goal, self._waypoint_rows(keys))
+        exploring = per.mode == _EXPLORING
+        reached = exploring & (np.linalg.norm(xy - per.xf, axis=1) <= p.frontier_tolerance)
+        if reached.any():
+            cells = spec.world_to_cell(per.xf[reached])
+            per.visited[np.flatnonzero(reached), cells[:, 0] * spec.shape[1] + cells[:, 1]] = True
+        occ = self.occupancy() if exploring.any() else None
+        explored = np.zeros(n, dtype=bool)
+        for i in np.flatnonzero(exploring & ~reached):
+            explored[i] = not is_frontier(occ, spec.world_to_cell(per.xf[i]))
+        replan = per.replan | (keys != per.key) | reached | explored | (per.age >= p.replan_every)
+        if replan.any():
+            self._replan(np.flatnonzero(replan), poses, keys, goals)
+        per.key = keys
+        carrots = xy.copy()
+        start = np.full((n, 2), np.nan)
+        moving = per.mode != _STOPPED
+        if moving.any():
+            cells = self._start_cells(xy[moving])
+            start[moving] = np.where(
+                (cells[:, :1] >= 0), spec.cell_to_world(np.maximum(cells, 0)), xy[moving]
+            )
+        for key in np.unique(keys[per.mode == _DRIVING]):
+            mine = (per.mode == _DRIVING) & (keys == key)
+            carrots[mine] = self._carrots(int(key), xy[mine], start=start[mine])
+        flat = spec.world_to_cell(per.xf) @ np.array([spec.shape[1], 1])
+        for cell in np.unique(flat[per.mode == _EXPLORING]):
+            mine = (per.mode == _EXPLORING) & (flat == cell)
+            field = self._fields.get(("f", int(cell)))
+            if field is None:
+                yx = (int(cell) // spec.shape[1], int(cell) % spec.shape[1])
+                field = cost_to_go(self._cost(), yx, spec.res, self._edges())
+                self._fields[("f", int(cell))] = field
+            carrots[mine] = self._carrots(None, xy[mine], field, per.xf[mine][0], start=start[mine])
+        v, omega = steer(poses, carrots, p)
+        stopped = per.mode == _STOPPED
+        return np.where(stopped, 0.0, v), np.where(stopped, 0.0, omega)
+
+    def _replan(self, rows: np.ndarray, poses, keys, goals) -> None:
+        """The agent's _plan for the particles ``rows``: the target if in reach, else x_f*."""
+        per, snap, spec = self._per, self._snap(refresh=True), self.spec
+        per.replan[rows] = False
+        per.age[rows] = 0
+        start = self._start_cells(poses[rows, :2])
+        driving = np.zeros(len(rows), dtype=bool)
+        for j, i in enumerate(rows):
+            if start[j, 0] < 0:
+                continue
+            goal_cell = spec.world_to_cell(goals[i])
+            if not (spec.in_bounds(goal_cell) and snap.known[goal_cell[0], goal_cell[1]]):
+                continue  # an unknown target is out of reach (UgvAgent._plan)
+            driving[j] = np.isfinite(self._field(int(keys[i]))[start[j, 0], start[j, 1]])
+        per.mode[rows[driving]] = _DRIVING
+        rest = rows[~driving]
+        if len(rest) == 0:
+            return
+        xf = self.select_frontiers(poses[rest], goals[rest], per.visited[rest])
+        found = ~np.isnan(xf[:, 0])
+        per.xf[rest] = np.where(found[:, None], xf, per.xf[rest])
+        per.mode[rest] = np.where(found, _EXPLORING, _STOPPED)
+
+    def _waypoint_rows(self, keys: np.ndarray) -> np.ndarray:
+        """The waypoint (n, 2) m each key points at (rows of keys < 0 are left as x_d)."""
+        if self.waypoints is None or len(self.waypoints) == 0:
+            return np.broadcast_to(self.goal, (len(keys), 2)).copy()
+        return np.where((keys < 0)[:, None], self.goal, self.waypoints[np.maximum(keys, 0)])
+
     def _edges(self) -> np.ndarray:
         """edge_costs of :meth:`_cost` (8, ny, nx), kept until the obstacles change."""
+        if self.frontier:
+            return self._snap().edges
         if self._edges_now is None:
             self._edges_now = edge_costs(self._cost(), self.spec.res)
         return self._edges_now
@@ -158,3 +397,51 @@ class ParticlePolicy:
             return int(cell[0]), int(cell[1])
         _, (iy, ix) = ndimage.distance_transform_edt(~np.isfinite(cost), return_indices=True)
         return int(iy[tuple(cell)]), int(ix[tuple(cell)])
+
+
+_DRIVING, _EXPLORING, _STOPPED = 0, 1, 2  # a frontier particle's mode (the agent's status)
+
+
+@dataclasses.dataclass
+class _Snapshot:
+    """The particles' known-free map as their replans see it."""
+
+    version: int  # ParticlePolicy._known_version it was built at
+    cost: np.ndarray  # (ny, nx) UgvAgent.cost in frontier mode: unknown impassable
+    edges: np.ndarray  # (8, ny, nx) edge_costs(cost)
+    labels: np.ndarray  # (ny, nx) 4-connected components of the passable cells
+    near: np.ndarray  # (ny, nx, 2) the nearest passable cell of each cell
+    frontier: np.ndarray  # (m, 2) frontier cells F
+    known: np.ndarray  # (ny, nx) bool
+
+
+@dataclasses.dataclass
+class _Particles:
+    """Per-particle frontier state: the agent's route target, status and visited cells."""
+
+    mode: np.ndarray  # (n,) _DRIVING / _EXPLORING / _STOPPED
+    xf: np.ndarray  # (n, 2) m, x_f* of exploring particles
+    age: np.ndarray  # (n,) cycles since the last replan
+    key: np.ndarray  # (n,) target key at the last cycle
+    replan: np.ndarray  # (n,) bool, replan next cycle
+    visited: np.ndarray  # (n, ny·nx) bool, frontier cells driven to
+
+    @classmethod
+    def empty(cls, n: int, cells: int) -> _Particles:
+        return cls(
+            np.full(n, _STOPPED),
+            np.zeros((n, 2)),
+            np.zeros(n, dtype=int),
+            np.full(n, -2),
+            np.ones(n, dtype=bool),
+            np.zeros((n, cells), dtype=bool),
+        )
+
+
+def _row_normalise(values: np.ndarray, ok: np.ndarray) -> np.ndarray:
+    """Eq. 5–6 per row of ``values`` (n, m) over its ``ok`` entries (frontier.min_max_normalise)."""
+    lo = np.where(ok, values, np.inf).min(axis=1, keepdims=True)
+    hi = np.where(ok, values, -np.inf).max(axis=1, keepdims=True)
+    span = hi - lo
+    safe = np.where(np.isfinite(span) & (span > 0.0), span, 1.0)
+    return np.where(np.isfinite(span) & (span > 0.0), (values - lo) / safe, 0.0)

@@ -69,6 +69,63 @@ def _march(occupied, ox, oy, res, origins, dirs, samples, step):  # pragma: no c
     return out[:k]
 
 
+def sweep(
+    occupied: np.ndarray,
+    spec: GridSpec,
+    origins: np.ndarray,
+    angles: np.ndarray,
+    max_range: float,
+    step: float | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`first_hits`, and the cells (ny, nx) bool the beams saw on the way.
+
+    A beam sees every cell it samples up to and including the one it stops in
+    (its hit, or the last within ``max_range``), as a scan folded into an
+    :class:`~sos_mj.mapping.grid.OccupancyMap` makes them known. For the
+    particles of a UGV that plans over known cells only.
+    """
+    step = spec.res / 4 if step is None else step
+    origins = np.asarray(origins, dtype=float)
+    angles = np.broadcast_to(np.asarray(angles, dtype=float), (len(origins), np.shape(angles)[-1]))
+    dirs = np.stack([np.cos(angles), np.sin(angles)], axis=-1)  # (n, b, 2)
+    seen = np.zeros(spec.shape, dtype=np.bool_)
+    hits = _sweep(
+        np.ascontiguousarray(occupied, dtype=np.bool_),
+        float(spec.origin[0]),
+        float(spec.origin[1]),
+        float(spec.res),
+        np.ascontiguousarray(origins),
+        np.ascontiguousarray(dirs),
+        int(np.ceil(max_range / step)),
+        float(step),
+        seen,
+    )
+    return hits, seen
+
+
+@numba.njit(cache=True)
+def _sweep(occupied, ox, oy, res, origins, dirs, samples, step, seen):  # pragma: no cover
+    ny, nx = occupied.shape
+    n, b = dirs.shape[0], dirs.shape[1]
+    out = np.empty((n * b, 2))
+    k = 0
+    for i in range(n):
+        for j in range(b):
+            for s in range(0, samples + 1):
+                dist = s * step
+                px = origins[i, 0] + dist * dirs[i, j, 0]
+                py = origins[i, 1] + dist * dirs[i, j, 1]
+                ix, iy = np.floor((px - ox) / res), np.floor((py - oy) / res)
+                if not (0 <= ix < nx and 0 <= iy < ny):
+                    continue
+                seen[int(iy), int(ix)] = True
+                if s > 0 and occupied[int(iy), int(ix)]:
+                    out[k, 0], out[k, 1] = px, py
+                    k += 1
+                    break
+    return out[:k]
+
+
 def first_hits_reference(
     occupied: np.ndarray,
     spec: GridSpec,

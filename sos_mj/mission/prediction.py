@@ -19,7 +19,7 @@ import numpy as np
 
 from sos_mj.agents.particle_policy import ParticlePolicy
 from sos_mj.agents.ugv import UgvParams
-from sos_mj.mapping.raycast import beams_facing, first_hits
+from sos_mj.mapping.raycast import beams_facing, first_hits, sweep
 from sos_mj.planning.grid import GridSpec
 from sos_mj.scenario.semantics import ScenarioInfo
 from sos_mj.sensing.lidar import LidarParams
@@ -76,13 +76,27 @@ class ParticlePredictor:
         command: np.ndarray,
         ugv_obstacles: np.ndarray,
         waypoints: np.ndarray | None = None,
+        ugv_known: np.ndarray | None = None,
     ) -> None:
-        """Restart from the UGV's reported state, map and waypoints at simulated ``time``."""
-        self._seed = (time, qpos.copy(), qvel.copy(), np.array(command), ugv_obstacles, waypoints)
+        """Restart from the UGV's reported state, map and waypoints at simulated ``time``.
+
+        ugv_known: the report's known cells (``StateReport.known``), which particles of a
+        frontier-navigating UGV plan over; without it they know only its obstacles and
+        what their own first scan sweeps.
+        """
+        self._seed = (
+            time,
+            qpos.copy(),
+            qvel.copy(),
+            np.array(command),
+            ugv_obstacles,
+            waypoints,
+            ugv_known,
+        )
         self.waypoints = None if waypoints is None else np.asarray(waypoints, dtype=float)
         self.engine.reseed(qpos, qvel, command)
         self.policy = ParticlePolicy(
-            self.spec, ugv_obstacles, self.goal, waypoints, self.ugv_params
+            self.spec, ugv_obstacles, self.goal, waypoints, self.ugv_params, ugv_known
         )
         self.t0 = time
         self.times = [time]
@@ -116,8 +130,12 @@ class ParticlePredictor:
         A hit on a cell the policy already holds changes nothing, so only beams
         that point at a mapped obstacle cell the policy lacks are cast
         (:func:`beams_facing`): the same map as casting all of them, for a
-        fraction of the work.
+        fraction of the work. Particles of a frontier-navigating UGV also need the free
+        cells every beam sweeps, so there every beam is cast (:func:`sweep`).
         """
+        if self.policy.frontier:
+            self._sweep()
+            return
         unseen = self._belief & ~self.policy.obstacles
         if not unseen.any():
             return
@@ -143,6 +161,16 @@ class ParticlePredictor:
         )
         if len(hits):
             self.policy.sense(hits, self.engine.positions())
+
+    def _sweep(self) -> None:
+        """Every particle's full scan of the belief: its hits and the cells it swept."""
+        poses = self.engine.poses()
+        lidar = self.params.lidar
+        angles = poses[:, 2:3] + lidar.local_angles()[None]
+        hits, seen = sweep(self._belief, self.spec, poses[:, :2], angles, lidar.max_range)
+        if len(hits):
+            self.policy.sense(hits, self.engine.positions())
+        self.policy.see(seen)
 
     def poses(self) -> np.ndarray:
         """The particles' poses (n, 3) [x, y, yaw] now."""

@@ -24,18 +24,21 @@ _STEPS_NB = _STEPS.astype(np.int64)  # the same, as the compiled descent reads i
 TIE_BREAK = 1e-7  # cost units; far below any real cost difference (0.1 m × 4e-6)
 
 
-def cost_to_go(cost: np.ndarray, target: tuple[int, int], res: float) -> np.ndarray:
+def cost_to_go(
+    cost: np.ndarray, target: tuple[int, int], res: float, edges: np.ndarray | None = None
+) -> np.ndarray:
     """Optimal path cost (ny, nx) from every cell to ``target`` (inf where cut off).
 
     cost: per-metre traversal cost (ny, nx), ``np.inf`` impassable, as for A*;
     target: cell [iy, ix]; res: cell side, m. Edge costs are symmetric, so the
     sweep runs from the target. Compiled Dijkstra on the grid itself; equal, cell
     for cell, to scipy's on the same graph (:func:`cost_to_go_reference`).
+    edges: ``edge_costs(cost, res)`` when the caller keeps it (many fields, one map).
     """
     ny, nx = cost.shape
     if not np.isfinite(cost[target]):
         return np.full((ny, nx), np.inf)
-    edges = np.ascontiguousarray(edge_costs(cost, res))  # (8, ny, nx)
+    edges = np.ascontiguousarray(edge_costs(cost, res) if edges is None else edges)  # (8, ny, nx)
     return _dijkstra(edges, int(target[0]), int(target[1]), _STEPS_NB)
 
 
