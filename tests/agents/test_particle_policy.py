@@ -1,8 +1,13 @@
-"""The UGV's closed loop as the particles run it: the waypoint-dropping rule of the UGV."""
+"""The UGV's closed loop as the particles run it: the waypoint-dropping rule of the UGV,
+and frontier navigation (one particle selects the agent's x_f*)."""
 
 import numpy as np
+import pytest
 
 from sos_mj.agents.particle_policy import ParticlePolicy
+from sos_mj.agents.ugv import UgvAgent, UgvParams
+from sos_mj.mapping.grid import FREE, OCCUPIED, UNKNOWN
+from sos_mj.mapping.raycast import sweep
 from sos_mj.planning.grid import GridSpec
 
 SPEC = GridSpec(origin=(-5.0, -5.0), res=0.1, shape=(100, 100))
@@ -31,3 +36,78 @@ def test_an_obstacle_off_the_path_or_on_the_leg_into_the_goal_changes_nothing():
     assert policy._targets(xy).tolist() == [0, 0, 1]
     policy.sense(np.array([[-1.8, 0.65]]), xy)  # on the second particle's own leg only
     assert policy._targets(xy).tolist() == [0, -1, 1]
+
+
+# ---------------------------------------------------------------- frontier navigation
+
+
+def corridor_map():
+    """Occupancy (ny, nx): a known corridor |y| < 1 from x = -3 to 3 between known walls,
+    a known wall across it at x = 1.5 sealing off its east end, the rest unknown."""
+    centres = SPEC.cell_to_world(np.stack(np.indices(SPEC.shape), axis=-1))
+    x, y = centres[..., 0], centres[..., 1]
+    occ = np.full(SPEC.shape, UNKNOWN, dtype=np.int8)
+    occ[(np.abs(x) < 3.0) & (np.abs(y) < 1.3)] = FREE
+    occ[(np.abs(x) < 3.0) & (np.abs(y) >= 1.0) & (np.abs(y) < 1.3)] = OCCUPIED
+    occ[(np.abs(x - 1.5) < 0.1) & (np.abs(y) < 1.0)] = OCCUPIED
+    occ[(np.abs(x + 1.0) < 0.5) & (np.abs(y) < 0.3)] = OCCUPIED  # a block mid-corridor
+    return occ
+
+
+@pytest.mark.parametrize(
+    ("pose", "goal", "w_d", "w_theta"),
+    [
+        ((0.0, 0.0, 0.0), (4.5, 0.0), 1.0, 0.5),
+        ((0.0, 0.5, np.pi / 2), (4.5, 3.0), 1.0, 0.5),
+        ((-2.0, -0.6, np.pi), (-4.5, 2.0), 0.3, 1.0),
+        ((0.5, -0.5, -2.0), (0.0, -4.0), 1.0, 0.0),
+    ],
+)
+def test_one_particle_selects_the_agents_x_f(pose, goal, w_d, w_theta):
+    occ = corridor_map()
+    params = UgvParams(navigation="frontier", w_d=w_d, w_theta=w_theta)
+    agent = UgvAgent(np.array(goal), SPEC, params)
+    agent.map.occupancy[:] = occ
+    expected = agent.select_frontier(np.array(pose), agent.goal)
+    policy = ParticlePolicy(SPEC, occ == OCCUPIED, np.array(goal), None, params, occ != UNKNOWN)
+    got = policy.select_frontiers(np.array([pose]), np.array([goal]))
+    np.testing.assert_allclose(got[0], expected)
+    # and the same among many particles at once, each row on its own
+    many = policy.select_frontiers(np.array([pose, (0.0, 0.0, 3.0), pose]), np.array([goal] * 3))
+    np.testing.assert_allclose(many[[0, 2]], [expected, expected])
+
+
+def test_frontier_particles_reach_the_goal_round_a_wall_on_known_cells_only():
+    centres = SPEC.cell_to_world(np.stack(np.indices(SPEC.shape), axis=-1))
+    truth = (np.abs(centres[..., 0]) < 0.15) & (np.abs(centres[..., 1]) < 2.5)
+    goal = np.array([3.0, 0.0])
+    params = UgvParams(navigation="frontier")
+    policy = ParticlePolicy(SPEC, np.zeros(SPEC.shape, bool), goal, None, params)
+    poses = np.array([[-3.0, y, 0.0] for y in (-0.4, 0.0, 0.3, 0.6)])
+    angles = np.linspace(-np.pi, np.pi, 90, endpoint=False)
+    done = np.zeros(len(poses), bool)
+    for _ in range(900):
+        hits, seen = sweep(truth, SPEC, poses[:, :2], poses[:, 2:3] + angles, 2.0)
+        policy.sense(hits, poses[:, :2])
+        policy.see(seen)
+        v, omega = policy(poses)
+        cells = SPEC.world_to_cell(poses[:, :2])
+        assert policy.known[cells[:, 0], cells[:, 1]].all()
+        assert not truth[cells[:, 0], cells[:, 1]].any()
+        done |= np.linalg.norm(poses[:, :2] - goal, axis=1) < params.goal_tolerance
+        if done.all():
+            break
+        poses = poses + 0.1 * np.column_stack(
+            [v * np.cos(poses[:, 2]), v * np.sin(poses[:, 2]), omega]
+        )
+    assert done.all()
+
+
+def test_route_particles_ignore_the_known_layer():
+
+    policy = ParticlePolicy(
+        SPEC, np.zeros(SPEC.shape, bool), GOAL, None, UgvParams(), np.zeros(SPEC.shape, bool)
+    )
+    assert not policy.frontier
+    v, _ = policy(np.array([[-4.0, 0.0, 0.0]]))  # unknown floor ahead: straight on
+    assert v[0] > 0.4

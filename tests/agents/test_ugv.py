@@ -209,3 +209,97 @@ def test_carrot_stays_on_known_free_cells():
     agent = agent_with(occ, goal=(4.0, 0.0))
     cmd = agent.step(np.array([-4.0, 0.0, 0.0]))
     assert cmd.carrot[0] < -3.7 and cmd.v > 0.0
+
+
+# ---------------------------------------------------------------- frontier navigation
+
+
+def frontier_agent(occupancy, goal=(4.0, 0.0), **params) -> UgvAgent:
+    return agent_with(occupancy, goal=goal, navigation="frontier", **params)
+
+
+def test_navigation_must_be_route_or_frontier():
+    assert UgvParams().navigation == "route"
+    with pytest.raises(ValueError, match="navigation must be one of"):
+        UgvParams(navigation="optimistic")
+
+
+def test_frontier_mode_never_routes_through_unknown_cells():
+    # known floor round the robot, the goal far off in the unknown: route mode drives
+    # straight at it, frontier mode only to the edge of what it knows
+    occ = known_box(-4.5, -1.0, -1.5, 1.5)
+    route = agent_with(occ).step(np.array([-4.0, 0.0, 0.0]))
+    assert route.status is UgvStatus.DRIVING
+    agent = frontier_agent(occ)
+    cmd = agent.step(np.array([-4.0, 0.0, 0.0]))
+    assert cmd.status is UgvStatus.EXPLORING
+    path = agent.route
+    steps = np.linspace(0.0, 1.0, 20)[:, None, None]
+    samples = (path[:-1] + steps * (path[1:] - path[:-1])).reshape(-1, 2)
+    cells = SPEC.world_to_cell(samples)
+    assert (agent.map.occupancy[cells[:, 0], cells[:, 1]] != UNKNOWN).all()
+
+
+def test_frontier_mode_drives_to_x_f_by_eq4():
+    # a known corridor facing +y, the target beyond its east end: the frontier point nearest
+    # the target (distance only) is the east end; with the heading term it is eq. 4's pick
+    occ = known_box(-3.0, 3.0, -1.0, 1.0)
+    pose = np.array([0.0, 0.0, np.pi / 2])
+    nearest = frontier_agent(occ, goal=(4.5, 0.0), w_d=1.0, w_theta=0.0, radius=0.0, clearance=0.0)
+    cmd = nearest.step(pose)
+    assert cmd.status is UgvStatus.EXPLORING
+    assert cmd.target[0] > 2.9 and abs(cmd.target[1]) < 0.1
+    weighted = frontier_agent(occ, goal=(4.5, 3.0), w_d=1.0, w_theta=0.5, radius=0.0, clearance=0.0)
+    cmd = weighted.step(pose)
+    expected = eq4_brute_force(frontier_points(occ), pose[:2], pose[2], weighted.goal, 1.0, 0.5)
+    np.testing.assert_allclose(cmd.target, expected)
+
+
+def test_frontier_mode_drives_to_a_target_known_free_cells_reach():
+    occ = known_box(-4.5, 4.5, -1.0, 1.0)
+    cmd = frontier_agent(occ).step(np.array([-4.0, 0.0, 0.0]))
+    assert cmd.status is UgvStatus.DRIVING
+    np.testing.assert_allclose(cmd.target, [4.0, 0.0])
+
+
+def grid_scan(truth: np.ndarray, xy, n=180, max_range=2.0):
+    """A planar LiDAR on a truth grid (ny, nx) bool: angles, ranges, hit."""
+    angles = np.linspace(-np.pi, np.pi, n, endpoint=False)
+    dist = np.arange(1, int(max_range / 0.025) + 1) * 0.025
+    points = xy + dist[None, :, None] * np.stack([np.cos(angles), np.sin(angles)], -1)[:, None]
+    cells = np.clip(SPEC.world_to_cell(points), 0, np.array(SPEC.shape) - 1)
+    blocked = truth[cells[..., 0], cells[..., 1]]
+    hit = blocked.any(axis=1)
+    ranges = np.where(hit, dist[np.argmax(blocked, axis=1)], max_range)
+    return angles, ranges, hit
+
+
+def drive(agent: UgvAgent, truth: np.ndarray, pose, cycles=900, dt=0.1):
+    """The agent's closed loop on a unicycle; returns the last command and every pose."""
+    pose, poses = np.array(pose, float), []
+    for _ in range(cycles):
+        angles, ranges, hit = grid_scan(truth, pose[:2])
+        agent.observe_scan(pose[:2], angles, ranges, hit, 2.0)
+        cmd = agent.step(pose)
+        poses.append(pose.copy())
+        if cmd.status in (UgvStatus.REACHED, UgvStatus.UNREACHABLE):
+            break
+        pose = pose + dt * np.array([cmd.v * np.cos(pose[2]), cmd.v * np.sin(pose[2]), cmd.omega])
+    return cmd, np.array(poses)
+
+
+def blocking_wall() -> np.ndarray:
+    """Truth (ny, nx) bool: a wall across the straight line x = 0, |y| < 2.5."""
+    centres = SPEC.cell_to_world(np.stack(np.indices(SPEC.shape), axis=-1))
+    x, y = centres[..., 0], centres[..., 1]
+    return (np.abs(x) < 0.15) & (np.abs(y) < 2.5)
+
+
+def test_frontier_mode_reaches_the_goal_round_a_blocking_wall():
+    truth = blocking_wall()
+    agent = frontier_agent(np.full(SPEC.shape, UNKNOWN, dtype=np.int8), goal=(3.0, 0.0))
+    cmd, poses = drive(agent, truth, [-3.0, 0.0, 0.0])
+    assert cmd.status is UgvStatus.REACHED
+    cells = SPEC.world_to_cell(poses[:, :2])
+    assert not truth[cells[:, 0], cells[:, 1]].any()
+    assert np.abs(poses[:, 1]).max() > 2.5  # it went round the wall's end

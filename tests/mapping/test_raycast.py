@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from sos_mj.mapping.raycast import beams_facing, first_hits
+from sos_mj.mapping.raycast import beams_facing, first_hits, sweep
 from sos_mj.planning.grid import GridSpec
 
 
@@ -81,3 +81,16 @@ def test_compiled_first_hits_are_the_reference_points_exactly():
         fast = first_hits(occupied, spec, origins, angles, 2.0)
         reference = first_hits_reference(occupied, spec, origins, angles, 2.0)
         np.testing.assert_array_equal(fast, reference)
+
+
+def test_a_sweep_finds_the_first_hits_and_sees_the_cells_up_to_them():
+    spec = GridSpec(origin=(0.0, 0.0), res=0.1, shape=(40, 40))
+    occupied = np.zeros(spec.shape, bool)
+    occupied[:, 30] = True  # a wall at x = 3.0 .. 3.1
+    origins = np.array([[1.05, 2.05], [2.05, 1.05]])
+    angles = np.linspace(-np.pi, np.pi, 72, endpoint=False)
+    hits, seen = sweep(occupied, spec, origins, angles, 2.0)
+    np.testing.assert_array_equal(hits, first_hits(occupied, spec, origins, angles, 2.0))
+    assert seen[20, 10:31].all()  # along +x from the first sensor, up to the wall
+    assert not seen[20, 31:].any()  # nothing behind the wall
+    assert seen[10, 20:31].all() and not seen[10, 31:].any()
