@@ -8,7 +8,9 @@ replans around what they see. Their beams are cast through the belief grid
 (:func:`sos_mj.mapping.raycast.first_hits`), which is what the belief world's
 obstacles are made of, rather than through its heightfield in MuJoCo, which
 costs about 0.8 s per scan of 64 particles. The mean positions over time are the predicted
-trajectory V_g = {(x̂_g(k), t_p(k))}.
+trajectory V_g = {(x̂_g(k), t_p(k))}. For a UGV that navigates by the frontier
+(``UgvParams.navigation == "frontier"``) the particles start from the UGV's
+reported known cells and every beam also marks the cells it sweeps.
 """
 
 from __future__ import annotations

@@ -68,3 +68,36 @@ def test_same_seed_gives_the_same_prediction(seed):
             pred.step()
         runs.append(pred.trajectory()[0])
     assert runs[0].tobytes() == runs[1].tobytes()
+
+
+def test_frontier_particles_track_the_real_frontier_ugv_in_the_open(tmp_path):
+    from sos_mj.agents.ugv import UgvParams
+    from sos_mj.mission.runner import MissionConfig, run
+    from sos_mj.mission.strategies import UgvAlone
+    from sos_mj.sim import rosbot
+
+    path = tmp_path / "open.xml"
+    path.write_text(
+        '<mujoco model="open"><worldbody><geom name="floor" type="plane" size="8 4 0.1"/>'
+        '<site name="start" pos="-6 -1 0" euler="0 0 20"/><site name="goal" pos="6 1.5 0"/>'
+        "</worldbody></mujoco>"
+    )
+    ugv = UgvParams(radius=rosbot.RADIUS, navigation="frontier")
+    real = run(load_scenario(path), UgvAlone(), 0, MissionConfig(ugv=ugv)).trajectory
+    scen = load_scenario(path)
+    spec = grid_spec_for(scen.info)
+    truth = rasterise(scen.info, spec)
+    pred = ParticlePredictor(scen.info, spec, ugv_params=ugv, rng=np.random.default_rng(0))
+    pred.set_belief(truth.occupancy == 1, truth.ct)
+    world = World(scen, with_uav=False)
+    nothing = np.zeros(spec.shape, dtype=bool)  # the UGV has seen nothing yet
+    pred.reseed(0.0, *world.ugv_state(), world.command, nothing, None, nothing)
+    for _ in range(100):
+        pred.step()
+    assert pred.policy.frontier and pred.policy.known.any()
+    mean, times = pred.trajectory()
+    for t, xy in zip(times[1:], mean[1:], strict=True):
+        row = real[np.argmin(np.abs(real[:, 0] - t))]
+        # looser than route mode's 0.3 m: the particles start from no known cells and pick
+        # their own x_f* on a union map (agents.particle_policy's docstring)
+        assert np.linalg.norm(xy - row[1:3]) < 0.5, t
