@@ -340,7 +340,12 @@ def _cmd_view(args: argparse.Namespace) -> int:
 
 def _cmd_demo(args: argparse.Namespace) -> int:
     from sos_mj.experiments.demo import HeadlineOptions, run_demo, run_headline
+    from sos_mj.experiments.run import RunError, resolve_method
 
+    try:
+        resolve_method(args.profile)
+    except RunError as err:
+        raise UsageError(str(err)) from None
     _output(args.out, ".mp4")
     if args.first_look:
         print(f"wrote {run_demo(out=args.out, duration=args.duration)}")
@@ -673,22 +678,11 @@ def _fps(text: str) -> float:
 def _add_profile(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--profile",
-        type=_profile,
         default="default",
         metavar="NAME",
         help="parameter set: default (our method), paper (the paper's definitions) or lab "
         "(the paper's method with its lab experiments' sensor ranges and speeds)",
     )
-
-
-def _profile(text: str) -> str:
-    from sos_mj.mission.profiles import PROFILES
-
-    if text not in PROFILES:
-        raise argparse.ArgumentTypeError(
-            f"unknown profile {text!r} (choose from {', '.join(PROFILES)})"
-        )
-    return text
 
 
 def _add_radio_loss(p: argparse.ArgumentParser) -> None:

@@ -135,6 +135,7 @@ def test_run_writes_the_mission_json(tmp_path, capsys):
         (["--strategy", "teleport"], "unknown strategy 'teleport'"),
         (["--strategy", "ideal", "--seed", "-4"], "seed must be a non-negative integer"),
         (["--strategy", "ideal", "--seed", "1.5"], "seed must be a non-negative integer"),
+        (["--strategy", "ideal", "--profile", "nope"], "unknown profile 'nope'"),
     ],
 )
 def test_run_rejects_bad_requests_with_one_error_line(argv, message, capsys, tmp_path):
@@ -144,6 +145,26 @@ def test_run_rejects_bad_requests_with_one_error_line(argv, message, capsys, tmp
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("error: ") and message in err[0]
     assert not out.exists()
+
+
+@pytest.mark.parametrize("command", ["bench", "demo"])
+def test_bench_and_demo_reject_an_unknown_profile_with_one_error_line(command, capsys, tmp_path):
+    assert cli.main([command, "--profile", "nope", "--out", str(tmp_path / "o.mp4")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "unknown profile 'nope'" in err[0]
+    assert not (tmp_path / "o.mp4").exists()
+
+
+def test_run_under_the_paper_profile_records_it(tmp_path):
+    import json
+
+    out = tmp_path / "ideal.json"
+    path = paths.SCENARIOS / "fig10_hazard.xml"
+    argv = ["run", str(path), "--strategy", "ideal", "--profile", "paper", "--json", str(out)]
+    assert cli.main(argv) == 0
+    config = json.loads(out.read_text())["config"]
+    assert config["profile"] == "paper" and config["mission"]["ugv"]["navigation"] == "frontier"
+    assert set(config["switches"].values()) == {"paper"}
 
 
 def test_survey_writes_json_and_png(tmp_path, capsys):

@@ -184,7 +184,9 @@ class Predictor(Protocol):
 
     def set_belief(self, occupied: np.ndarray, ct: np.ndarray) -> np.ndarray: ...
 
-    def reseed(self, time, qpos, qvel, command, ugv_obstacles, waypoints=None) -> None: ...
+    def reseed(
+        self, time, qpos, qvel, command, ugv_obstacles, waypoints=None, ugv_known=None
+    ) -> None: ...
 
     def replay(self, until: float) -> None: ...
 
@@ -656,6 +658,7 @@ class UavAgent:
             report.command,
             report.obstacles,
             waypoints if len(waypoints) else None,
+            ugv_known=report.known,
         )
         self.predictor.set_belief(self.map.occupancy == OCCUPIED, self.map.ct)
         self._checked = 0

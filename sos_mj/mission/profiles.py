@@ -165,8 +165,18 @@ SWITCHES: tuple[Switch, ...] = (
 SWITCH_NAMES = tuple(s.name for s in SWITCHES)
 
 
+LAB_CRUISE = 0.25  # m/s: half the simulations' 0.5, as the lab arenas are half their size
+LAB_DELTA_T = 1.0  # m, δ_t: likewise half the simulations' 2 m
+
+
 def _lab(method: Method) -> Method:
-    """The paper's lab experiments (Sec. VI-B): LiDAR 1 m, UAV sensing 1.6 m, UAV 4 × UGV."""
+    """The paper's lab experiments (Sec. VI-B): LiDAR 1 m, UAV sensing 1.6 m, UAV 4 × UGV.
+
+    The paper gives no lab speed; Fig. 7 (the blockage seen at 12 s, the trigger at
+    22.5 s) rules out the simulations' 0.5 m/s on a lab floor, so the UGV cruises at
+    LAB_CRUISE, and the event trigger's δ_t scales with the arena.
+    """
+    method = _ugv(method, cruise_speed=LAB_CRUISE)
     mission = method.mission
     lidar = dataclasses.replace(mission.lidar, max_range=1.0)
     mission = dataclasses.replace(mission, lidar=lidar)
@@ -176,8 +186,10 @@ def _lab(method: Method) -> Method:
     )
     proposed = dataclasses.replace(proposed, prediction=prediction)
     method = dataclasses.replace(method, mission=mission, proposed=proposed)
-    camera = dataclasses.replace(method.proposed.uav.camera, radius=1.6)
-    return method.with_uav(camera=camera, speed=4.0 * mission.ugv.cruise_speed)
+    uav = method.proposed.uav
+    camera = dataclasses.replace(uav.camera, radius=1.6)
+    trigger = dataclasses.replace(uav.trigger, delta_t=LAB_DELTA_T)
+    return method.with_uav(camera=camera, speed=4.0 * mission.ugv.cruise_speed, trigger=trigger)
 
 
 def _paper(method: Method) -> Method:

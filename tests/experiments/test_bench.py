@@ -233,7 +233,7 @@ def test_a_last_field_torn_mid_write_is_detected_and_that_run_made_again(
 
 
 @pytest.mark.parametrize(
-    "cut", [4, 3, 1], ids=["before the reason column", "before the counts", "before versions"]
+    "cut", [5, 4, 2], ids=["before the reason column", "before the counts", "before versions"]
 )
 def test_results_of_earlier_versions_are_refused_not_mixed(pool_campaign, suite, tmp_path, cut):
     """They do not say which suite made them."""
@@ -242,6 +242,26 @@ def test_results_of_earlier_versions_are_refused_not_mixed(pool_campaign, suite,
     options = bench.CampaignOptions(strategies=STRATS, seeds=1, workers=1, progress=False)
     with pytest.raises(bench.BenchError, match="holds results of suite version none"):
         bench.run_campaign(suite, tmp_path, options)
+
+
+def test_results_that_predate_profiles_are_refused_not_mixed(pool_campaign, suite, tmp_path):
+    lines = pool_campaign.results.read_text().splitlines()
+    (tmp_path / "results.csv").write_text("\n".join(line.rsplit(",", 1)[0] for line in lines))
+    options = bench.CampaignOptions(strategies=STRATS, seeds=1, workers=1, progress=False)
+    with pytest.raises(bench.BenchError, match="predates the columns profile"):
+        bench.run_campaign(suite, tmp_path, options)
+
+
+def test_every_row_carries_its_profile_and_another_profile_is_refused(pool_campaign, suite):
+    rows = list(csv.DictReader(pool_campaign.results.open()))
+    assert {r["profile"] for r in rows} == {"default"}
+    options = bench.CampaignOptions(
+        strategies=STRATS, seeds=1, workers=1, progress=False, profile="paper"
+    )
+    copy = pool_campaign.results.parent.parent / "paper_into_default"
+    shutil.copytree(pool_campaign.results.parent, copy)
+    with pytest.raises(bench.BenchError, match="holds results of profile default, not paper"):
+        bench.run_campaign(suite, copy, options)
 
 
 def test_every_row_carries_the_suite_version_and_another_suite_is_refused(

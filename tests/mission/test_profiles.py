@@ -1,0 +1,158 @@
+"""Profiles and switches: what each parameter set holds, and that a JSON config reruns a row."""
+
+import json
+
+import numpy as np
+import pytest
+
+from sos_mj.agents.uav import MissionBrief, UavMap, UavParams
+from sos_mj.experiments.run import RunError, run_mission
+from sos_mj.mapping.grid import FREE
+from sos_mj.mapping.truth import grid_spec_for
+from sos_mj.mission import profiles
+from sos_mj.mission.runner import MissionConfig, resolved_config, run
+from sos_mj.mission.strategies import STRATEGIES, IdealParams
+from sos_mj.planning.grid import GridSpec
+from sos_mj.scenario.load import load_scenario
+from sos_mj.scenario.semantics import ScenarioInfo
+from sos_mj.sim import paths
+
+WALL = """<mujoco model="wall_gap"><worldbody>
+  <geom name="floor" type="plane" size="2.5 1.5 0.1"/>
+  <site name="start" pos="-2 0 0"/><site name="goal" pos="2 0 0"/>
+  <geom name="obstacle_wall" type="box" pos="0 -0.6 0.3" size="0.1 0.9 0.3"/>
+</worldbody></mujoco>"""
+
+
+@pytest.fixture
+def inline(tmp_path):
+    def write(name: str, xml: str):
+        path = tmp_path / f"{name}.xml"
+        path.write_text(xml)
+        return path
+
+    return write
+
+
+def test_the_default_profile_is_the_default_method_with_every_switch_ours():
+    resolved = profiles.resolve("default")
+    assert resolved.method == profiles.Method()
+    assert resolved.label == "default"
+    assert set(resolved.switches().values()) == {"ours"}
+
+
+@pytest.mark.parametrize("switch", profiles.SWITCHES, ids=lambda s: s.name)
+def test_every_switch_changes_the_method_and_says_what_the_paper_does(switch):
+    flipped = profiles.resolve("default", (switch.name,))
+    assert flipped.method != profiles.Method()
+    assert flipped.switches()[switch.name] == "paper"
+    assert sum(v == "paper" for v in flipped.switches().values()) == 1
+    assert flipped.label == f"default+paper:{switch.name}"
+    assert switch.paper and switch.ours and switch.why
+
+
+def test_the_paper_profile_is_every_switch_flipped():
+    method = profiles.Method()
+    for switch in profiles.SWITCHES:
+        method = switch.to_paper(method)
+    paper = profiles.resolve("paper")
+    assert paper.method == method
+    assert set(paper.switches().values()) == {"paper"}
+    uav = paper.method.proposed.uav
+    assert (uav.delta_x_to, uav.path_check, uav.fork_trigger) == ("front", "route", "always")
+    assert not uav.replay and uav.terrain_cost == "cell"
+    assert not paper.method.proposed.mppi_guard
+    assert paper.method.ideal.plan == "single" and paper.method.ideal.terrain_cost == "cell"
+    assert paper.method.mission.ugv.navigation == "frontier"
+
+
+def test_the_lab_profile_has_the_papers_lab_sensor_ranges_and_speed_ratio():
+    """Sec. VI-B: LiDAR 1 m, UAV sensing 1.6 m, the UAV 4 times the UGV's speed."""
+    lab = profiles.resolve("lab").method
+    assert lab.mission.lidar.max_range == 1.0
+    assert lab.proposed.prediction.lidar.max_range == 1.0  # the particles see as the UGV does
+    assert lab.proposed.uav.sensor_range == 1.6
+    assert lab.proposed.uav.speed == pytest.approx(4.0 * lab.mission.ugv.cruise_speed)
+    assert lab.mission.ugv.navigation == "frontier"  # the paper's method, at the lab's scale
+
+
+@pytest.mark.parametrize(
+    ("profile", "switches", "match"),
+    [("nope", (), "unknown profile"), ("default", ("nope",), "unknown switch")],
+)
+def test_unknown_profiles_and_switches_are_one_line_errors(profile, switches, match):
+    with pytest.raises(ValueError, match=match) as err:
+        profiles.resolve(profile, switches)
+    assert "\n" not in str(err.value)
+    with pytest.raises(RunError, match=match):
+        run_mission(paths.SCENARIOS / "fig1_blocked.xml", "ideal", 0, None, None, profile, switches)
+
+
+@pytest.mark.parametrize(
+    ("params", "field"),
+    [
+        (UavParams, "delta_x_to"),
+        (UavParams, "path_check"),
+        (UavParams, "fork_trigger"),
+        (UavParams, "terrain_cost"),
+        (IdealParams, "plan"),
+        (IdealParams, "terrain_cost"),
+    ],
+)
+def test_a_switch_takes_only_its_two_settings(params, field):
+    with pytest.raises(ValueError, match=field):
+        params(**{field: "sideways"})
+
+
+@pytest.mark.parametrize("profile", sorted(profiles.PROFILES))
+@pytest.mark.parametrize("strategy", sorted(STRATEGIES))
+def test_rebuild_gives_back_the_method_a_json_config_records(profile, strategy):
+    method = profiles.resolve(profile).method
+    made = method.strategy(strategy)
+    saved = json.loads(json.dumps(resolved_config(method.mission, made, profile), allow_nan=False))
+    mission, again = profiles.rebuild(saved)
+    assert mission == method.mission
+    assert again.name == strategy
+    assert getattr(again, "params", None) == getattr(made, "params", None)
+
+
+def test_the_paper_profiles_json_config_reruns_the_mission_exactly(inline):
+    path = inline("wall_gap", WALL)
+    first = run_mission(path, "ideal", 2, profile="paper").to_json_dict()
+    assert first["outcome"] == "reached" and first["config"]["profile"] == "paper"
+    assert first["config"]["switches"]["ideal_plan"] == "paper"
+    mission, strategy = profiles.rebuild(json.loads(json.dumps(first["config"])))
+    again = run(load_scenario(path), strategy, 2, mission, profile="paper",
+                switches=first["config"]["switches"]).to_json_dict()  # fmt: skip
+    for key in ("wall_time_s", "realtime_factor"):
+        first.pop(key), again.pop(key)
+    assert again == first
+
+
+def test_the_papers_ideal_is_one_plan_at_the_uavs_clearance(inline):
+    """T*_f of the paper: one A* plan on the full map, not a rehearsed choice of four."""
+    scen = load_scenario(inline("wall_gap", WALL))
+    config = MissionConfig()
+    spec = grid_spec_for(scen.info, config.map_res)
+    single = profiles.resolve("default", ("ideal_plan",)).method.strategy("ideal")
+    plans = single.plans_on_truth(scen.info, spec, config)
+    assert len(plans) == 1
+    expected = single.plan_on_truth(scen.info, spec, config, clearance=0.2)
+    np.testing.assert_allclose(plans[0], expected)
+    assert pytest.approx(config.ugv.clearance + UavParams().clearance) == 0.2
+
+
+def test_per_cell_terrain_cost_charges_a_cell_beside_mud_as_floor():
+    """terrain_cost "cell" (the paper's): a cell costs its own 1/C_t, not its worst neighbour's."""
+    info = ScenarioInfo(name="t", bounds=(-1.0, 1.0, -1.0, 1.0), start=(0, 0, 0), goal=(0.5, 0))
+    spec = GridSpec(origin=(-1.0, -1.0), res=0.1, shape=(20, 20))
+    brief = MissionBrief(info, spec, MissionConfig().ugv, 10.0, 0.2, 1.0)
+    costs = {}
+    for setting in ("reach", "cell"):
+        m = UavMap(brief, UavParams(terrain_cost=setting))
+        m.map.occupancy[:] = FREE
+        m.map.ct[:, :10] = 0.5
+        m.map.observed[:] = True
+        costs[setting] = m.cost()[10, 11]  # one cell east of the mud's edge
+    assert costs["cell"] == pytest.approx(1.0)
+    assert costs["reach"] == pytest.approx(2.0)
