@@ -62,3 +62,10 @@ def test_the_benchmark_rows_are_those_of_the_committed_run():
     text = README.read_text(encoding="utf-8")
     for row in module.table_rows(figures):
         assert row in text, row
+
+
+def test_the_switch_table_is_the_one_the_code_declares():
+    """Each deviation from the paper is documented once, in profiles.SWITCHES."""
+    from sos_mj.mission.profiles import switch_table
+
+    assert switch_table() in README.read_text(encoding="utf-8")

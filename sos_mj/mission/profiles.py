@@ -289,3 +289,10 @@ def _from_json(kind, values):
         options = [t for t in typing.get_args(kind) if t is not type(None)]
         return None if values is None else _from_json(options[0], values)
     return values
+
+
+def switch_table() -> str:
+    """The README's table of the switches (Markdown), one row each: name, paper, ours, why."""
+    lines = ["| switch | the paper | ours (default) | why |", "|---|---|---|---|"]
+    lines += [f"| `{s.name}` | {s.paper} | {s.ours} | {s.why} |" for s in SWITCHES]
+    return "\n".join(lines)
