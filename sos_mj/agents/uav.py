@@ -346,6 +346,7 @@ class UavAgent:
             self.predictor.replay(time)
             self._checked = 0
             self._replay_at, self._last_replay = None, time
+            self._forget_trouble()
         if self.phase in MEETING_PHASES:
             self._fly_to_meet(report)
         elif self.phase is Phase.CHECK_HANDOVER:
@@ -356,6 +357,18 @@ class UavAgent:
             self._scout()
         if cycle % 5 == 0:
             self.series.setdefault("uav_trajectory", []).append([time, *self.body.position()])
+
+    def _forget_trouble(self) -> None:
+        """After a replay: the hazard or fork and its x_c belonged to the prediction replaced.
+
+        Kept, x_c could lie where the new prediction never passes, so that x_r never
+        came within δ_t of it and the event trigger never fired: on
+        ``arena30x20_pond`` (seed 1) the UGV drove into the pond 18 s after a replay.
+        The new prediction is checked for water and forks afresh.
+        """
+        if self.phase in HAZARD_PHASES:
+            self._enter(Phase.FOLLOW, "the prediction was made again")
+        self.fork = Fork.NONE
 
     def _enter(self, phase: Phase, why: str) -> None:
         if phase.shown is not self.phase.shown:
