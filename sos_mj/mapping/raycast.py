@@ -32,41 +32,7 @@ def first_hits(
     compiled march of :func:`first_hits_reference` (tested equal, point for
     point): each beam stops at its first hit instead of sampling its whole range.
     """
-    step = spec.res / 4 if step is None else step
-    origins = np.asarray(origins, dtype=float)
-    angles = np.broadcast_to(np.asarray(angles, dtype=float), (len(origins), np.shape(angles)[-1]))
-    dirs = np.stack([np.cos(angles), np.sin(angles)], axis=-1)  # (n, b, 2)
-    samples = int(np.ceil(max_range / step))
-    return _march(
-        np.ascontiguousarray(occupied, dtype=np.bool_),
-        float(spec.origin[0]),
-        float(spec.origin[1]),
-        float(spec.res),
-        np.ascontiguousarray(origins),
-        np.ascontiguousarray(dirs),
-        samples,
-        float(step),
-    )
-
-
-@numba.njit(cache=True)
-def _march(occupied, ox, oy, res, origins, dirs, samples, step):  # pragma: no cover - compiled
-    ny, nx = occupied.shape
-    n, b = dirs.shape[0], dirs.shape[1]
-    out = np.empty((n * b, 2))
-    k = 0
-    for i in range(n):
-        for j in range(b):
-            for s in range(1, samples + 1):
-                dist = s * step
-                px = origins[i, 0] + dist * dirs[i, j, 0]
-                py = origins[i, 1] + dist * dirs[i, j, 1]
-                ix, iy = np.floor((px - ox) / res), np.floor((py - oy) / res)
-                if 0 <= ix < nx and 0 <= iy < ny and occupied[int(iy), int(ix)]:
-                    out[k, 0], out[k, 1] = px, py
-                    k += 1
-                    break
-    return out[:k]
+    return sweep(occupied, spec, origins, angles, max_range, step)[0]
 
 
 def sweep(
