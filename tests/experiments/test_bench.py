@@ -272,7 +272,7 @@ def test_every_row_carries_the_suite_version_and_another_suite_is_refused(
     tasks, _ = bench.plan_tasks(files, STRATS, 1)
     version = bench.suite_version(files, tasks)
     assert len(version) == 12 and {r["suite_version"] for r in rows} == {version}
-    assert f"Suite version {version}." in pool_campaign.summary.read_text()
+    assert f"Suite version {version}, profile default." in pool_campaign.summary.read_text()
     # the same suite with one scenario edited is another version, and its runs do not mix
     edited = tmp_path / "suite"
     shutil.copytree(suite, edited)
