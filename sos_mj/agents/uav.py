@@ -148,6 +148,13 @@ class UavParams:
         _choose("terrain_cost", self.terrain_cost, ("reach", "cell"))
 
     @property
+    def path_check_limits(self) -> tuple[float, float]:
+        """(m, s): how far along the route, and how long, the Optimal Path Check looks."""
+        if self.path_check == "route":
+            return np.inf, np.inf
+        return self.path_check_reach, self.path_check_s
+
+    @property
     def altitude(self) -> float:
         """m, the working height."""
         return self.camera.altitude
@@ -562,10 +569,9 @@ class UavAgent:
         A hazard's safe route is checked before its event trigger fires, and the
         UGV is closing on the hazard then: it goes straight to the rendezvous.
         """
-        whole = self.p.path_check == "route"
         self._handover = _Handover(
             why=why,
-            until=self.time + (0.0 if not check else np.inf if whole else self.p.path_check_s),
+            until=self.time + (self.p.path_check_limits[1] if check else 0.0),
             meet_at=self.checkpoint if self.fork is not Fork.NONE and check else None,
         )
         self._check_handover()
@@ -581,8 +587,7 @@ class UavAgent:
         planned = m.route(self._predicted_now(), self.goal)
         gap = None
         if planned is not None and self.time < h.until and self._can_wait(h.meet_at):
-            reach = np.inf if self.p.path_check == "route" else self.p.path_check_reach
-            gap = first_unknown(planned[0], m.known, self.spec, reach)
+            gap = first_unknown(planned[0], m.known, self.spec, self.p.path_check_limits[0])
         if gap is not None:
             self._enter(Phase.CHECK_HANDOVER, f"unknown cells at {_fmt(gap)}")
             self.body.fly(gap)

@@ -31,7 +31,7 @@ from collections.abc import Callable, Sequence
 
 from sos_mj.mission.proposed import ProposedParams
 from sos_mj.mission.runner import MissionConfig, Strategy
-from sos_mj.mission.strategies import STRATEGIES, Ideal, IdealParams
+from sos_mj.mission.strategies import STRATEGIES, IdealParams
 
 
 @dataclasses.dataclass(frozen=True)
@@ -44,11 +44,8 @@ class Method:
 
     def strategy(self, name: str) -> Strategy:
         """The strategy ``name`` of :data:`STRATEGIES` with this method's parameters."""
-        if name == "ideal":
-            return Ideal(self.ideal)
-        if name in ("proposed", "uav_explore"):
-            return _uav_strategy(name)(self.proposed)
-        return STRATEGIES[name]()
+        field = _PARAMS_FIELD.get(name)
+        return STRATEGIES[name]() if field is None else STRATEGIES[name](getattr(self, field))
 
     def with_uav(self, **changes) -> Method:
         """This method with ``changes`` to the UAV's parameters."""
@@ -56,14 +53,8 @@ class Method:
         return dataclasses.replace(self, proposed=dataclasses.replace(self.proposed, uav=uav))
 
 
-def _uav_strategy(name: str):
-    if name == "proposed":
-        from sos_mj.mission.proposed import Proposed
-
-        return Proposed
-    from sos_mj.mission.uav_explore import UavExplore
-
-    return UavExplore
+# the Method field holding each strategy's parameters (UAV Explore flies Proposed's UAV)
+_PARAMS_FIELD = {"ideal": "ideal", "proposed": "proposed", "uav_explore": "proposed"}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -263,14 +254,13 @@ def _apply_profile(profile: str, base: Method) -> Method:
 
 def rebuild(config: dict) -> tuple[MissionConfig, Strategy]:
     """The MissionConfig and the strategy a mission JSON's ``config`` records."""
-    mission = _from_json(MissionConfig, config["mission"])
+    method = Method(mission=_from_json(MissionConfig, config["mission"]))
     name = config["strategy"]
-    params = config.get("strategy_params") or {}
-    if name == "ideal":
-        return mission, Ideal(_from_json(IdealParams, params))
-    if name in ("proposed", "uav_explore"):
-        return mission, _uav_strategy(name)(_from_json(ProposedParams, params))
-    return mission, STRATEGIES[name]()
+    field = _PARAMS_FIELD.get(name)
+    if field is not None:
+        params = _from_json(type(getattr(method, field)), config.get("strategy_params") or {})
+        method = dataclasses.replace(method, **{field: params})
+    return method.mission, method.strategy(name)
 
 
 def _from_json(kind, values):

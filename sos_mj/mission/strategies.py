@@ -171,19 +171,22 @@ def _same(a: np.ndarray, b: np.ndarray) -> bool:
     return a.shape == b.shape and bool(np.allclose(a, b))
 
 
-def _proposed() -> Strategy:
+def _proposed(params=None) -> Strategy:
+    """Proposed, with ``params`` (a ProposedParams) or its defaults."""
     from sos_mj.mission.proposed import Proposed  # heavy: particles, camera
 
-    return Proposed()
+    return Proposed() if params is None else Proposed(params)
 
 
-def _uav_explore() -> Strategy:
+def _uav_explore(params=None) -> Strategy:
+    """UAV Explore, with ``params`` (a ProposedParams: its UAV) or its defaults."""
     from sos_mj.mission.uav_explore import UavExplore
 
-    return UavExplore()
+    return UavExplore() if params is None else UavExplore(params)
 
 
-STRATEGIES: dict[str, Callable[[], Strategy]] = {
+# each factory takes no argument, or the strategy's parameters (profiles.Method)
+STRATEGIES: dict[str, Callable[..., Strategy]] = {
     UgvAlone.name: UgvAlone,
     Ideal.name: Ideal,
     "proposed": _proposed,
