@@ -39,6 +39,7 @@ import numpy as np
 
 from sos_mj.agents.messages import MAX_WAYPOINTS, Message, StateReport, Waypoints
 from sos_mj.agents.uav_decisions import (
+    CHECKPOINTS,
     cap_waypoints,
     delta_x,
     first_unknown,
@@ -140,12 +141,17 @@ class UavParams:
     # route costs charge each cell the worst 1/C_t within the UGV's terrain reach
     # ("reach": its slowest wheel sets its speed); the paper charges the cell's own ("cell")
     terrain_cost: str = "reach"
+    # x_c is the mean before the particles' *first* split or water since the last meeting
+    # ("first"); the paper's "last known safe position" reads as the mean before the latest
+    # ("latest"), which lies past a pool the particles drove through and out of
+    checkpoint: str = "first"
 
     def __post_init__(self) -> None:
         _choose("delta_x_to", self.delta_x_to, ("goal", "front"))
         _choose("path_check", self.path_check, ("near", "route"))
         _choose("fork_trigger", self.fork_trigger, ("weighed", "always"))
         _choose("terrain_cost", self.terrain_cost, ("reach", "cell"))
+        _choose("checkpoint", self.checkpoint, CHECKPOINTS)
 
     @property
     def path_check_limits(self) -> tuple[float, float]:
@@ -459,7 +465,7 @@ class UavAgent:
             split = n_clusters(cluster_particles(positions, delta_c)) > 1
             return split or bool(particles_in_hazard(positions, water, spec).any())
 
-        return last_safe_mean(self.predictor.history, unsafe)
+        return last_safe_mean(self.predictor.history, unsafe, self.p.checkpoint)
 
     def _follow_and_compare(self, traj_xy, traj_t, labels) -> None:
         p, m = self.p, self.world_map

@@ -110,18 +110,26 @@ def cap_waypoints(waypoints: np.ndarray, limit: int) -> np.ndarray:
     return waypoints[keep]
 
 
+CHECKPOINTS = ("first", "latest")  # UavParams.checkpoint's values
+
+
 def last_safe_mean(
-    history: Sequence[np.ndarray], unsafe: Callable[[np.ndarray], bool]
+    history: Sequence[np.ndarray], unsafe: Callable[[np.ndarray], bool], before: str = "first"
 ) -> np.ndarray:
-    """x_c (2,) m: the particles' mean in the last period before the first ``unsafe`` one.
+    """x_c (2,) m: the particles' mean in the last period before an ``unsafe`` one.
 
     history: particle positions (n, 2) per period since the last meeting, in order;
-    unsafe(positions): the particles split or met water. The *first* trouble counts, not
-    the latest calm: particles are not stopped by water they do not know of, so after
-    driving through a pool they are dry again, and a checkpoint taken there, or at a fork
-    found later, would lie past the hazard. With no trouble, the newest mean.
+    unsafe(positions): the particles split or met water. ``before="first"`` (ours): the
+    period before the *first* trouble, not the latest calm: particles are not stopped by
+    water they do not know of, so after driving through a pool they are dry again, and a
+    checkpoint taken there, or at a fork found later, would lie past the hazard.
+    ``"latest"`` (the paper's "last known safe position", Sec. V-D): the period before the
+    latest unsafe one. With no trouble, the newest mean.
     """
-    for k, positions in enumerate(history):
-        if unsafe(positions):
+    if before not in CHECKPOINTS:
+        raise ValueError(f"before must be one of {', '.join(CHECKPOINTS)}, got {before!r}")
+    order = range(len(history)) if before == "first" else range(len(history) - 1, -1, -1)
+    for k in order:
+        if unsafe(history[k]):
             return np.asarray(history[max(k - 1, 0)]).mean(axis=0)
     return np.asarray(history[-1]).mean(axis=0)

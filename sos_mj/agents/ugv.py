@@ -56,6 +56,7 @@ ROSBOT_RADIUS = 0.15  # m
 
 
 NAVIGATION = ("route", "frontier")  # UgvParams.navigation's values
+DROP_RULES = ("ahead", "path")  # UgvParams.drop_rule's values
 
 
 class UgvState(enum.Enum):
@@ -106,10 +107,18 @@ class UgvParams:
     # straight line the paper's UGV converges to anyway, without stopping at the edge
     # of its 2 m LiDAR map every few metres, so a mission costs fewer replans.
     navigation: str = "route"
+    # When a newly seen obstacle makes the UGV give up its waypoints. The paper (Sec. V-A):
+    # an obstacle "that crosses the current path plan", the whole path from the robot
+    # through x_d ("path"). Ours ("ahead", see blocks_waypoints) leaves out the leg into
+    # x_d, which Final Goal drives anyway, and the robot's own reach, where what it sees is
+    # beside it, not across the way ahead: a wall end seen at the flank dropped a sound route.
+    drop_rule: str = "ahead"
 
     def __post_init__(self) -> None:
         if self.navigation not in NAVIGATION:
             raise ValueError(f"navigation must be one of {NAVIGATION}, got {self.navigation!r}")
+        if self.drop_rule not in DROP_RULES:
+            raise ValueError(f"drop_rule must be one of {DROP_RULES}, got {self.drop_rule!r}")
 
     @property
     def inflate(self) -> float:
@@ -491,14 +500,21 @@ def blocks_waypoints(
     (its own route and carrot steer it past what it sees), not across the way
     ahead. Rounding a wall end the UAV routed it round, the robot cuts the corner
     and first sees the wall's end at its flank; counting that cell dropped a sound
-    route (env02).
+    route (env02). With ``params.drop_rule == "path"`` (the paper's rule) the whole
+    path counts, from the robot through x_d.
     """
     waypoints = np.asarray(waypoints, dtype=float).reshape(-1, 2)
-    if len(waypoints) and np.linalg.norm(waypoints[-1] - goal) <= params.goal_tolerance:
+    whole = params.drop_rule == "path"
+    if (
+        not whole
+        and len(waypoints)
+        and np.linalg.norm(waypoints[-1] - goal) <= params.goal_tolerance
+    ):
         waypoints = waypoints[:-1]
     if len(waypoints) == 0 or len(centres) == 0:
         return False
-    ahead = _trim_start(np.vstack([np.asarray(xy, dtype=float)[None, :2], waypoints]), reach)
+    path = np.vstack([np.asarray(xy, dtype=float)[None, :2], waypoints])
+    ahead = path if whole else _trim_start(path, reach)
     return bool((distance_to_polyline(np.asarray(centres, dtype=float), ahead) < reach).any())
 
 

@@ -12,7 +12,9 @@ a time (:mod:`sos_mj.experiments.ablation`).
              the frontier UGV in both states (Sec. V-A/B), Δ_X per eq. 13, the
              Optimal Path Check over every unexplored cell of the route, an event
              trigger at every fork, no replays, each cell's own 1/C_t, MPPI's X'
-             always delivered, and the ideal bound as one A* plan on the full map.
+             always delivered, waypoints dropped for any new obstacle on the whole
+             path, x_c before the latest trouble, and the ideal bound as one A* plan
+             on the full map.
 ``lab``      the paper's method with its lab experiments' parameters (Sec. VI-B):
              LiDAR range 1 m, UAV sensor range 1.6 m, the UAV 4 × the UGV's speed;
              for the lab-scale arenas of ``scenarios/lab``.
@@ -143,6 +145,23 @@ SWITCHES: tuple[Switch, ...] = (
         "than the UGV's drop rule tolerates",
         "the UGV would drop such waypoints as soon as its LiDAR saw the obstacle",
         _mppi_unguarded,
+    ),
+    Switch(
+        "drop_rule",
+        "the UGV drops its waypoints for a new obstacle that crosses its path plan, "
+        "from the robot through x_d",
+        "the leg into x_d and the robot's own reach (radius plus half a cell) are left out",
+        "Final Goal drives the leg into x_d anyway; a wall end seen at the robot's flank "
+        "while it rounds that wall dropped a sound route (env02)",
+        lambda m: _ugv(m, drop_rule="path"),
+    ),
+    Switch(
+        "checkpoint",
+        "x_c is the particles' last known safe position (before the latest split or water)",
+        "the mean before the first split or water since the last meeting",
+        "particles drive through water they do not know of and come out dry: the latest "
+        "safe position can lie past the pool",
+        lambda m: m.with_uav(checkpoint="latest"),
     ),
     Switch(
         "ideal_plan",

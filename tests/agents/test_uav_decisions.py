@@ -1,6 +1,7 @@
 """The UAV's pure decisions: the utility S_X and the improvement Δ_X of eq. 13."""
 
 import numpy as np
+import pytest
 
 from sos_mj.agents.uav_decisions import (
     delta_x,
@@ -71,3 +72,17 @@ def test_the_checkpoint_is_the_last_safe_mean_before_the_first_trouble():
     )
     np.testing.assert_allclose(last_safe_mean(history, lambda p: False), [7.0, 0.1])
     np.testing.assert_allclose(last_safe_mean(history, lambda p: True), [0.0, 0.1])
+
+
+def test_the_papers_checkpoint_is_the_last_safe_mean_before_the_latest_trouble():
+    """Sec. V-D's "last known safe position": before the latest unsafe period, so past a pool."""
+    history = [np.array([[xi, 0.0], [xi, 0.2]]) for xi in np.arange(8.0)]
+
+    def unsafe(positions):
+        return int(positions[0, 0]) in {3, 4, 6}  # the pool, then a fork at period 6
+
+    np.testing.assert_allclose(last_safe_mean(history, unsafe, "latest"), [5.0, 0.1])
+    np.testing.assert_allclose(last_safe_mean(history, unsafe, "first"), [2.0, 0.1])
+    np.testing.assert_allclose(last_safe_mean(history, lambda p: False, "latest"), [7.0, 0.1])
+    with pytest.raises(ValueError, match="before must be one of"):
+        last_safe_mean(history, unsafe, "earliest")

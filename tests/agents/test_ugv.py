@@ -172,8 +172,8 @@ def test_an_obstacle_on_the_leg_into_the_goal_keeps_the_waypoints_before_it():
     agent = agent_with(np.full(SPEC.shape, UNKNOWN, dtype=np.int8), goal=(4.0, 0.0))
     origin = np.array([1.0, 2.0])
     agent.receive_waypoints([[2.0, 2.0], [4.0, 0.0]])
-    # on the leg (2, 2) -> x_d, which Final Goal would drive just the same
-    agent.observe_scan(origin, *scan_with_hit_at(origin, [3.0, 1.0]), max_range=2.0)
+    # on the leg (2, 2) -> x_d, which Final Goal would drive just the same (2.24 m away)
+    assert len(agent.observe_scan(origin, *scan_with_hit_at(origin, [3.0, 1.0]), max_range=3.0))
     assert agent.state is UgvState.WAYPOINT_TRACKING
     np.testing.assert_allclose(agent.target(), [2.0, 2.0])
     # on the leg towards (2, 2) it still counts
@@ -192,6 +192,25 @@ def test_an_obstacle_beside_the_robot_keeps_its_waypoints():
     # the same wall seen further along that leg, out of the robot's reach, still counts
     agent.observe_scan(origin, *scan_with_hit_at(origin, [-2.0, 3.05]), max_range=2.0)
     assert agent.state is UgvState.FINAL_GOAL
+
+
+def test_the_papers_drop_rule_counts_the_whole_path_through_the_goal():
+    """drop_rule="path": an obstacle by the leg into x_d, or beside the robot, drops them."""
+    for origin, hit, waypoints in (
+        ([1.0, 2.0], [3.0, 1.0], [[2.0, 2.0], [4.0, 0.0]]),  # on the leg into x_d
+        ([-2.0, 2.72], [-1.85, 2.85], [[-2.15, 3.25], [2.0, 3.45], [4.0, 0.0]]),  # at the flank
+    ):
+        for rule, kept in (("ahead", True), ("path", False)):
+            agent = agent_with(
+                np.full(SPEC.shape, UNKNOWN, dtype=np.int8), goal=(4.0, 0.0), drop_rule=rule
+            )
+            agent.receive_waypoints(waypoints)
+            origin_xy = np.asarray(origin)
+            new = agent.observe_scan(origin_xy, *scan_with_hit_at(origin_xy, hit), max_range=3.0)
+            assert len(new)
+            assert (agent.state is UgvState.WAYPOINT_TRACKING) is kept, (origin, rule)
+    with pytest.raises(ValueError, match="drop_rule must be one of"):
+        UgvParams(drop_rule="never")
 
 
 def test_waypoints_are_passed_in_order():
