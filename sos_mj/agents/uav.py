@@ -145,6 +145,10 @@ class UavParams:
     # ("first"); the paper's "last known safe position" reads as the mean before the latest
     # ("latest"), which lies past a pool the particles drove through and out of
     checkpoint: str = "first"
+    # the particles advance until their front is R_a from the UAV, and only while every
+    # particle's next half metre has been seen ("seen"); the paper's advance to R_a alone
+    # ("range") lets particles drive past an obstacle the camera has yet to map
+    particle_advance: str = "seen"
 
     def __post_init__(self) -> None:
         _choose("delta_x_to", self.delta_x_to, ("goal", "front"))
@@ -152,6 +156,7 @@ class UavParams:
         _choose("fork_trigger", self.fork_trigger, ("weighed", "always"))
         _choose("terrain_cost", self.terrain_cost, ("reach", "cell"))
         _choose("checkpoint", self.checkpoint, CHECKPOINTS)
+        _choose("particle_advance", self.particle_advance, ("seen", "range"))
 
     @property
     def path_check_limits(self) -> tuple[float, float]:
@@ -435,7 +440,8 @@ class UavAgent:
 
         A particle may only drive over ground the UAV has seen: the prediction
         stops while any particle's next half metre is unobserved, so that no
-        particle passes an obstacle the camera has yet to map.
+        particle passes an obstacle the camera has yet to map (``particle_advance``
+        "seen"; the paper's "range" stops at R_a alone).
         """
         p = self.p
         for _ in range(p.periods_per_cycle):
@@ -446,7 +452,7 @@ class UavAgent:
                 break
             if self.predictor.times[-1] - self.time > p.horizon:
                 break
-            if not self._ahead_is_seen():
+            if p.particle_advance == "seen" and not self._ahead_is_seen():
                 break
             self.predictor.step()
 

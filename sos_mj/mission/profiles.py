@@ -13,8 +13,8 @@ a time (:mod:`sos_mj.experiments.ablation`).
              Optimal Path Check over every unexplored cell of the route, an event
              trigger at every fork, no replays, each cell's own 1/C_t, MPPI's X'
              always delivered, waypoints dropped for any new obstacle on the whole
-             path, x_c before the latest trouble, and the ideal bound as one A* plan
-             on the full map.
+             path, x_c before the latest trouble, particles advanced to R_a alone,
+             and the ideal bound as one A* plan on the full map.
 ``lab``      the paper's method with its lab experiments' parameters (Sec. VI-B):
              LiDAR range 1 m, UAV sensor range 1.6 m, the UAV 4 × the UGV's speed;
              for the lab-scale arenas of ``scenarios/lab``.
@@ -162,6 +162,14 @@ SWITCHES: tuple[Switch, ...] = (
         "particles drive through water they do not know of and come out dry: the latest "
         "safe position can lie past the pool",
         lambda m: m.with_uav(checkpoint="latest"),
+    ),
+    Switch(
+        "particle_advance",
+        "the particles advance each cycle until their front is R_a from the UAV",
+        "also only while every particle's next half metre has been seen by the camera",
+        "the camera maps at its frame rate: a particle ahead of the latest frame can drive "
+        "through a wall the UAV has yet to see",
+        lambda m: m.with_uav(particle_advance="range"),
     ),
     Switch(
         "ideal_plan",

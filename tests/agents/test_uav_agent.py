@@ -50,3 +50,44 @@ def test_a_replay_leaves_a_meeting_under_way_alone():
     uav.phase = Phase.RENDEZVOUS
     uav._forget_trouble()
     assert uav.phase is Phase.RENDEZVOUS
+
+
+class Driving(Particles):
+    """Four particles driving east 0.1 m a period from x = -1.5."""
+
+    def __init__(self):
+        super().__init__()
+        self.history = [np.full((4, 2), [-1.5, 0.0])]
+
+    @property
+    def front(self):
+        return self.history[-1].mean(axis=0)
+
+    def poses(self):
+        return np.column_stack([self.history[-1], np.zeros(4)])
+
+    def step(self):
+        self.history.append(self.history[-1] + [0.1, 0.0])
+        self.times.append(self.times[-1] + 0.1)
+
+
+class Hovering:
+    def position(self):
+        return np.array([-1.5, 0.0, 1.0])
+
+
+def advanced_to(particle_advance: str) -> float:
+    """x of the particles' front after one cycle, the UAV having seen only x < -1.0."""
+    uav = agent()
+    uav.p = UavParams(particle_advance=particle_advance)
+    uav.body, uav.predictor = Hovering(), Driving()
+    xs = SPEC.cell_to_world(np.argwhere(np.ones(SPEC.shape, bool)))[:, 0]
+    uav.map.observed[:] = (xs < -1.0).reshape(SPEC.shape)
+    uav._extend()
+    return float(uav.predictor.front[0])
+
+
+def test_particles_advance_only_over_seen_ground_unless_the_papers_rule_is_chosen():
+    """"seen": stop while the next half metre is unmapped; "range" (paper): on to R_a."""
+    assert advanced_to("seen") < -1.0 - 0.5 + 1e-9
+    assert advanced_to("range") > -1.5 + 0.3  # periods_per_cycle periods, R_a not reached
