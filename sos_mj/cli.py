@@ -17,6 +17,7 @@ import io  # noqa: E402
 import json  # noqa: E402
 import logging  # noqa: E402
 import os  # noqa: E402
+import signal  # noqa: E402
 import sys  # noqa: E402
 from collections.abc import Sequence  # noqa: E402
 from pathlib import Path  # noqa: E402
@@ -709,13 +710,26 @@ def _time(text: str) -> float:
     return value
 
 
+class _Terminated(KeyboardInterrupt):
+    """SIGTERM (a job scheduler, ``timeout``, ``kill``), stopped the way Ctrl-C stops a
+    command: the campaign's workers are stopped with it and its finished rows kept."""
+
+
+def _on_sigterm(signum, frame) -> None:
+    raise _Terminated
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     _kept[0] = "nothing was written"
+    previous = signal.signal(signal.SIGTERM, _on_sigterm)
     try:
         return _main(argv)
-    except KeyboardInterrupt:
-        print(f"interrupted: {_kept[0]}", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as stop:
+        terminated = isinstance(stop, _Terminated)
+        print(f"{'terminated' if terminated else 'interrupted'}: {_kept[0]}", file=sys.stderr)
+        return 128 + signal.SIGTERM if terminated else 130
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 def _main(argv: Sequence[str] | None) -> int:

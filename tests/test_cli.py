@@ -309,8 +309,11 @@ def test_survey_png_on_a_full_disk_leaves_no_empty_file(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["s.json"]  # the JSON fitted
 
 
-def _interrupt(argv, ready, cwd):
-    """Start the CLI in its own process group, press Ctrl-C once ``ready()`` holds."""
+def _interrupt(argv, ready, cwd, how=None):
+    """Start the CLI in its own process group, press Ctrl-C once ``ready()`` holds.
+
+    how(proc): another way to stop it (default: SIGINT to the whole group, as a terminal).
+    """
     import os
     import signal
     import time
@@ -329,7 +332,10 @@ def _interrupt(argv, ready, cwd):
     while not ready() and proc.poll() is None and time.monotonic() < deadline:
         time.sleep(0.1)
     assert proc.poll() is None, "the command ended before it could be interrupted"
-    os.killpg(proc.pid, signal.SIGINT)  # what Ctrl-C in a terminal sends: the whole group
+    if how is None:
+        os.killpg(proc.pid, signal.SIGINT)  # what Ctrl-C in a terminal sends: the whole group
+    else:
+        how(proc)
     _, err = proc.communicate(timeout=60)
     return proc.returncode, err
 
@@ -371,6 +377,45 @@ def test_ctrl_c_during_a_campaign_keeps_the_finished_rows(tmp_path):
 
     assert 2 <= len(rows) < 9 and all(r.count(",") == len(COLUMNS) - 1 for r in rows)
     assert not (tmp_path / "out" / "summary.md").exists()
+
+
+def test_sigterm_to_a_campaign_stops_its_workers_and_keeps_the_finished_rows(tmp_path):
+    """A scheduler's SIGTERM reaches the parent only: it must stop the workers itself."""
+    import os
+    import signal
+    import time
+
+    suite = tmp_path / "suite"
+    suite.mkdir()
+    env01 = paths.SCENARIOS / "suite" / "env01_open_field.xml"
+    (suite / "env01.xml").write_text(env01.read_text())
+    results = tmp_path / "out" / "results.csv"
+
+    def one_row():
+        return results.exists() and len(results.read_text().splitlines()) >= 2
+
+    def terminate(proc):
+        group.append(proc.pid)  # its own session: the group's id is its pid
+        os.kill(proc.pid, signal.SIGTERM)
+
+    group = []
+    argv = ["bench", "suite", "--out", "out", "--workers", "2", "--seeds", "6"]
+    code, err = _interrupt([*argv, "--strategies", "ugv_alone"], one_row, tmp_path, terminate)
+    assert code == 143 and "Traceback" not in err, err
+    assert err.strip().splitlines()[-1] == (
+        "terminated: out/results.csv keeps the finished runs; run again to resume"
+    )
+    assert 2 <= len(results.read_text().splitlines()) < 7
+    deadline = time.monotonic() + 20
+    while time.monotonic() < deadline:  # the group empties once the workers have exited
+        try:
+            os.killpg(group[0], 0)
+        except ProcessLookupError:
+            break
+        time.sleep(0.2)
+    else:
+        os.killpg(group[0], signal.SIGKILL)  # leave no stray workers behind a failure
+        pytest.fail(f"workers of process group {group[0]} outlived the campaign")
 
 
 @pytest.mark.parametrize(
