@@ -721,7 +721,7 @@ def _on_sigterm(signum, frame) -> None:
 
 def main(argv: Sequence[str] | None = None) -> int:
     _kept[0] = "nothing was written"
-    previous = signal.signal(signal.SIGTERM, _on_sigterm)
+    previous = _handle_sigterm()
     try:
         return _main(argv)
     except KeyboardInterrupt as stop:
@@ -729,7 +729,17 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"{'terminated' if terminated else 'interrupted'}: {_kept[0]}", file=sys.stderr)
         return 128 + signal.SIGTERM if terminated else 130
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _handle_sigterm():
+    """Install the SIGTERM handler; the one it replaces (None off the main thread, where
+    Python allows no handler: an embedding program keeps its own)."""
+    try:
+        return signal.signal(signal.SIGTERM, _on_sigterm)
+    except ValueError:
+        return None
 
 
 def _main(argv: Sequence[str] | None) -> int:
