@@ -71,15 +71,25 @@ def _cmd_generate(args: argparse.Namespace) -> int:
     from sos_mj.scenario.load import load_scenario
 
     out = _output(args.output)
+    if args.tries is not None and not args.challenge:
+        raise UsageError("--tries needs --challenge")
+    options = dict(
+        n_obstacles=args.obstacles,
+        n_mud=args.mud,
+        n_water=args.water,
+        relief=args.relief,
+        name=args.name,
+    )
+    verdict = None
     try:
-        text = generate_scenario(
-            args.seed,
-            args.size,
-            n_obstacles=args.obstacles,
-            n_mud=args.mud,
-            n_water=args.water,
-            relief=args.relief,
-        )
+        if args.challenge:
+            from sos_mj.experiments.challenge import DEFAULT_TRIES, generate_challenge
+
+            tries = DEFAULT_TRIES if args.tries is None else args.tries
+            found = generate_challenge(args.seed, args.size, tries=tries, **options)
+            text, verdict = found.text, f"seed {found.seed}: {found.verdict.describe()}"
+        else:
+            text = generate_scenario(args.seed, args.size, **options)
     except (ValueError, GenerationError) as err:
         raise UsageError(str(err)) from None
     try:
@@ -87,6 +97,8 @@ def _cmd_generate(args: argparse.Namespace) -> int:
     except OSError as err:
         raise UsageError(f"{out}: {err.strerror or err}") from None
     print(load_scenario(out).info.summary())
+    if verdict:
+        print(f"informative: {verdict}")
     return 0
 
 
@@ -417,6 +429,19 @@ def build_parser() -> argparse.ArgumentParser:
         default=0.0,
         metavar="M",
         help="heightfield floor with M metres of gentle relief, 0 to 0.1 (default 0: a plane)",
+    )
+    p.add_argument("--name", help="the model name (default random_SEED)")
+    p.add_argument(
+        "--challenge",
+        action="store_true",
+        help="keep only an informative layout: UGV Alone fails in it or takes at least 1.15 x "
+        "the Ideal bound's time (one mission of each per seed tried: SEED, SEED+1, ...)",
+    )
+    p.add_argument(
+        "--tries",
+        type=_positive_int,
+        metavar="N",
+        help="with --challenge: seeds to try before giving up with exit 2 (default 10)",
     )
     p.set_defaults(func=_cmd_generate)
 

@@ -399,3 +399,25 @@ def test_the_mission_json_records_the_faults(tmp_path, capsys):
     assert cli.main(["run", str(quick_scenario(tmp_path)), "--strategy", "proposed", *argv]) == 0
     record = json.loads(out.read_text())
     assert (record["radio_loss"], record["uav_fail_at"]) == (0.3, 4.5)
+
+
+def test_generate_challenge_gives_up_on_an_easy_arena_and_writes_nothing(tmp_path, capsys):
+    """An empty 4 x 2.5 m arena: UGV Alone drives straight to the goal as fast as Ideal, so
+    one try finds nothing informative (two real missions of a few seconds)."""
+    out = tmp_path / "x.xml"
+    argv = ["generate", "--seed", "0", "--size", "4x2.5", "--obstacles", "0", "--mud", "0"]
+    argv += ["--water", "0", "--challenge", "--tries", "1", "-o", str(out)]
+    assert cli.main(argv) == 2
+    captured = capsys.readouterr()
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: no informative layout in seeds 0..0")
+    assert "ratio 1.0" in lines[0]
+    assert captured.out == ""
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_generate_tries_needs_challenge(tmp_path, capsys):
+    out = tmp_path / "x.xml"
+    assert cli.main(["generate", "--seed", "1", "--tries", "3", "-o", str(out)]) == 2
+    assert capsys.readouterr().err.strip() == "error: --tries needs --challenge"
+    assert not out.exists()
