@@ -169,3 +169,78 @@ def test_fork_splits_the_straight_line_into_two_usable_branches():
     dry = "north" if not mud["north"] else "south"
     assert best.cost == pytest.approx(branches[dry].cost)
     assert branches[next(s for s in branches if s != dry)].cost > 1.1 * best.cost
+
+
+# ---------------------------------------------------------------------------------------------
+# The benchmark: informative environments in three sizes (issue #16, item 2)
+
+BENCHMARK_DIR = ROOT / "benchmark"
+BENCHMARK = sorted(BENCHMARK_DIR.glob("*.xml"))
+BENCHMARK_SIZES = {(16.0, 10.0), (30.0, 20.0), (60.0, 40.0)}
+
+
+def _size(info) -> tuple[float, float]:
+    x0, x1, y0, y1 = info.bounds
+    return round(x1 - x0, 3), round(y1 - y0, 3)
+
+
+def test_benchmark_has_twenty_environments_in_three_sizes():
+    sizes = [_size(load_scenario(p).info) for p in BENCHMARK]
+    assert len(BENCHMARK) >= 20
+    assert set(sizes) == BENCHMARK_SIZES
+    assert min(sizes.count(s) for s in BENCHMARK_SIZES) >= 4
+
+
+@pytest.mark.parametrize("path", BENCHMARK, ids=[p.stem for p in BENCHMARK])
+def test_benchmark_environment_loads_steps_without_warnings_and_has_a_safe_route(path):
+    from sos_mj.sim.world import World
+
+    scenario = load_scenario(path)
+    assert scenario.info.name == path.stem  # bench rows are keyed by it
+    assert "<!--" in scenario.xml.split("<mujoco")[0], "explain the scenario in a leading comment"
+    world = World(scenario)
+    for _ in range(10):  # 1 s at rest: the robots settle on the floor
+        world.step()
+    assert not world.data.warning.number.any()
+    info = scenario.info
+    route = safe_path(info, clearance=rosbot.RADIUS)
+    assert route is not None, f"{path.name}: no route start -> goal clear of obstacles and water"
+    assert not info.water_at(route.xy, pad=rosbot.RADIUS - 0.1).any()
+    assert not info.obstacle_at(route.xy, pad=rosbot.RADIUS - 0.1).any()
+
+
+def test_benchmark_covers_its_categories():
+    infos = {p.stem: load_scenario(p).info for p in BENCHMARK}
+    texts = {p.stem: p.read_text() for p in BENCHMARK}
+
+    def on_line(info, at) -> bool:
+        return bool(at(_line(info.start[:2], info.goal)).any())
+
+    assert sum(on_line(i, i.water_at) for i in infos.values()) >= 5  # water on the straight route
+    assert sum(on_line(i, lambda xy, i=i: i.ct_at(xy) < 1.0) for i in infos.values()) >= 3
+    assert sum('type="hfield"' in t for t in texts.values()) >= 2  # relief floors
+    assert sum("generate_challenge" in t for t in texts.values()) >= 4  # --challenge files
+    assert sum(len(i.obstacles) >= 20 for i in infos.values()) >= 3  # clutter
+    for word in ("dead_end", "fork", "mud_trap", "mud_shortcut", "clutter"):
+        assert any(word in name for name in infos), word
+
+
+def test_benchmark_readme_lists_every_file_and_the_current_version():
+    from sos_mj.experiments.bench import plan_tasks, suite_version
+
+    readme = (BENCHMARK_DIR / "README.md").read_text()
+    listed = set(re.findall(r"^\| `(\w+\.xml)` \|", readme, flags=re.M))
+    assert listed == {p.name for p in BENCHMARK}
+    tasks, failed = plan_tasks(BENCHMARK, ["ugv_alone"], 1)
+    assert not failed
+    assert f"version `{suite_version(BENCHMARK, tasks)}`" in readme
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("path", BENCHMARK, ids=[p.stem for p in BENCHMARK])
+def test_benchmark_environment_is_informative(path):
+    """UGV Alone fails, or takes at least MIN_RATIO times Ideal's time (mission seed 0)."""
+    from sos_mj.experiments.challenge import judge
+
+    verdict = judge(path.read_text(), path.name)
+    assert verdict.informative, f"{path.name}: {verdict.describe()}"

@@ -121,3 +121,15 @@ def test_judge_measures_real_missions():
     assert dead_end.informative and dead_end.ratio > 1.5
     open_field = judge((suite / "env01_open_field.xml").read_text())
     assert open_field.alone_outcome == "reached" and not open_field.informative
+
+
+def test_the_command_line_help_quotes_the_thresholds():
+    import argparse
+
+    from sos_mj import cli
+
+    actions = cli.build_parser()._actions
+    (sub,) = [a for a in actions if isinstance(a, argparse._SubParsersAction)]
+    text = " ".join(sub.choices["generate"].format_help().split())
+    assert f"{MIN_RATIO:g} x the Ideal" in text
+    assert f"(default {challenge.DEFAULT_TRIES})" in text
