@@ -52,15 +52,19 @@ def test_shipped_scenario_loads_and_composes_a_world(path):
     compile_world(scenario, WorldOptions(with_uav=False))
 
 
-@pytest.mark.parametrize("path", SHIPPED, ids=IDS)
-def test_shipped_scenario_has_a_safe_path(path):
-    info = load_scenario(path).info
+def assert_safe_route(path: Path, info) -> None:
+    """A route start -> goal with the robot's radius of room, clear of obstacles and water."""
     route = safe_path(info, clearance=rosbot.RADIUS)
     assert route is not None, f"{path.name}: no route start -> goal clear of obstacles and water"
     assert not info.water_at(route.xy, pad=rosbot.RADIUS - 0.1).any()
     assert not info.obstacle_at(route.xy, pad=rosbot.RADIUS - 0.1).any()
     assert np.linalg.norm(route.xy[0] - info.start[:2]) < 0.2
     assert np.linalg.norm(route.xy[-1] - np.asarray(info.goal)) < 0.2
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=IDS)
+def test_shipped_scenario_has_a_safe_path(path):
+    assert_safe_route(path, load_scenario(path).info)
 
 
 def test_suite_mixes_hand_made_and_generated_environments_with_water_and_mud():
@@ -202,11 +206,7 @@ def test_benchmark_environment_loads_steps_without_warnings_and_has_a_safe_route
     for _ in range(10):  # 1 s at rest: the robots settle on the floor
         world.step()
     assert not world.data.warning.number.any()
-    info = scenario.info
-    route = safe_path(info, clearance=rosbot.RADIUS)
-    assert route is not None, f"{path.name}: no route start -> goal clear of obstacles and water"
-    assert not info.water_at(route.xy, pad=rosbot.RADIUS - 0.1).any()
-    assert not info.obstacle_at(route.xy, pad=rosbot.RADIUS - 0.1).any()
+    assert_safe_route(path, scenario.info)
 
 
 def test_benchmark_covers_its_categories():
