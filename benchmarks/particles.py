@@ -8,7 +8,7 @@
    through ``mujoco.batch`` (target ≥ 0.9).
 2. One MPPI refinement, 256 samples × 2 s horizon, on particle rollouts, against a raw
    ``mujoco.rollout`` of the same 256 × 2 s on the world's UGV model (the 2 ms fidelity
-   model, same threads; target ≤ 0.15).
+   model, same threads; target ≤ 0.15); each the best of three runs.
 3. Real-time factor of a ``proposed`` mission on fig1_blocked, headless, against UGV Alone
    in the same world (target ≥ 0.5), and the same on a 30 × 20 m arena drawn by the
    generator (seed 1: 24 obstacles, 5 mud patches, 4 pools).
@@ -48,6 +48,7 @@ from sos_mj.sim.world import World  # noqa: E402
 
 FIG1 = paths.SCENARIOS / "fig1_blocked.xml"
 N, THREADS, PERIODS = 64, 2, 50
+REPEATS = 3  # timings of the MPPI ratio, each side's best
 
 
 def engine_and_state():
@@ -163,8 +164,10 @@ def main(argv=None) -> dict:
     print(f"raw mujoco.rollout        {raw:10.0f} steps/s")
     ratio = ours / raw
     print(f"ratio engine / rollout    {ratio:10.2f}    target >= 0.9: {_verdict(ratio >= 0.9)}")
-    ms = mppi_refinement_ms()
-    world_ms = world_rollout_ms()
+    # best of REPEATS for both sides, as timeit takes it: the shortest run is the one least
+    # disturbed by whatever else the machine does
+    ms = min(mppi_refinement_ms() for _ in range(REPEATS))
+    world_ms = min(world_rollout_ms() for _ in range(REPEATS))
     over = ms / world_ms
     print(f"MPPI 256 x 2 s, 1 iter    {ms:10.0f} ms")
     print(
