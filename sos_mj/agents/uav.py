@@ -45,6 +45,7 @@ from sos_mj.agents.uav_decisions import (
     first_unknown,
     last_safe_mean,
     particles_in_hazard,
+    parting_point,
     polyline_cost,
 )
 from sos_mj.agents.ugv import UgvParams, blocks_waypoints, drop_reach
@@ -149,6 +150,10 @@ class UavParams:
     # particle's next half metre has been seen ("seen"); the paper's advance to R_a alone
     # ("range") lets particles drive past an obstacle the camera has yet to map
     particle_advance: str = "seen"
+    # while X* beats the prediction by more than δ_X, an event trigger also fires when x_r
+    # comes within δ_t of where X* parts from the predicted path ("parting"); the paper waits
+    # for the self trigger alone ("none"), by when the UGV may be past the turn-off
+    reroute_trigger: str = "parting"
 
     def __post_init__(self) -> None:
         _choose("delta_x_to", self.delta_x_to, ("goal", "front"))
@@ -157,6 +162,7 @@ class UavParams:
         _choose("terrain_cost", self.terrain_cost, ("reach", "cell"))
         _choose("checkpoint", self.checkpoint, CHECKPOINTS)
         _choose("particle_advance", self.particle_advance, ("seen", "range"))
+        _choose("reroute_trigger", self.reroute_trigger, ("parting", "none"))
 
     @property
     def path_check_limits(self) -> tuple[float, float]:
@@ -500,8 +506,31 @@ class UavAgent:
             self._prepare("self trigger")
         elif self.fork is Fork.SPLIT and event_trigger(self.checkpoint, r.point, p.trigger.delta_t):
             self._weigh_fork(traj_t, labels, best)
+        elif dx > p.trigger.delta_x and self._at_turn_off(np.vstack([r.point, ahead]), best[0]):
+            return
         elif self._predicted_reaches_goal(traj_xy) and dx <= p.trigger.delta_x:
             self._enter(Phase.DONE, "the UGV is on a safe, efficient route")
+
+    def _at_turn_off(self, predicted: np.ndarray, optimal: np.ndarray) -> bool:
+        """Event trigger at the turn-off: x_r within δ_t of where X* parts from X̂.
+
+        The self trigger waits for Δ_X to peak, and the UGV drives on meanwhile. When
+        the better route leaves the predicted path just ahead of x_r, a later meeting
+        hands it over past the turn-off: on env06 the UGV met the UAV inside deep mud
+        and had to turn there to reach the firm band X* crosses on (seeds 1, 3, 6, 7
+        and 8, 49-60 s against 33 s). ``predicted``: X̂ from x_r (k, 2) m;
+        ``optimal``: X* from x_r (m, 2) m. Returns whether it fired.
+        """
+        if self.p.reroute_trigger == "none":
+            return False
+        turn_off = parting_point(optimal, predicted, 0.5 * self.p.delta_c, self.spec.res)
+        if turn_off is None or not event_trigger(
+            turn_off, self.rendezvous.point, self.p.trigger.delta_t
+        ):
+            return False
+        self._log("event_trigger", f"‖x_p − x_r‖ < δ_t where X* parts from X̂ ({_fmt(turn_off)})")
+        self._prepare("event trigger (turn-off)", meet_at=turn_off)
+        return True
 
     def _delta_x(self, predicted, onward, optimal, start, front) -> float | None:
         """Δ_X in s from the costs (m of floor) of X̂ from x_r to x̂_g(N_k), of the best
@@ -575,16 +604,20 @@ class UavAgent:
 
     # ------------------------------------------------------------------ rendezvous
 
-    def _prepare(self, why: str, check: bool = True) -> None:
+    def _prepare(self, why: str, check: bool = True, meet_at: np.ndarray | None = None) -> None:
         """Triggered: Optimal Path Check of the route to hand over, then UGV Rendezvous.
 
         A hazard's safe route is checked before its event trigger fires, and the
-        UGV is closing on the hazard then: it goes straight to the rendezvous.
+        UGV is closing on the hazard then: it goes straight to the rendezvous. The
+        check of any other route ends while the UAV can still meet the UGV ahead of
+        ``meet_at`` (x_c at a fork, the turn-off of a reroute).
         """
+        if meet_at is None and self.fork is not Fork.NONE:
+            meet_at = self.checkpoint
         self._handover = _Handover(
             why=why,
             until=self.time + (self.p.path_check_limits[1] if check else 0.0),
-            meet_at=self.checkpoint if self.fork is not Fork.NONE and check else None,
+            meet_at=meet_at if check else None,
         )
         self._check_handover()
 

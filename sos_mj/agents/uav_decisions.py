@@ -68,9 +68,34 @@ def first_unknown(
     path_xy = np.asarray(path_xy, dtype=float)
     if len(path_xy) < 2:
         return None
+    points, along = _densify(path_xy, spec.res / 2)
+    points = points[along <= within]
+    cells = spec.world_to_cell(points)
+    inside = spec.in_bounds(cells)
+    unknown = np.zeros(len(points), dtype=bool)
+    unknown[inside] = ~known[cells[inside, 0], cells[inside, 1]]
+    return points[np.argmax(unknown)] if unknown.any() else None
+
+
+def parting_point(
+    route_xy: np.ndarray, path_xy: np.ndarray, tolerance: float, spacing: float
+) -> np.ndarray | None:
+    """Where the polyline ``route_xy`` (k, 2) m first lies farther than ``tolerance`` m
+    from the polyline ``path_xy`` (m, 2) m, sampled every ``spacing`` m; None if never."""
+    route_xy = np.asarray(route_xy, dtype=float)
+    if len(route_xy) < 2:
+        return None
+    points, _ = _densify(route_xy, spacing)
+    off = distance_to_polyline(points, np.asarray(path_xy, dtype=float)) > tolerance
+    return points[np.argmax(off)] if off.any() else None
+
+
+def _densify(path_xy: np.ndarray, spacing: float) -> tuple[np.ndarray, np.ndarray]:
+    """Points (n, 2) along a polyline (k ≥ 2, 2) at most ``spacing`` m apart, both ends
+    included, and their distance (n,) m along it."""
     seg = np.diff(path_xy, axis=0)
     lengths = np.linalg.norm(seg, axis=1)
-    steps = np.maximum(1, np.ceil(lengths / (spec.res / 2)).astype(int))
+    steps = np.maximum(1, np.ceil(lengths / spacing).astype(int))
     points = np.concatenate(
         [
             a + np.outer(np.arange(n) / n, d)
@@ -79,12 +104,7 @@ def first_unknown(
         + [path_xy[-1:]]
     )
     along = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))])
-    points = points[along <= within]
-    cells = spec.world_to_cell(points)
-    inside = spec.in_bounds(cells)
-    unknown = np.zeros(len(points), dtype=bool)
-    unknown[inside] = ~known[cells[inside, 0], cells[inside, 1]]
-    return points[np.argmax(unknown)] if unknown.any() else None
+    return points, along
 
 
 def keeps_clearance(

@@ -14,6 +14,7 @@ a time (:mod:`sos_mj.experiments.ablation`).
              trigger at every fork, no replays, each cell's own 1/C_t, MPPI's X'
              always delivered, waypoints dropped for any new obstacle on the whole
              path, x_c before the latest trouble, particles advanced to R_a alone,
+             a better route asked for at Δ_X's peak alone,
              and the ideal bound as one A* plan on the full map.
 ``lab``      the paper's method with its lab experiments' parameters (Sec. VI-B):
              LiDAR range 1 m, UAV sensor range 1.6 m, the UAV 4 × the UGV's speed;
@@ -170,6 +171,15 @@ SWITCHES: tuple[Switch, ...] = (
         "the camera maps at its frame rate: a particle ahead of the latest frame can drive "
         "through a wall the UAV has yet to see",
         lambda m: m.with_uav(particle_advance="range"),
+    ),
+    Switch(
+        "reroute_trigger",
+        "a better route is asked for by the self trigger (eq. 14–15) alone, at Δ_X's peak",
+        "also by an event trigger when x_r comes within δ_t of where X* parts from the "
+        "predicted path, while Δ_X > δ_X",
+        "Δ_X keeps rising while the UGV drives on towards the turn-off: on env06 the meeting "
+        "came past it, in the deep mud, where the skid-steer UGV had to turn",
+        lambda m: m.with_uav(reroute_trigger="none"),
     ),
     Switch(
         "ideal_plan",

@@ -6,6 +6,7 @@ from sos_mj.agents.messages import StateReport
 from sos_mj.agents.uav import Fork, MissionBrief, Phase, UavAgent, UavParams
 from sos_mj.agents.ugv import UgvParams
 from sos_mj.planning.grid import GridSpec
+from sos_mj.planning.rendezvous import Rendezvous
 from sos_mj.scenario.semantics import ScenarioInfo
 
 SPEC = GridSpec(origin=(-2.0, -1.0), res=0.1, shape=(20, 40))
@@ -91,3 +92,28 @@ def test_particles_advance_only_over_seen_ground_unless_the_papers_rule_is_chose
     """"seen": stop while the next half metre is unmapped; "range" (paper): on to R_a."""
     assert advanced_to("seen") < -1.0 - 0.5 + 1e-9
     assert advanced_to("range") > -1.5 + 0.3  # periods_per_cycle periods, R_a not reached
+
+
+def turn_off_asks(parts_at: float, reroute_trigger: str = "parting") -> list:
+    """The meetings asked when X* parts from a prediction running east from x_r = (-1.5, 0)
+    ``parts_at`` m past x_r (δ_t = 2 m, δ_c = 1 m: parted when 0.5 m off)."""
+    uav = agent()
+    uav.p = UavParams(reroute_trigger=reroute_trigger)
+    uav.rendezvous = Rendezvous(np.array([-1.5, 0.0]), 0, 1.0, 1.0, True)
+    asked = []
+    uav._prepare = lambda why, meet_at=None: asked.append((why, meet_at))
+    predicted = np.array([[-1.5, 0.0], [1.5, 0.0]])
+    bend = -1.5 + parts_at - 0.5  # X* bends north 45° here, so it is 0.5 m off at parts_at
+    optimal = np.array([[-1.5, 0.0], [bend, 0.0], [bend + 1.0, 1.0]])
+    uav._at_turn_off(predicted, optimal)
+    return asked
+
+
+def test_a_reroute_meeting_is_asked_before_the_ugv_passes_the_turn_off():
+    """x_r within δ_t of where X* leaves X̂: meet now, ahead of the turn-off, not at Δ_X's
+    peak (env06: met in the deep mud past the turn-off onto the firm band)."""
+    (why, meet_at), = turn_off_asks(1.5)
+    assert why == "event trigger (turn-off)"
+    assert np.linalg.norm(meet_at - [-1.5, 0.0]) < 2.0 and meet_at[1] > 0.5 - 0.05
+    assert turn_off_asks(2.5) == []  # the turn-off is more than δ_t ahead: wait
+    assert turn_off_asks(1.5, "none") == []  # the paper: the self trigger alone

@@ -8,6 +8,7 @@ from sos_mj.agents.uav_decisions import (
     first_unknown,
     keeps_clearance,
     last_safe_mean,
+    parting_point,
     polyline_cost,
 )
 from sos_mj.planning.grid import GridSpec
@@ -86,3 +87,17 @@ def test_the_papers_checkpoint_is_the_last_safe_mean_before_the_latest_trouble()
     np.testing.assert_allclose(last_safe_mean(history, lambda p: False, "latest"), [7.0, 0.1])
     with pytest.raises(ValueError, match="before must be one of"):
         last_safe_mean(history, unsafe, "earliest")
+
+
+def test_parting_point_is_the_first_point_of_the_route_off_the_path():
+    path = np.array([[0.0, 0.0], [4.0, 0.0]])
+    route = np.array([[0.0, 0.0], [1.0, 0.0], [3.0, 1.0]])  # leaves at x = 1, rising 0.5 m/m
+    point = parting_point(route, path, 0.25, 0.01)
+    assert point[1] > 0.25 and point[0] == pytest.approx(1.5, abs=0.02)
+    assert parting_point(path, path, 0.25, 0.01) is None  # the same path never parts
+
+
+def test_parting_point_of_a_route_off_from_its_start_is_its_start():
+    point = parting_point(np.array([[0.0, 1.0], [1.0, 1.0]]), np.array([[0.0, 0.0], [1.0, 0.0]]),
+                          0.5, 0.1)  # fmt: skip
+    assert np.array_equal(point, [0.0, 1.0])

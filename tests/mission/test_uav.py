@@ -4,8 +4,9 @@ import numpy as np
 import pytest
 
 from sos_mj.agents.messages import Waypoints
+from sos_mj.agents.uav import UavParams
 from sos_mj.mission import runner
-from sos_mj.mission.proposed import Proposed
+from sos_mj.mission.proposed import Proposed, ProposedParams
 from sos_mj.mission.radio import Radio, RadioParams
 from sos_mj.mission.uav_explore import UavExplore
 from sos_mj.scenario.load import load_scenario
@@ -42,8 +43,9 @@ def test_fig1_proposed_is_at_most_75_percent_of_ugv_alone_and_no_faster_than_ide
     assert p.mission_time_s >= ideal.mission_time_s
 
 
-def test_fig1_self_trigger_fires_after_the_peak_of_delta_x(fig1):
-    p = fig1["proposed"]
+def test_fig1_self_trigger_fires_after_the_peak_of_delta_x():
+    """With the self trigger alone (the default's turn-off trigger fires first on fig1)."""
+    p = mission("fig1_blocked", Proposed(ProposedParams(uav=UavParams(reroute_trigger="none"))))[0]
     kinds = [e.kind for e in p.events]
     assert "self_trigger" in kinds and p.reroutes >= 1
     series = p.series["delta_x"]
@@ -52,6 +54,17 @@ def test_fig1_self_trigger_fires_after_the_peak_of_delta_x(fig1):
     assert before[:, 1].max() > 2.0  # δ_X
     assert before[-1, 1] < before[:, 1].max()  # it fired on the way down (eq. 15)
     assert "delta_x" in p.to_json_dict() and "uav_trajectory" in p.to_json_dict()
+
+
+def test_fig1_turn_off_trigger_meets_the_ugv_before_the_pocket(fig1):
+    """The default asks for the route when x_r nears where X* leaves the predicted path into
+    the pocket: the first meeting comes sooner than the self trigger's at Δ_X's peak."""
+    p = fig1["proposed"]
+    first = next(e for e in p.events if e.kind in ("self_trigger", "event_trigger"))
+    assert first.kind == "event_trigger" and "parts from X̂" in first.detail
+    delivered = next(e.t for e in p.events if e.kind == "delivery")
+    ugv_x = np.interp(delivered, p.trajectory[:, 0], p.trajectory[:, 1])
+    assert ugv_x < -2.6  # the pocket's side walls begin at x = -2.6
 
 
 def test_fig1_proposed_beats_uav_explore(fig1):
