@@ -630,6 +630,19 @@ def bound_and_gap(
     return holds, gap
 
 
+def seed_bound(proposed: Cell | None, alone: Cell | None) -> str:
+    """Eq. 2's upper half seed by seed ("yes", "no" or "n/a"): Proposed reached on every
+    seed, and :func:`stats.within_by_seed` over the seeds UGV Alone reached too (a UGV
+    Alone failure is an ∞ that any time beats)."""
+    if proposed is None or alone is None:
+        return "n/a"
+    if not proposed.reached:
+        return "no"
+    seeds = sorted(set(proposed.reached_times) & set(alone.reached_times))
+    times = [[c.reached_times[k] for k in seeds] for c in (proposed, alone)]
+    return "yes" if stats.within_by_seed(*times) else "no"
+
+
 def gap_interval(ideal: Cell | None, proposed: Cell | None, alone: Cell | None) -> stats.Interval:
     """G with its paired-bootstrap interval over the seeds all three reached (nan if none)."""
     if ideal is None or proposed is None or alone is None:
@@ -649,7 +662,7 @@ def summary_markdown(rows: Sequence[dict], strategies: Sequence[str]) -> str:
     table = cells(rows)
     envs = sorted({r["scenario"] for r in rows})
     seeds = sorted({int(r["seed"]) for r in rows})
-    head = ["environment", *[f"{s} (s)" for s in strategies], "T* ≤ T_f ≤ T̂", "G"]
+    head = ["environment", *[f"{s} (s)" for s in strategies], "T* ≤ T_f ≤ T̂", "G", "by seed"]
     spread = (
         " With two or more seeds a time is the mean ± the half width of its 95 % t interval "
         "over the seeds that reached the goal, and G carries its 95 % interval [low, high] "
@@ -664,12 +677,16 @@ def summary_markdown(rows: Sequence[dict], strategies: Sequence[str]) -> str:
         f"{len(envs)} environments × {len(strategies)} strategies × {len(seeds)} seeds "
         f"({len(rows)} runs). Times are means over the seeds; a failed seed is marked "
         "H (hazard), T (timeout), U (unreachable) or E (error: see below). T* = ideal, "
-        "T̂ = ugv_alone, T_f = proposed; G = (T̂ − T_f) / (T̂ − T*)." + spread,
+        "T̂ = ugv_alone, T_f = proposed; G = (T̂ − T_f) / (T̂ − T*). By seed: eq. 2's "
+        "upper half seed by seed (Proposed reached on every seed; over the seeds UGV Alone "
+        f"reached, the 95 % upper end of T_f − T̂_f within {stats.MEAN_SLACK:.0%} of T̂_f and "
+        f"no seed more than {stats.SEED_SLACK:.0%} behind)." + spread,
         "",
         "| " + " | ".join(head) + " |",
         "|" + "---|" * len(head),
     ]
     holds_count, gaps = {"yes": 0, "no": 0, "n/a": 0}, []
+    by_seed_count = {"yes": 0, "no": 0, "n/a": 0}
     failures = {s: 0 for s in strategies}
     made = {s: 0 for s in strategies}
     for env in envs:
@@ -690,7 +707,9 @@ def summary_markdown(rows: Sequence[dict], strategies: Sequence[str]) -> str:
         shown = "–" if gap is None else f"{gap:.2f}"
         if gap is not None and len(seeds) >= 2:
             shown = gap_interval(*trio).bracket()
-        row += [holds, shown]
+        by_seed = seed_bound(trio[1], trio[2])
+        by_seed_count[by_seed] += 1
+        row += [holds, shown, by_seed]
         lines.append("| " + " | ".join(row) + " |")
     lines += ["", "Failed runs: " + ", ".join(f"{s} {n}" for s, n in failures.items()) + "."]
     lines += _count_lines([r for r in rows if r["outcome"] != ERROR], strategies)
@@ -705,6 +724,10 @@ def summary_markdown(rows: Sequence[dict], strategies: Sequence[str]) -> str:
     lines.append(
         f"Bound T* ≤ T_f ≤ T̂ holds in {holds_count['yes']} environments, fails in "
         f"{holds_count['no']}, not applicable in {holds_count['n/a']}."
+    )
+    lines.append(
+        f"Eq. 2 by seed holds in {by_seed_count['yes']} environments, fails in "
+        f"{by_seed_count['no']}, not applicable in {by_seed_count['n/a']}."
     )
     if gaps:
         mean_g = stats.mean_interval(gaps)

@@ -23,6 +23,10 @@ LEVEL = 0.95  # confidence level of every interval
 RESAMPLES = 2000  # bootstrap resamples for G
 BOOTSTRAP_SEED = 20240514  # fixed: the same rows give the same interval
 EPS = 1e-9  # s; T̂ − T* at or below this leaves G undefined
+# Eq. 2's upper half judged seed by seed (issue #16): the upper end of the 95 % interval of
+# T_f − T̂_f within MEAN_SLACK of T̂_f, and no seed more than SEED_SLACK behind
+MEAN_SLACK = 0.03
+SEED_SLACK = 0.10
 
 
 @dataclasses.dataclass(frozen=True)
@@ -61,6 +65,25 @@ def mean_interval(values: Sequence[float], level: float = LEVEL) -> Interval:
         return Interval(mean, mean, mean, 1)
     half = float(stats.t.ppf(0.5 + level / 2, len(x) - 1) * x.std(ddof=1) / math.sqrt(len(x)))
     return Interval(mean, mean - half, mean + half, len(x))
+
+
+def within_by_seed(
+    t_f: Sequence[float],
+    t_hat: Sequence[float],
+    mean_slack: float = MEAN_SLACK,
+    seed_slack: float = SEED_SLACK,
+) -> bool:
+    """T_f ≤ T̂_f seed by seed, over the seeds (k,) s both reached, paired.
+
+    True when the upper end of the 95 % t interval of T_f − T̂_f is at most
+    ``mean_slack`` × mean T̂_f (with one seed, the difference itself) and no seed's
+    T_f exceeds its T̂_f by more than ``seed_slack`` of it; True with no seeds.
+    """
+    f, h = np.asarray(t_f, dtype=float), np.asarray(t_hat, dtype=float)
+    if len(f) == 0:
+        return True
+    behind = mean_interval(f - h).high <= mean_slack * h.mean()
+    return bool(behind and np.all(f <= (1.0 + seed_slack) * h))
 
 
 def gap_closure(t_star: float, t_f: float, t_hat: float) -> float:

@@ -71,3 +71,30 @@ def test_summary_with_seeds_shows_intervals_success_rates_and_gap_bracket():
     g = bench.gap_interval(*[table[("e1", s)] for s in ("ideal", "proposed", "ugv_alone")])
     assert g.value == pytest.approx((41.0 - 26.0) / (41.0 - 20.5))
     assert f"| yes | {g.bracket()} |" in text and "[" in g.bracket()
+
+
+def test_eq2_by_seed_allows_noise_within_3_percent_but_no_seed_10_percent_behind():
+    alone = [40.0, 42.0, 41.0, 40.5]
+    assert stats.within_by_seed(alone, alone)
+    assert stats.within_by_seed([x * 1.02 for x in alone], alone)  # 2 % behind on every seed
+    assert not stats.within_by_seed([x * 1.05 for x in alone], alone)  # 5 %: the mean fails
+    assert not stats.within_by_seed([30.0, 30.0, 30.0, 45.0], alone)  # ahead, but one 11 % behind
+    noisy = [39.0, 43.5, 40.0, 42.0]  # behind and ahead by turns: the interval straddles 3 %
+    assert stats.mean_interval(np.subtract(noisy, alone)).high > 0.03 * np.mean(alone)
+    assert not stats.within_by_seed(noisy, alone)
+    assert stats.within_by_seed([], [])  # UGV Alone reached on no seed: nothing to be behind
+    assert stats.within_by_seed([41.0], [40.0]) and not stats.within_by_seed([41.5], [40.0])
+
+
+def test_eq2_by_seed_in_the_summary_counts_a_proposed_failure_and_pairs_by_seed():
+    rows = _rows({"ideal": [20.0, 20.0, 20.0], "proposed": [25.0, 26.0, 25.5],
+                  "ugv_alone": [40.0, 24.0, 41.0]})  # fmt: skip
+    rows[7]["outcome"] = "hazard"  # UGV Alone in water on seed 1: its 24 s pairs with nothing
+    table = bench.cells(rows)
+    assert bench.seed_bound(table[("e1", "proposed")], table[("e1", "ugv_alone")]) == "yes"
+    rows[4]["outcome"] = "hazard"  # Proposed in water on seed 1
+    table = bench.cells(rows)
+    assert bench.seed_bound(table[("e1", "proposed")], table[("e1", "ugv_alone")]) == "no"
+    assert bench.seed_bound(table[("e1", "proposed")], None) == "n/a"
+    text = bench.summary_markdown(rows, ("proposed", "ugv_alone", "ideal"))
+    assert "Eq. 2 by seed holds in 0 environments, fails in 1, not applicable in 0." in text
