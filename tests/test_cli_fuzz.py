@@ -167,6 +167,10 @@ def hostile_argv(draw, folder: Path) -> list[str]:
     if command == "generate":
         sizes = ["16x10", "4x2.5", "3x3", "2000x2000", "infxinf", "nanx1", "1e308x1e308", "16x"]
         counts = ["0", "2", "-1", "1e9", "1000000000", "x", "40"]
+        # --challenge runs UGV Alone and Ideal on each seed it tries: one try keeps a case short
+        extra = draw(st.sampled_from([[], [], ["--challenge", "--tries"], ["--tries"]]))
+        if extra:
+            extra = [*extra, draw(st.sampled_from(["1", "0", "-1", "x", "1e3", "9" * 40]))]
         return [
             "generate",
             "--seed",
@@ -179,6 +183,7 @@ def hostile_argv(draw, folder: Path) -> list[str]:
             draw(st.sampled_from(["0", "1", "-3"])),
             "-o",
             _target(folder, draw(TARGETS), "g.xml"),
+            *extra,
         ]
     if command == "bench":
         suite = folder / "suite"
