@@ -1,32 +1,71 @@
-"""The paper's liveness and safety claims on every shipped scenario (slow: about 15 min).
+"""The paper's liveness and safety claims on every shipped scenario, under every seed.
 
-T*_f ≤ T_f ≤ T̂_f (eq. 2; 3 % tolerance for noise, a failed UGV Alone counts as ∞),
-T_f < UAV Explore, and zero hazard entries for Proposed.
+Eq. 2 (T*_f ≤ T_f ≤ T̂_f) seed by seed (:func:`sos_mj.experiments.bench.seed_bound`):
+Proposed reaches the goal dry on every seed, the upper end of the 95 % interval of
+T_f − T̂_f lies within 3 % of T̂_f and no seed is more than 10 % behind UGV Alone (a
+failed UGV Alone counts as ∞). T*_f ≤ T_f within 3 % on the seed means, and T_f beats
+UAV Explore. The slow test runs seeds 0–9 on the shipped scenarios and the suite (about
+an hour on two workers); the fast one two non-zero seeds on the three environments where
+Proposed came closest to UGV Alone in the 10-seed campaign, each seed judged alone.
 """
 
 import math
+import shutil
+from concurrent.futures import ProcessPoolExecutor
+from multiprocessing import get_context
 
 import pytest
 
-from sos_mj.experiments.run import run_mission
+from sos_mj.experiments import bench
 from sos_mj.sim import paths
 
 SHIPPED = sorted(paths.SCENARIOS.glob("*.xml")) + sorted(paths.SCENARIOS.glob("suite/*.xml"))
+STRATEGIES = ("proposed", "ugv_alone", "ideal", "uav_explore")
+# T_f − T̂_f's upper 95 % end nearest 3 % of T̂_f in the README's 10-seed campaign
+CLOSEST = ("env04_zigzag", "env09_fork_long", "env12_random_s12")
 
 
-def time_of(result) -> float:
-    return result.mission_time_s if result.outcome == "reached" else math.inf
+def campaign(path, tmp_path, seeds, strategies=STRATEGIES) -> dict:
+    """(strategy) → :class:`bench.Cell` of ``path`` over seeds 0 … seeds−1, two workers."""
+    suite = tmp_path / "suite"
+    suite.mkdir()
+    shutil.copy(path, suite)
+    options = bench.CampaignOptions(strategies, seeds=seeds, workers=2, progress=False)
+    report = bench.run_campaign(suite, tmp_path / "out", options)
+    assert not report.errors
+    return {strategy: cell for (_, strategy), cell in bench.cells(report.rows).items()}
+
+
+def assert_eq2(cells: dict) -> None:
+    proposed, alone = cells["proposed"], cells["ugv_alone"]
+    assert proposed.reached, f"Proposed failed: {proposed.failures}"
+    assert bench.seed_bound(proposed, alone) == "yes", (
+        f"T_f {proposed.reached_times} against T̂_f {alone.reached_times}"
+    )
+    if "ideal" in cells:
+        assert cells["ideal"].time <= proposed.time * 1.03
+    if "uav_explore" in cells:
+        assert proposed.time < cells["uav_explore"].time_if_reached
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.stem)
-def test_ideal_le_proposed_le_ugv_alone_and_proposed_beats_uav_explore(path):
-    runs = {
-        s: run_mission(path, s, seed=0) for s in ("proposed", "ugv_alone", "ideal", "uav_explore")
-    }
-    proposed = runs["proposed"]
-    assert proposed.hazard_entries == 0 and proposed.outcome == "reached"
-    t_f, t_alone, t_ideal = time_of(proposed), time_of(runs["ugv_alone"]), time_of(runs["ideal"])
-    assert t_ideal <= t_f * 1.03
-    assert t_f <= t_alone * 1.03
-    assert t_f < time_of(runs["uav_explore"])
+def test_eq2_holds_on_every_shipped_scenario_under_seeds_0_to_9(path, tmp_path):
+    assert_eq2(campaign(path, tmp_path, seeds=10))
+
+
+def test_eq2_holds_on_the_closest_environments_under_seeds_1_and_2():
+    """Proposed and UGV Alone on seeds 1 and 2 (seed 0 is the slow test's too), each seed
+    judged alone: Proposed dry and at most 3 % behind UGV Alone (a two-seed interval says
+    nothing). Twelve runs on two workers."""
+    files = [paths.SCENARIOS / "suite" / f"{name}.xml" for name in CLOSEST]
+    tasks, failed = bench.plan_tasks(files, ("proposed", "ugv_alone"), seeds=3)
+    assert not failed
+    with ProcessPoolExecutor(2, mp_context=get_context("spawn")) as pool:
+        rows = list(pool.map(bench.run_task, [t for t in tasks if t.seed > 0]))
+    table = bench.cells(rows)
+    for name in CLOSEST:
+        proposed, alone = table[(name, "proposed")], table[(name, "ugv_alone")]
+        assert proposed.reached and set(proposed.reached_times) == {1, 2}, name
+        for seed, t_f in proposed.reached_times.items():
+            assert t_f <= 1.03 * alone.reached_times.get(seed, math.inf), (name, seed)
