@@ -6,7 +6,8 @@ T_f − T̂_f lies within 3 % of T̂_f and no seed is more than 10 % behind UGV 
 failed UGV Alone counts as ∞). T*_f ≤ T_f within 3 % on the seed means, and T_f beats
 UAV Explore. The slow test runs seeds 0–9 on the shipped scenarios and the suite (about
 an hour on two workers); the fast one two non-zero seeds on the three environments where
-Proposed came closest to UGV Alone in the 10-seed campaign, each seed judged alone.
+Proposed came closest to UGV Alone in the 10-seed campaign (of the short ones), each seed
+judged alone.
 """
 
 import math
@@ -21,8 +22,10 @@ from sos_mj.sim import paths
 
 SHIPPED = sorted(paths.SCENARIOS.glob("*.xml")) + sorted(paths.SCENARIOS.glob("suite/*.xml"))
 STRATEGIES = ("proposed", "ugv_alone", "ideal", "uav_explore")
-# T_f − T̂_f's upper 95 % end nearest 3 % of T̂_f in the README's 10-seed campaign
-CLOSEST = ("env04_zigzag", "env09_fork_long", "env12_random_s12")
+# T_f − T̂_f's upper 95 % end nearest 3 % of T̂_f in the README's 10-seed campaign (env09 0.9 %,
+# env12 0.1 %, env13 0.0 %); env04 (0.1 %, but 70-80 s missions) is left to the slow test to
+# keep the fast suite inside its 10 minutes
+CLOSEST = ("env09_fork_long", "env12_random_s12", "env13_random_s13")
 
 
 def campaign(path, tmp_path, seeds, strategies=STRATEGIES) -> dict:
