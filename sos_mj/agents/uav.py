@@ -494,7 +494,8 @@ class UavAgent:
         # S_X(X*): the best route from x_r. Scoring both to x_d, not to the front,
         # also counts a prediction that heads the wrong way (into a dead end).
         ahead = traj_xy[np.searchsorted(traj_t, r.time) :]
-        predicted = polyline_cost(np.vstack([r.point, ahead]), self.map.ct, self.spec)
+        x_hat = np.vstack([r.point, ahead])  # X̂ from x_r
+        predicted = polyline_cost(x_hat, self.map.ct, self.spec)
         dx = self._delta_x(predicted, onward[1], best[1], r.point, traj_xy[-1])
         if dx is None:
             return
@@ -506,7 +507,7 @@ class UavAgent:
             self._prepare("self trigger")
         elif self.fork is Fork.SPLIT and event_trigger(self.checkpoint, r.point, p.trigger.delta_t):
             self._weigh_fork(traj_t, labels, best)
-        elif dx > p.trigger.delta_x and self._at_turn_off(np.vstack([r.point, ahead]), best[0]):
+        elif dx > p.trigger.delta_x and self._at_turn_off(x_hat, best[0]):
             return
         elif self._predicted_reaches_goal(traj_xy) and dx <= p.trigger.delta_x:
             self._enter(Phase.DONE, "the UGV is on a safe, efficient route")
