@@ -113,12 +113,21 @@ class UgvParams:
     # x_d, which Final Goal drives anyway, and the robot's own reach, where what it sees is
     # beside it, not across the way ahead: a wall end seen at the flank dropped a sound route.
     drop_rule: str = "ahead"
+    # m: with "ahead", a new obstacle across the waypoints drops them only if the UGV's
+    # own map has no way along them past it within this much more than the waypoint
+    # path (0: any such obstacle drops them). The waypoints come from the UAV's map; a
+    # cell one off a wall's corner, a hit pulled short by the range noise, crossed a
+    # route that cleared the real corner by 0.12 m and dropped it (fig1_blocked seed 5:
+    # 84.9 s against 40 s); a wall across the route costs metres, not decimetres.
+    detour_slack: float = 0.5
 
     def __post_init__(self) -> None:
         if self.navigation not in NAVIGATION:
             raise ValueError(f"navigation must be one of {NAVIGATION}, got {self.navigation!r}")
         if self.drop_rule not in DROP_RULES:
             raise ValueError(f"drop_rule must be one of {DROP_RULES}, got {self.drop_rule!r}")
+        if not self.detour_slack >= 0:
+            raise ValueError(f"detour_slack must be >= 0 m, got {self.detour_slack!r}")
 
     @property
     def inflate(self) -> float:
@@ -183,7 +192,11 @@ class UgvAgent:
         if len(new):
             self._blocked_check = True
             self.events.append(("detection", f"{len(new)} new obstacle cells"))
-            if self.state is UgvState.WAYPOINT_TRACKING and self._crosses_waypoints(origin_xy, new):
+            if (
+                self.state is UgvState.WAYPOINT_TRACKING
+                and self._crosses_waypoints(origin_xy, new)
+                and not self._way_past(origin_xy, new)
+            ):
                 self._set_state(UgvState.FINAL_GOAL, "new obstacle crosses the waypoint path")
                 self.waypoints = np.zeros((0, 2))
                 self.dropped += 1
@@ -290,6 +303,30 @@ class UgvAgent:
         centres = self.map.spec.cell_to_world(cells)
         reach = drop_reach(self.params, self.map.spec.res)
         return blocks_waypoints(centres, xy, self.waypoints, self.goal, reach, self.params)
+
+    def _way_past(self, xy, cells: np.ndarray) -> bool:
+        """Whether the UGV's own map leads along the waypoints past new obstacle cells (k, 2).
+
+        Its routes to each waypoint in turn, as far as the first one whose path the cells
+        block, may be at most ``detour_slack`` m longer than the waypoint path itself
+        (:func:`detour_along`). The paper's rule ("path") has no such test.
+        """
+        p = self.params
+        if p.drop_rule != "ahead" or p.detour_slack <= 0:
+            return False
+        centres = self.map.spec.cell_to_world(cells)
+        reach = drop_reach(p, self.map.spec.res)
+        blocked = next(
+            k
+            for k in range(len(self.waypoints))
+            if blocks_waypoints(centres, xy, self.waypoints[: k + 1], self.goal, reach, p)
+        )
+        legs = np.vstack([np.asarray(xy, dtype=float)[None, :2], self.waypoints[: blocked + 1]])
+        extra = detour_along(self.cost(), self.map.spec, legs, p.snap_radius)
+        kept = extra <= p.detour_slack
+        if kept:
+            self.events.append(("detection", f"a way past the new obstacle {extra:.2f} m longer"))
+        return kept
 
     # ------------------------------------------------------------------ route planning
 
@@ -516,6 +553,21 @@ def blocks_waypoints(
     path = np.vstack([np.asarray(xy, dtype=float)[None, :2], waypoints])
     ahead = path if whole else _trim_start(path, reach)
     return bool((distance_to_polyline(np.asarray(centres, dtype=float), ahead) < reach).any())
+
+
+def detour_along(cost: np.ndarray, spec: GridSpec, points: np.ndarray, snap_radius: float) -> float:
+    """m: how much longer planned routes through ``points`` (k, 2) m in turn are than the
+    straight legs between them (inf if a leg has no route on ``cost``)."""
+    points = np.asarray(points, dtype=float)
+    total = 0.0
+    for a, b in zip(points[:-1], points[1:], strict=True):
+        path = astar.plan(cost, spec, a, b, snap_radius=snap_radius)
+        if path is None:
+            return np.inf
+        route = smoothing.smooth_path(cost, spec, path.xy)
+        route = np.vstack([a, route[1:-1], b])
+        total += np.linalg.norm(np.diff(route, axis=0), axis=1).sum() - np.linalg.norm(b - a)
+    return float(total)
 
 
 def _trim_start(polyline: np.ndarray, length: float) -> np.ndarray:
