@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from sos_mj.agents.ugv import UgvAgent, UgvParams, UgvState, UgvStatus
+from sos_mj.agents.ugv import UgvAgent, UgvParams, UgvState, UgvStatus, detour_along
 from sos_mj.mapping.grid import FREE, OCCUPIED, UNKNOWN
 from sos_mj.planning.grid import GridSpec
 
@@ -151,8 +151,65 @@ def scan_with_hit_at(origin, point):
     return angles, ranges, np.array([True, False, False, False])
 
 
-def test_waypoints_then_new_obstacle_on_them_returns_to_final_goal():
+# The crossing rule alone: any new obstacle across the waypoints drops them, with no
+# look for a way past (UgvParams.detour_slack), so that single cells can stand for walls.
+CROSSING_ONLY = {"detour_slack": 0.0}
+
+
+def scan_with_hits_at(origin, points):
+    """A scan with one beam ending on each of ``points`` (k, 2) m and four that see nothing."""
+    offsets = np.asarray(points, dtype=float) - origin
+    free = np.arctan2(offsets[0, 1], offsets[0, 0]) + np.array([0.5, 1.0, 1.5, 2.0]) * np.pi
+    angles = np.concatenate([np.arctan2(offsets[:, 1], offsets[:, 0]), free])
+    ranges = np.concatenate([np.hypot(offsets[:, 0], offsets[:, 1]), np.full(4, 0.3)])
+    return angles, ranges, np.arange(len(angles)) < len(offsets)
+
+
+def test_a_wall_across_the_waypoints_drops_them_a_cell_off_a_corner_does_not():
+    """fig1_blocked seed 5: a cell one off the wall's corner (a hit pulled short by the
+    range noise) crossed a route that cleared the real corner; the way past is a few
+    centimetres longer, so the waypoints stay. A wall across the leg costs metres."""
+    wall = np.zeros(SPEC.shape, dtype=bool)
+    centres = SPEC.cell_to_world(np.stack(np.indices(SPEC.shape), axis=-1))
+    x, y = centres[..., 0], centres[..., 1]
+    wall[(x > -2.6) & (x < 1.6) & (y > -1.5) & (y < -1.3)] = True  # the south wall, mapped
+    occupancy = np.where(wall, OCCUPIED, UNKNOWN).astype(np.int8)
+    origin = np.array([-2.66, -0.94])
+    waypoints = [[-2.94, -1.3], [-2.95, -1.65], [-2.65, -1.85], [1.45, -2.85], [4.0, 0.0]]
+    corner = [[-2.65, -1.25]]  # 0.195 m from the leg, the real corner 0.27 m
+    for params, kept in (({}, True), (CROSSING_ONLY, False)):
+        agent = agent_with(occupancy, goal=(4.0, 0.0), **params)
+        agent.receive_waypoints(waypoints)
+        assert len(agent.observe_scan(origin, *scan_with_hits_at(origin, corner), max_range=2.0))
+        assert (agent.state is UgvState.WAYPOINT_TRACKING) is kept, params
+    # a wall 3 m long across the first leg of a route from (-4, 0)
     agent = agent_with(np.full(SPEC.shape, UNKNOWN, dtype=np.int8), goal=(4.0, 0.0))
+    agent.receive_waypoints([[-2.0, 2.0], [2.0, 2.0], [4.0, 0.0]])
+    origin = np.array([-4.0, 0.0])
+    across = np.array([-3.0, 1.0]) + np.outer(np.linspace(-1.5, 1.5, 31), [-0.7071, 0.7071])
+    agent.observe_scan(origin, *scan_with_hits_at(origin, across), max_range=3.0)
+    assert agent.state is UgvState.FINAL_GOAL and agent.dropped == 1
+
+
+def test_detour_along_measures_the_way_round_an_obstacle():
+    """detour_along: 0 on open ground, about the way round a wall across a leg, inf if sealed."""
+    free = np.ones(SPEC.shape)
+    legs = np.array([[-4.0, 0.0], [0.0, 0.0], [0.0, 3.0]])
+    assert detour_along(free, SPEC, legs, 0.5) == pytest.approx(0.0, abs=1e-9)
+    cost = free.copy()
+    centres = SPEC.cell_to_world(np.stack(np.indices(SPEC.shape), axis=-1))
+    x, y = centres[..., 0], centres[..., 1]
+    cost[(np.abs(x + 2.0) < 0.1) & (np.abs(y) < 1.0)] = np.inf  # a 2 m wall across leg one
+    # round one end: two legs of hypot(2, 1) instead of 4 m, within a cell or two
+    extra = detour_along(cost, SPEC, legs, 0.5)
+    assert 2 * np.hypot(2.0, 1.0) - 4.0 - 0.05 < extra < 2 * np.hypot(2.0, 1.05) - 4.0 + 0.1
+    cost[np.abs(x + 2.0) < 0.1] = np.inf  # the wall from edge to edge
+    assert detour_along(cost, SPEC, legs, 0.5) == np.inf
+
+
+def test_waypoints_then_new_obstacle_on_them_returns_to_final_goal():
+    unknown = np.full(SPEC.shape, UNKNOWN, dtype=np.int8)
+    agent = agent_with(unknown, goal=(4.0, 0.0), **CROSSING_ONLY)
     origin = np.array([-4.0, 0.0])
     agent.receive_waypoints([[-2.0, 2.0], [2.0, 2.0], [4.0, 0.0]])
     assert agent.state is UgvState.WAYPOINT_TRACKING
@@ -169,7 +226,8 @@ def test_waypoints_then_new_obstacle_on_them_returns_to_final_goal():
 
 
 def test_an_obstacle_on_the_leg_into_the_goal_keeps_the_waypoints_before_it():
-    agent = agent_with(np.full(SPEC.shape, UNKNOWN, dtype=np.int8), goal=(4.0, 0.0))
+    unknown = np.full(SPEC.shape, UNKNOWN, dtype=np.int8)
+    agent = agent_with(unknown, goal=(4.0, 0.0), **CROSSING_ONLY)
     origin = np.array([1.0, 2.0])
     agent.receive_waypoints([[2.0, 2.0], [4.0, 0.0]])
     # on the leg (2, 2) -> x_d, which Final Goal would drive just the same (2.24 m away)
@@ -183,7 +241,8 @@ def test_an_obstacle_on_the_leg_into_the_goal_keeps_the_waypoints_before_it():
 
 def test_an_obstacle_beside_the_robot_keeps_its_waypoints():
     """A wall end at the robot's flank, within its reach of itself, blocks nothing ahead."""
-    agent = agent_with(np.full(SPEC.shape, UNKNOWN, dtype=np.int8), goal=(4.0, 0.0))
+    unknown = np.full(SPEC.shape, UNKNOWN, dtype=np.int8)
+    agent = agent_with(unknown, goal=(4.0, 0.0), **CROSSING_ONLY)
     origin = np.array([-2.0, 2.72])
     agent.receive_waypoints([[-2.15, 3.25], [2.0, 3.45], [4.0, 0.0]])
     # cell (-1.85, 2.85): 0.198 m from the robot, 0.18 m from its leg to the next waypoint
@@ -211,6 +270,8 @@ def test_the_papers_drop_rule_counts_the_whole_path_through_the_goal():
             assert (agent.state is UgvState.WAYPOINT_TRACKING) is kept, (origin, rule)
     with pytest.raises(ValueError, match="drop_rule must be one of"):
         UgvParams(drop_rule="never")
+    with pytest.raises(ValueError, match="detour_slack must be >= 0"):
+        UgvParams(detour_slack=-0.1)
 
 
 def test_waypoints_are_passed_in_order():
