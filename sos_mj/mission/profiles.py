@@ -151,9 +151,11 @@ SWITCHES: tuple[Switch, ...] = (
         "drop_rule",
         "the UGV drops its waypoints for a new obstacle that crosses its path plan, "
         "from the robot through x_d",
-        "the leg into x_d and the robot's own reach (radius plus half a cell) are left out",
+        "the leg into x_d and the robot's own reach (radius plus half a cell) are left out, "
+        "and an obstacle its own map has a way past within 0.5 m more keeps them",
         "Final Goal drives the leg into x_d anyway; a wall end seen at the robot's flank "
-        "while it rounds that wall dropped a sound route (env02)",
+        "while it rounds that wall dropped a sound route (env02), and so did a LiDAR hit "
+        "one cell off a wall's corner (fig1_blocked seed 5)",
         lambda m: _ugv(m, drop_rule="path"),
     ),
     Switch(
