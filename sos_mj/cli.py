@@ -55,6 +55,7 @@ def _output_dir(path, create: bool = True) -> Path:
 
 
 def _cmd_validate(args: argparse.Namespace) -> int:
+    from sos_mj.mapping.truth import grid_spec_for, missed_features
     from sos_mj.scenario.format import ScenarioError
     from sos_mj.scenario.load import load_scenario
 
@@ -63,6 +64,9 @@ def _cmd_validate(args: argparse.Namespace) -> int:
     except ScenarioError as err:
         raise UsageError(str(err)) from None
     print(scen.info.summary())
+    spec = grid_spec_for(scen.info)
+    for name in missed_features(scen.info, spec):
+        print(f"warning: {name} holds no centre of the {spec.res:g} m map cells: no map shows it")
     return 0
 
 

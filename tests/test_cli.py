@@ -73,6 +73,20 @@ def test_validate_accepts_a_shipped_scenario(capsys):
     assert out == "fig1_blocked: arena 16 x 10 m, 5 obstacles, 0 mud, 0 water"
 
 
+def test_validate_warns_of_a_wall_thinner_than_a_map_cell(capsys, make_scenario, tmp_path):
+    make_scenario(
+        '<geom name="floor" type="plane" size="4 3 0.1"/>'
+        '<geom name="obstacle_sheet" type="box" pos="0.1 0 0.3" size="0.025 1 0.3"/>'
+        '<site name="start" pos="-3 0 0"/><site name="goal" pos="3 0 0"/>',
+        name="sheet",
+    )
+    assert cli.main(["validate", str(tmp_path / "sheet.xml")]) == 0
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert lines[1:] == [
+        "warning: obstacle_sheet holds no centre of the 0.1 m map cells: no map shows it"
+    ]
+
+
 def test_console_script_exits_2_without_traceback(tmp_path):
     proc = subprocess.run(
         [sys.executable, "-m", "sos_mj.cli", "validate", str(BAD / "malformed.xml")],

@@ -46,6 +46,19 @@ def terrain_truth(info: ScenarioInfo, spec: GridSpec) -> tuple[np.ndarray, np.nd
     return classes, ct
 
 
+def missed_features(info: ScenarioInfo, spec: GridSpec) -> list[str]:
+    """Names of the obstacles, pools and mud patches that hold no cell centre of ``spec``.
+
+    Every map here classifies a cell by its centre, so a feature thinner than a cell
+    (a 5 cm wall between two rows of centres) is missing from the ground truth, and with
+    it from the ideal plan and the UAV's camera map, while the LiDAR and the physics still
+    meet it. A scenario author needs to hear of it; the maps stay what they are.
+    """
+    xy = cell_centres(spec)
+    features = [*info.obstacles, *info.water, *(patch.footprint for patch in info.mud)]
+    return [f.name for f in features if not f.contains(xy).any()]
+
+
 def rasterise(info: ScenarioInfo, spec: GridSpec) -> OccupancyMap:
     """Fully observed map of the scenario on ``spec``: every layer set from the truth."""
     classes, ct = terrain_truth(info, spec)

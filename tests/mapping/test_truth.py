@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
 from sos_mj.mapping.grid import FREE, OCCUPIED, Terrain
-from sos_mj.mapping.truth import arena_mask, grid_spec_for, rasterise
+from sos_mj.mapping.truth import arena_mask, grid_spec_for, missed_features, rasterise
 from sos_mj.scenario.semantics import Footprint, MudPatch, ScenarioInfo
 
 
@@ -100,3 +102,18 @@ def test_water_wins_over_mud_in_the_truth():
     assert wet_mud.sum() > 300
     assert (classes[wet_mud] == Terrain.WATER).all()
     assert rasterise(info, spec).water[wet_mud].all()
+
+
+def test_a_feature_thinner_than_a_cell_is_named_because_no_map_holds_it():
+    """A 5 cm wall between two columns of cell centres is missing from the truth raster;
+    missed_features names it, and not a wall wide enough to hold a column of centres."""
+    thin = Footprint("thin_wall", "box", (0.1, 0.0), 0.0, (0.025, 0.8), height=0.5)
+    wide = Footprint("wide_wall", "box", (-1.0, 0.0), 0.0, (0.06, 0.8), height=0.5)
+    puddle = Footprint("puddle", "ellipse", (1.0, 1.0), 0.0, (0.04, 0.04))
+    info = dataclasses.replace(_info(), obstacles=(thin, wide), water=(puddle,))
+    spec = grid_spec_for(info, res=0.1)
+    truth = rasterise(info, spec)
+    column = spec.world_to_cell(np.array([[0.1, y] for y in np.arange(-0.75, 0.8, 0.1)]))
+    assert not (truth.occupancy[column[:, 0], column[:, 1]] == OCCUPIED).any()
+    assert missed_features(info, spec) == ["thin_wall", "puddle"]
+    assert missed_features(_info(), spec) == []

@@ -51,11 +51,9 @@ def assert_eq2(cells: dict) -> None:
         assert proposed.time < cells["uav_explore"].time_if_reached
 
 
-# measured and not yet fixed (README, "The UAV's method"): seed 5 hands over a route round the
-# pocket whose waypoints the UGV drops at the south wall's end, and it takes 84.9 s (72.2 s)
-KNOWN_FAILURES = {
-    "fig1_blocked": "seed 5: the second turn-off route dropped at the south wall's end",
-}
+# measured and not yet fixed (README, "The UAV's method"): none since fig1_blocked seed 5's
+# dropped route (the drop rule's way past, UgvParams.detour_slack)
+KNOWN_FAILURES: dict[str, str] = {}
 
 
 def _case(path):
