@@ -55,7 +55,7 @@ def _output_dir(path, create: bool = True) -> Path:
 
 
 def _cmd_validate(args: argparse.Namespace) -> int:
-    from sos_mj.mapping.truth import grid_spec_for, missed_features
+    from sos_mj.mapping.truth import grid_spec_for, missed_feature_warnings
     from sos_mj.scenario.format import ScenarioError
     from sos_mj.scenario.load import load_scenario
 
@@ -65,8 +65,8 @@ def _cmd_validate(args: argparse.Namespace) -> int:
         raise UsageError(str(err)) from None
     print(scen.info.summary())
     spec = grid_spec_for(scen.info)
-    for name in missed_features(scen.info, spec):
-        print(f"warning: {name} holds no centre of the {spec.res:g} m map cells: no map shows it")
+    for warning in missed_feature_warnings(scen.info, spec):
+        print(f"warning: {warning}")
     return 0
 
 

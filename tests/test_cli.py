@@ -83,7 +83,8 @@ def test_validate_warns_of_a_wall_thinner_than_a_map_cell(capsys, make_scenario,
     assert cli.main(["validate", str(tmp_path / "sheet.xml")]) == 0
     lines = capsys.readouterr().out.strip().splitlines()
     assert lines[1:] == [
-        "warning: obstacle_sheet holds no centre of the 0.1 m map cells: no map shows it"
+        "warning: obstacle_sheet holds no centre of the 0.1 m map cells: "
+        "the ground truth leaves it out"
     ]
 
 

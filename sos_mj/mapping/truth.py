@@ -49,14 +49,22 @@ def terrain_truth(info: ScenarioInfo, spec: GridSpec) -> tuple[np.ndarray, np.nd
 def missed_features(info: ScenarioInfo, spec: GridSpec) -> list[str]:
     """Names of the obstacles, pools and mud patches that hold no cell centre of ``spec``.
 
-    Every map here classifies a cell by its centre, so a feature thinner than a cell
-    (a 5 cm wall between two rows of centres) is missing from the ground truth, and with
-    it from the ideal plan and the UAV's camera map, while the LiDAR and the physics still
-    meet it. A scenario author needs to hear of it; the maps stay what they are.
+    The ground truth classifies a cell by its centre, so a feature thinner than a cell
+    (a 5 cm wall between two rows of centres) is missing from it, and with it from the
+    ideal plan and the map scores, while the physics, the LiDAR and the UAV's camera
+    (whose pixels land on its top) still meet it. A scenario author needs to hear of it.
     """
     xy = cell_centres(spec)
     features = [*info.obstacles, *info.water, *(patch.footprint for patch in info.mud)]
     return [f.name for f in features if not f.contains(xy).any()]
+
+
+def missed_feature_warnings(info: ScenarioInfo, spec: GridSpec) -> list[str]:
+    """One line for each of :func:`missed_features`, for ``validate`` and the mission log."""
+    return [
+        f"{name} holds no centre of the {spec.res:g} m map cells: the ground truth leaves it out"
+        for name in missed_features(info, spec)
+    ]
 
 
 def rasterise(info: ScenarioInfo, spec: GridSpec) -> OccupancyMap:

@@ -40,7 +40,7 @@ import numpy as np
 from sos_mj.agents.messages import Message
 from sos_mj.agents.uav import MissionBrief, UavParams
 from sos_mj.agents.ugv import UgvAgent, UgvCommand, UgvParams, UgvStatus
-from sos_mj.mapping.truth import grid_spec_for, missed_features
+from sos_mj.mapping.truth import grid_spec_for, missed_feature_warnings
 from sos_mj.mission.bodies import UavBody
 from sos_mj.mission.radio import Radio, RadioParams, Transmission
 from sos_mj.mission.video_frame import OverlayFrame
@@ -320,8 +320,7 @@ def run(
     timeout = config.timeout_for(scen)
     goal = np.asarray(scen.info.goal)
     ctx.log_event("start", f"strategy {strategy.name}, timeout {timeout:.0f} s")
-    for name in missed_features(scen.info, spec):
-        warning = f"{name} holds no centre of the {spec.res:g} m map cells: no map shows it"
+    for warning in missed_feature_warnings(scen.info, spec):
         log.warning("%s: %s", scen.info.name, warning)
         ctx.log_event("warning", warning)
     if observer is not None:

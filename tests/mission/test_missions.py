@@ -83,6 +83,27 @@ def ideal_runs(fig1, fig10):
     return runs
 
 
+def test_open_field_run_has_no_warning(open_field_run):
+    assert not [e for e in open_field_run.events if e.kind == "warning"]
+
+
+def test_a_mission_warns_of_a_wall_thinner_than_a_map_cell(inline, caplog):
+    """A 5 cm sheet across the way is in the physics and the LiDAR but not the truth raster."""
+    sheet = OPEN_FIELD.replace(
+        "</worldbody>",
+        '<geom name="obstacle_sheet" type="box" pos="0.1 1.2 0.3" size="0.025 0.6 0.3"/>'
+        "</worldbody>",
+    )
+    config = dataclasses.replace(MissionConfig(), timeout_s=2.0)
+    with caplog.at_level("WARNING", logger="sos_mj.mission.runner"):
+        result = run_mission(inline("sheet", sheet), "ugv_alone", seed=0, config=config)
+    warnings = [e.detail for e in result.events if e.kind == "warning"]
+    assert warnings == [
+        "obstacle_sheet holds no centre of the 0.1 m map cells: the ground truth leaves it out"
+    ]
+    assert "obstacle_sheet" in caplog.text
+
+
 def test_open_field_goes_straight_within_115_percent_of_cruise_time(open_field_run):
     r = open_field_run
     straight = 8.0 / CRUISE
