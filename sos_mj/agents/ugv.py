@@ -317,15 +317,19 @@ class UgvAgent:
         centres = self.map.spec.cell_to_world(cells)
         reach = drop_reach(p, self.map.spec.res)
         blocked = next(
-            k
-            for k in range(len(self.waypoints))
-            if blocks_waypoints(centres, xy, self.waypoints[: k + 1], self.goal, reach, p)
+            (
+                k
+                for k in range(len(self.waypoints))
+                if blocks_waypoints(centres, xy, self.waypoints[: k + 1], self.goal, reach, p)
+            ),
+            len(self.waypoints) - 1,
         )
         legs = np.vstack([np.asarray(xy, dtype=float)[None, :2], self.waypoints[: blocked + 1]])
         extra = detour_along(self.cost(), self.map.spec, legs, p.snap_radius)
         kept = extra <= p.detour_slack
         if kept:
-            self.events.append(("detection", f"a way past the new obstacle {extra:.2f} m longer"))
+            why = f"kept: a way past the new obstacle is {extra:.2f} m longer"
+            self.events.append(("waypoints", why))
         return kept
 
     # ------------------------------------------------------------------ route planning

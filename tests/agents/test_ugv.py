@@ -182,6 +182,8 @@ def test_a_wall_across_the_waypoints_drops_them_a_cell_off_a_corner_does_not():
         agent.receive_waypoints(waypoints)
         assert len(agent.observe_scan(origin, *scan_with_hits_at(origin, corner), max_range=2.0))
         assert (agent.state is UgvState.WAYPOINT_TRACKING) is kept, params
+        kept_events = [d for k, d in agent.drain_events() if d.startswith("kept: ")]
+        assert len(kept_events) == kept
     # a wall 3 m long across the first leg of a route from (-4, 0)
     agent = agent_with(np.full(SPEC.shape, UNKNOWN, dtype=np.int8), goal=(4.0, 0.0))
     agent.receive_waypoints([[-2.0, 2.0], [2.0, 2.0], [4.0, 0.0]])
