@@ -195,7 +195,7 @@ class UgvAgent:
             if (
                 self.state is UgvState.WAYPOINT_TRACKING
                 and self._crosses_waypoints(origin_xy, new)
-                and not self._way_past(origin_xy, new)
+                and not self._way_past(origin_xy)
             ):
                 self._set_state(UgvState.FINAL_GOAL, "new obstacle crosses the waypoint path")
                 self.waypoints = np.zeros((0, 2))
@@ -304,27 +304,24 @@ class UgvAgent:
         reach = drop_reach(self.params, self.map.spec.res)
         return blocks_waypoints(centres, xy, self.waypoints, self.goal, reach, self.params)
 
-    def _way_past(self, xy, cells: np.ndarray) -> bool:
-        """Whether the UGV's own map leads along the waypoints past new obstacle cells (k, 2).
+    def _way_past(self, xy) -> bool:
+        """Whether the UGV's own map still leads along the waypoints, now that new obstacle
+        cells lie across them.
 
-        Its routes to each waypoint in turn, as far as the first one whose path the cells
-        block, may be at most ``detour_slack`` m longer than the waypoint path itself
-        (:func:`detour_along`). The paper's rule ("path") has no such test.
+        Its routes to each waypoint in turn (the leg into x_d left out, as the drop rule
+        leaves it out) may be at most ``detour_slack`` m longer than the waypoint path
+        itself (:func:`detour_along`). Every leg counts, not only the one the new cells
+        touch: a waypoint can lie just short of a wall the next leg runs through (env04,
+        where the UAV routed round a wall end that is the arena's edge). The paper's rule
+        ("path") has no such test.
         """
         p = self.params
         if p.drop_rule != "ahead" or p.detour_slack <= 0:
             return False
-        centres = self.map.spec.cell_to_world(cells)
-        reach = drop_reach(p, self.map.spec.res)
-        blocked = next(
-            (
-                k
-                for k in range(len(self.waypoints))
-                if blocks_waypoints(centres, xy, self.waypoints[: k + 1], self.goal, reach, p)
-            ),
-            len(self.waypoints) - 1,
-        )
-        legs = np.vstack([np.asarray(xy, dtype=float)[None, :2], self.waypoints[: blocked + 1]])
+        waypoints = self.waypoints
+        if len(waypoints) and np.linalg.norm(waypoints[-1] - self.goal) <= p.goal_tolerance:
+            waypoints = waypoints[:-1]
+        legs = np.vstack([np.asarray(xy, dtype=float)[None, :2], waypoints])
         extra = detour_along(self.cost(), self.map.spec, legs, p.snap_radius)
         kept = extra <= p.detour_slack
         if kept:

@@ -193,6 +193,21 @@ def test_a_wall_across_the_waypoints_drops_them_a_cell_off_a_corner_does_not():
     assert agent.state is UgvState.FINAL_GOAL and agent.dropped == 1
 
 
+def test_a_waypoint_short_of_a_wall_the_next_leg_runs_through_drops_them():
+    """env04 seed 1: the UAV routed round the north end of a wall that reaches the arena's
+    edge. The new cells lie by the first waypoint, which the UGV can still reach; the leg
+    after it runs through the wall, so every leg counts and the waypoints go."""
+    centres = SPEC.cell_to_world(np.stack(np.indices(SPEC.shape), axis=-1))
+    x, y = centres[..., 0], centres[..., 1]
+    wall = (x > 0.4) & (x < 0.6) & (y > 2.4)  # mapped before, up to the grid's edge at y = 5
+    occupancy = np.where(wall, OCCUPIED, UNKNOWN).astype(np.int8)
+    agent = agent_with(occupancy, goal=(4.0, -3.0))
+    agent.receive_waypoints([[0.27, 4.51], [0.65, 4.55], [3.0, -2.45], [4.0, -3.0]])
+    origin = np.array([-1.45, 3.51])
+    agent.observe_scan(origin, *scan_with_hits_at(origin, [[0.35, 4.45]]), max_range=3.0)
+    assert agent.state is UgvState.FINAL_GOAL and agent.dropped == 1
+
+
 def test_detour_along_measures_the_way_round_an_obstacle():
     """detour_along: 0 on open ground, about the way round a wall across a leg, inf if sealed."""
     free = np.ones(SPEC.shape)
