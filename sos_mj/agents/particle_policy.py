@@ -46,6 +46,7 @@ from sos_mj.agents.ugv import (
     UgvParams,
     _edge_band,
     blocks_waypoints,
+    detour_past,
     drop_reach,
     is_frontier,
     steer,
@@ -121,15 +122,28 @@ class ParticlePolicy:
         return True
 
     def _drop_blocked(self, centres: np.ndarray, xy: np.ndarray) -> None:
-        """The UGV's rule (:func:`blocks_waypoints`), per particle still tracking waypoints."""
+        """The UGV's rule (:func:`blocks_waypoints`, then :func:`detour_past`), per particle
+        still tracking waypoints.
+
+        The way past is planned once for the particles blocked on their way to the same
+        waypoint, from their mean position: an A* per particle would cost more than the
+        rest of the cycle, and the cloud is a few decimetres across.
+        """
         targets = self._targets(xy)
         if self.waypoints is None or len(self.waypoints) == 0:
             return
-        reach = drop_reach(self.params, self.spec.res)
-        for i in np.flatnonzero(targets >= 0):
-            left = self.waypoints[targets[i] :]
-            if blocks_waypoints(centres, xy[i], left, self.goal, reach, self.params):
-                self._dropped[i] = True
+        reach, p, goal = drop_reach(self.params, self.spec.res), self.params, self.goal
+        left = [(i, self.waypoints[targets[i] :]) for i in np.flatnonzero(targets >= 0)]
+        blocked = np.array(
+            [i for i, ahead in left if blocks_waypoints(centres, xy[i], ahead, goal, reach, p)],
+            dtype=int,
+        )
+        for key in np.unique(targets[blocked]):
+            mine = blocked[targets[blocked] == key]
+            ahead = self.waypoints[key:]
+            extra = detour_past(self._cost(), self.spec, xy[mine].mean(axis=0), ahead, goal, p)
+            if not extra <= p.detour_slack:
+                self._dropped[mine] = True
 
     def see(self, seen: np.ndarray) -> bool:
         """Add cells (ny, nx) bool the particles' beams swept; True if any was unknown."""

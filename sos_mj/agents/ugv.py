@@ -306,24 +306,9 @@ class UgvAgent:
 
     def _way_past(self, xy) -> bool:
         """Whether the UGV's own map still leads along the waypoints, now that new obstacle
-        cells lie across them.
-
-        Its routes to each waypoint in turn (the leg into x_d left out, as the drop rule
-        leaves it out) may be at most ``detour_slack`` m longer than the waypoint path
-        itself (:func:`detour_along`). Every leg counts, not only the one the new cells
-        touch: a waypoint can lie just short of a wall the next leg runs through (env04,
-        where the UAV routed round a wall end that is the arena's edge). The paper's rule
-        ("path") has no such test.
-        """
-        p = self.params
-        if p.drop_rule != "ahead" or p.detour_slack <= 0:
-            return False
-        waypoints = self.waypoints
-        if len(waypoints) and np.linalg.norm(waypoints[-1] - self.goal) <= p.goal_tolerance:
-            waypoints = waypoints[:-1]
-        legs = np.vstack([np.asarray(xy, dtype=float)[None, :2], waypoints])
-        extra = detour_along(self.cost(), self.map.spec, legs, p.snap_radius)
-        kept = extra <= p.detour_slack
+        cells lie across them (:func:`detour_past` within ``detour_slack``)."""
+        extra = detour_past(self.cost(), self.map.spec, xy, self.waypoints, self.goal, self.params)
+        kept = extra <= self.params.detour_slack
         if kept:
             why = f"kept: a way past the new obstacle is {extra:.2f} m longer"
             self.events.append(("waypoints", why))
@@ -554,6 +539,24 @@ def blocks_waypoints(
     path = np.vstack([np.asarray(xy, dtype=float)[None, :2], waypoints])
     ahead = path if whole else _trim_start(path, reach)
     return bool((distance_to_polyline(np.asarray(centres, dtype=float), ahead) < reach).any())
+
+
+def detour_past(cost: np.ndarray, spec: GridSpec, xy, waypoints, goal, params) -> float:
+    """m: how much longer the routes on ``cost`` from ``xy`` to each waypoint (m, 2) in turn
+    are than the waypoint path; inf where the drop rule has no such test.
+
+    The leg into x_d is left out, as the drop rule leaves it out. Every other leg counts,
+    not only the one the new cells touch: a waypoint can lie just short of a wall the
+    next leg runs through (env04 seed 1, where the UAV routed round a wall end that is the
+    arena's edge). The paper's rule ("path") drops the waypoints with no such test.
+    """
+    if params.drop_rule != "ahead" or params.detour_slack <= 0:
+        return np.inf
+    waypoints = np.asarray(waypoints, dtype=float).reshape(-1, 2)
+    if len(waypoints) and np.linalg.norm(waypoints[-1] - goal) <= params.goal_tolerance:
+        waypoints = waypoints[:-1]
+    legs = np.vstack([np.asarray(xy, dtype=float)[None, :2], waypoints])
+    return detour_along(cost, spec, legs, params.snap_radius)
 
 
 def detour_along(cost: np.ndarray, spec: GridSpec, points: np.ndarray, snap_radius: float) -> float:

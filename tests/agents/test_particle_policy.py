@@ -14,9 +14,13 @@ SPEC = GridSpec(origin=(-5.0, -5.0), res=0.1, shape=(100, 100))
 GOAL = np.array([4.0, 0.0])
 
 
-def policy_with_waypoints():
+# the crossing rule alone, without the look for a way past, so single cells stand for walls
+CROSSING_ONLY = UgvParams(detour_slack=0.0)
+
+
+def policy_with_waypoints(params=CROSSING_ONLY):
     policy = ParticlePolicy(
-        SPEC, np.zeros(SPEC.shape, bool), GOAL, np.array([[0.0, 2.0], [2.0, 2.0], GOAL])
+        SPEC, np.zeros(SPEC.shape, bool), GOAL, np.array([[0.0, 2.0], [2.0, 2.0], GOAL]), params
     )
     xy = np.array([[-2.0, 0.0], [-2.0, 0.5], [0.1, 2.0]])  # two head for (0, 2), one for (2, 2)
     policy(np.column_stack([xy, np.zeros(3)]))
@@ -36,6 +40,42 @@ def test_an_obstacle_off_the_path_or_on_the_leg_into_the_goal_changes_nothing():
     assert policy._targets(xy).tolist() == [0, 0, 1]
     policy.sense(np.array([[-1.8, 0.65]]), xy)  # on the second particle's own leg only
     assert policy._targets(xy).tolist() == [0, -1, 1]
+
+
+def test_particles_keep_or_drop_their_waypoints_as_the_ugv_does():
+    """A cell one off a wall's corner (fig1_blocked seed 5) leaves a way past a few
+    centimetres longer: particle and UGV keep the waypoints. A wall 3 m long across the
+    leg: both drop them."""
+    centres = SPEC.cell_to_world(np.stack(np.indices(SPEC.shape), axis=-1))
+    x, y = centres[..., 0], centres[..., 1]
+    south_wall = (x > -2.6) & (x < 1.6) & (y > -1.5) & (y < -1.3)
+    corner = dict(
+        obstacles=south_wall,
+        xy=np.array([-2.66, -0.94]),
+        waypoints=np.array([[-2.94, -1.3], [-2.95, -1.65], [-2.65, -1.85], [1.45, -2.85], GOAL]),
+        hits=np.array([[-2.65, -1.25]]),
+        kept=True,
+    )
+    across = dict(
+        obstacles=np.zeros(SPEC.shape, bool),
+        xy=np.array([-4.0, 0.0]),
+        waypoints=np.array([[-2.0, 2.0], [2.0, 2.0], GOAL]),
+        hits=np.array([-3.0, 1.0]) + np.outer(np.linspace(-1.5, 1.5, 31), [-0.7071, 0.7071]),
+        kept=False,
+    )
+    for case in (corner, across):
+        particles = case["xy"] + np.array([[0.0, 0.0], [0.03, -0.02], [-0.02, 0.03]])
+        policy = ParticlePolicy(SPEC, case["obstacles"], GOAL, case["waypoints"])
+        policy(np.column_stack([particles, np.zeros(3)]))
+        policy.sense(case["hits"], particles)
+        assert bool((policy._targets(particles) >= 0).all()) is case["kept"]
+        ugv = UgvAgent(GOAL, SPEC)
+        ugv.map.occupancy[case["obstacles"]] = OCCUPIED
+        ugv.receive_waypoints(case["waypoints"])
+        offsets = case["hits"] - case["xy"]
+        angles, ranges = np.arctan2(offsets[:, 1], offsets[:, 0]), np.hypot(*offsets.T)
+        ugv.observe_scan(case["xy"], angles, ranges, np.ones(len(ranges), bool), 3.0)
+        assert (ugv.state.value == "waypoint_tracking") is case["kept"]
 
 
 # ---------------------------------------------------------------- frontier navigation
