@@ -96,6 +96,7 @@ class ParticlePolicy:
         self._fields: dict[int | tuple[str, int], np.ndarray] = {}
         self._cost_now: np.ndarray | None = None
         self._edges_now: np.ndarray | None = None
+        self._near_now: np.ndarray | None = None  # nearest passable cell of each cell
         self._edge = _edge_band(spec, params.inflate)
 
     def sense(self, hits_xy: np.ndarray, xy: np.ndarray | None = None) -> bool:
@@ -113,7 +114,7 @@ class ParticlePolicy:
         self.obstacles[new[:, 0], new[:, 1]] = True
         self.known[new[:, 0], new[:, 1]] = True
         self._fields.clear()
-        self._cost_now = self._edges_now = None
+        self._cost_now = self._edges_now = self._near_now = None
         self._snapshot = None
         if self._per is not None:
             self._per.replan[:] = True  # a route may be blocked: replan, as the UGV does
@@ -157,12 +158,35 @@ class ParticlePolicy:
     def __call__(self, poses: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         if self.frontier:
             return self._frontier_step(np.asarray(poses, dtype=float))
-        targets = self._targets(poses[:, :2])
+        xy = poses[:, :2]
+        targets = self._targets(xy)
+        start = self._route_starts(xy)
         carrots = np.empty((len(poses), 2))
         for key in np.unique(targets):
             mine = targets == key
-            carrots[mine] = self._carrots(int(key), poses[mine, :2])
+            carrots[mine] = self._carrots(int(key), xy[mine], start=start[mine])
         return steer(poses, carrots, self.params)
+
+    def _route_starts(self, xy: np.ndarray) -> np.ndarray:
+        """Where each particle's route starts (n, 2) m: its own position, or, inside an
+        obstacle's inflation, the nearest passable cell centre within ``snap_radius`` —
+        where the UGV's A* starts (astar.plan). Without it a particle pushed into the
+        inflation found no descent, stood still and stalled the whole prediction, while
+        the UGV drove on round the wall (``arena30x20_pond`` seed 1)."""
+        cost, spec = self._cost(), self.spec
+        cells = np.clip(spec.world_to_cell(xy), 0, np.array(spec.shape) - 1)
+        inside = ~np.isfinite(cost[cells[:, 0], cells[:, 1]])
+        if not inside.any():
+            return xy
+        if self._near_now is None:
+            _, near = ndimage.distance_transform_edt(~np.isfinite(cost), return_indices=True)
+            self._near_now = np.moveaxis(near, 0, -1)
+        near = self._near_now[cells[inside, 0], cells[inside, 1]]
+        snapped = spec.cell_to_world(near)
+        close = np.linalg.norm(snapped - xy[inside], axis=1) <= self.params.snap_radius
+        start = xy.copy()
+        start[np.flatnonzero(inside)[close]] = snapped[close]
+        return start
 
     def _carrots(
         self,

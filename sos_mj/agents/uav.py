@@ -463,11 +463,26 @@ class UavAgent:
             self.predictor.step()
 
     def _ahead_is_seen(self, reach: float = 0.5) -> bool:
+        """Whether every particle's own cell and the cell ``reach`` m ahead are observed.
+
+        The cell ahead need not be where a mapped obstacle lies between: the particle
+        meets the obstacle first, and the camera above the particles may never see the
+        ground just behind a wall's top. Waiting for it stalled the prediction at a wall
+        for good, with the UAV hovering over it, while the UGV drove round the wall's end
+        into a pond (``arena30x20_pond`` seed 1).
+        """
         poses = self.predictor.poses()
-        ahead = poses[:, :2] + reach * np.column_stack([np.cos(poses[:, 2]), np.sin(poses[:, 2])])
-        cells = self.spec.world_to_cell(np.vstack([poses[:, :2], ahead]))
+        heading = np.column_stack([np.cos(poses[:, 2]), np.sin(poses[:, 2])])
+        # half-cell steps, so that no cell the heading crosses is skipped
+        steps = np.linspace(0.0, reach, int(np.ceil(2.0 * reach / self.spec.res)) + 1)
+        along = poses[:, None, :2] + steps[None, :, None] * heading[:, None, :]  # (n, k, 2)
+        cells = self.spec.world_to_cell(along.reshape(-1, 2))
         inside = self.spec.in_bounds(cells)
-        return bool(self.map.observed[cells[inside, 0], cells[inside, 1]].all())
+        iy, ix = np.where(inside[:, None], cells, 0).T
+        observed = (~inside | self.map.observed[iy, ix]).reshape(along.shape[:2])
+        occupied = (inside & (self.map.occupancy[iy, ix] == OCCUPIED)).reshape(along.shape[:2])
+        walled = occupied.any(axis=1)
+        return bool((observed[:, 0] & (observed[:, -1] | walled)).all())
 
     def _last_safe_mean(self) -> np.ndarray:
         """x_c: the last mean position before the particles first split or met water."""

@@ -78,6 +78,27 @@ def test_particles_keep_or_drop_their_waypoints_as_the_ugv_does():
         assert (ugv.state.value == "waypoint_tracking") is case["kept"]
 
 
+def test_a_particle_inside_a_walls_inflation_heads_out_of_it_as_the_ugv_does():
+    """The UGV's A* starts from the nearest passable cell (astar.plan's snap); a particle
+    pushed inside the inflation steers there instead of standing still."""
+    centres = SPEC.cell_to_world(np.stack(np.indices(SPEC.shape), axis=-1))
+    x, y = centres[..., 0], centres[..., 1]
+    wall = (x > 0.4) & (x < 0.6) & (y < 3.0)
+    policy = ParticlePolicy(SPEC, wall, GOAL)
+    xy = np.array([[0.25, 0.0], [-2.0, 0.0]])  # 0.2 m from the wall's cells; in the open
+    start = policy._route_starts(xy)
+    cell = SPEC.world_to_cell(start[0])
+    assert np.isfinite(policy._cost()[cell[0], cell[1]])
+    assert start[0, 0] < xy[0, 0] and np.linalg.norm(start[0] - xy[0]) <= 0.5
+    np.testing.assert_array_equal(start[1], xy[1])  # a particle in the open starts at itself
+    carrot = policy._carrots(-1, xy[:1], start=start[:1])[0]
+    assert carrot[0] < xy[0, 0]  # out of the inflation first, away from the wall
+    ugv = UgvAgent(GOAL, SPEC)
+    ugv.map.occupancy[wall] = OCCUPIED
+    ugv.step(np.array([0.25, 0.0, 0.0]))
+    assert ugv.route[1][0] <= xy[0, 0]  # the UGV's route starts at a snapped cell, west too
+
+
 # ---------------------------------------------------------------- frontier navigation
 
 

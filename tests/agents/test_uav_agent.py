@@ -5,6 +5,7 @@ import numpy as np
 from sos_mj.agents.messages import StateReport
 from sos_mj.agents.uav import Fork, MissionBrief, Phase, UavAgent, UavParams
 from sos_mj.agents.ugv import UgvParams
+from sos_mj.mapping.grid import OCCUPIED
 from sos_mj.planning.grid import GridSpec
 from sos_mj.planning.rendezvous import Rendezvous
 from sos_mj.scenario.semantics import ScenarioInfo
@@ -117,3 +118,17 @@ def test_a_reroute_meeting_is_asked_before_the_ugv_passes_the_turn_off():
     assert np.linalg.norm(meet_at - [-1.5, 0.0]) < 2.0 and meet_at[1] > 0.5 - 0.05
     assert turn_off_asks(2.5) == []  # the turn-off is more than δ_t ahead: wait
     assert turn_off_asks(1.5, "none") == []  # the paper: the self trigger alone
+
+
+def test_ground_behind_a_mapped_wall_does_not_hold_the_particles_back():
+    """The camera above the particles may never see the ground just behind a wall's top:
+    a cell ahead past a mapped obstacle is not waited for (arena30x20_pond seed 1)."""
+    uav = agent()
+    uav.body, uav.predictor = Hovering(), Driving()
+    xs = SPEC.cell_to_world(np.argwhere(np.ones(SPEC.shape, bool)))[:, 0].reshape(SPEC.shape)
+    uav.map.observed[:] = xs < -1.2  # seen up to the wall, not behind it
+    assert not uav._ahead_is_seen()  # particles at x = -1.5, 0.5 m ahead unseen
+    wall = (xs > -1.3) & (xs < -1.2)
+    uav.map.observed[wall] = True
+    uav.map.occupancy[wall] = OCCUPIED  # a wall 0.2 m ahead, mapped
+    assert uav._ahead_is_seen()
