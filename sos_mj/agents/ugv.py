@@ -311,7 +311,7 @@ class UgvAgent:
         kept = extra <= self.params.detour_slack
         if kept:
             why = f"kept: a way past the new obstacle is {extra:.2f} m longer"
-            self.events.append(("waypoints", why))
+            self.events.append(("waypoints_kept", why))  # not a delivery: no reroute
         return kept
 
     # ------------------------------------------------------------------ route planning
