@@ -22,9 +22,8 @@ from sos_mj.sim import paths
 
 SHIPPED = sorted(paths.SCENARIOS.glob("*.xml")) + sorted(paths.SCENARIOS.glob("suite/*.xml"))
 STRATEGIES = ("proposed", "ugv_alone", "ideal", "uav_explore")
-# T_f − T̂_f's upper 95 % end nearest 3 % of T̂_f in the README's 10-seed campaign (env09 0.9 %,
-# env12 0.1 %, env13 0.0 %); env04 (0.1 %, but 70-80 s missions) is left to the slow test to
-# keep the fast suite inside its 10 minutes
+# T_f − T̂_f's upper 95 % end nearest 3 % of T̂_f in the README's 10-seed campaign (env13 1.5 %,
+# env09 1.0 %; env12 −0.2 %, just below the five where Proposed always matches UGV Alone)
 CLOSEST = ("env09_fork_long", "env12_random_s12", "env13_random_s13")
 
 
