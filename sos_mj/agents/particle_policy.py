@@ -178,14 +178,12 @@ class ParticlePolicy:
         inside = ~np.isfinite(cost[cells[:, 0], cells[:, 1]])
         if not inside.any():
             return xy
-        if self._near_now is None:
-            _, near = ndimage.distance_transform_edt(~np.isfinite(cost), return_indices=True)
-            self._near_now = np.moveaxis(near, 0, -1)
-        near = self._near_now[cells[inside, 0], cells[inside, 1]]
-        snapped = spec.cell_to_world(near)
-        close = np.linalg.norm(snapped - xy[inside], axis=1) <= self.params.snap_radius
+        if self._near_now is None:  # only once a particle is inside: the EDT is not free
+            self._near_now = _nearest_passable(cost)
+        snapped = self._start_cells(xy[inside], cost, self._near_now)
+        found = snapped[:, 0] >= 0
         start = xy.copy()
-        start[np.flatnonzero(inside)[close]] = snapped[close]
+        start[np.flatnonzero(inside)[found]] = spec.cell_to_world(snapped[found])
         return start
 
     def _carrots(
@@ -284,14 +282,13 @@ class ParticlePolicy:
             cost[self._edge] = np.inf
             passable = np.isfinite(cost)
             labels, _ = ndimage.label(passable)  # 4-connected, as UgvAgent.select_frontier
-            _, near = ndimage.distance_transform_edt(~passable, return_indices=True)
             cells = frontier.frontier_cells(belief.occupancy)
             snap = _Snapshot(
                 self._known_version,
                 cost,
                 edge_costs(cost, self.spec.res),
                 labels,
-                np.stack(near, axis=-1),
+                _nearest_passable(cost),
                 cells,
                 belief.occupancy != UNKNOWN,
             )
@@ -300,13 +297,20 @@ class ParticlePolicy:
                 del self._fields[key]  # target fields: the target may be in reach now
         return snap
 
-    def _start_cells(self, xy: np.ndarray) -> np.ndarray:
-        """Each point's cell (n, 2), or the nearest passable one within ``snap_radius``."""
-        snap, spec = self._snap(), self.spec
+    def _start_cells(
+        self, xy: np.ndarray, cost: np.ndarray | None = None, nearest: np.ndarray | None = None
+    ) -> np.ndarray:
+        """Each point's cell (n, 2), or the nearest passable one within ``snap_radius``;
+        -1 where none is. On ``cost`` with its :func:`_nearest_passable` (the known-free
+        snapshot's by default)."""
+        if cost is None:
+            snap = self._snap()
+            cost, nearest = snap.cost, snap.near
+        spec = self.spec
         cells = np.clip(spec.world_to_cell(xy), 0, np.array(spec.shape) - 1)
-        near = snap.near[cells[:, 0], cells[:, 1]]
+        near = nearest[cells[:, 0], cells[:, 1]]
         far = np.linalg.norm(spec.cell_to_world(near) - xy, axis=1) > self.params.snap_radius
-        own = np.isfinite(snap.cost[cells[:, 0], cells[:, 1]])
+        own = np.isfinite(cost[cells[:, 0], cells[:, 1]])
         out = np.where(own[:, None], cells, near)
         out[~own & far] = -1  # nothing passable near: no start
         return out
@@ -438,6 +442,12 @@ class ParticlePolicy:
 
 
 _DRIVING, _EXPLORING, _STOPPED = 0, 1, 2  # a frontier particle's mode (the agent's status)
+
+
+def _nearest_passable(cost: np.ndarray) -> np.ndarray:
+    """The nearest passable cell (ny, nx, 2) ``[iy, ix]`` of every cell of ``cost``."""
+    _, near = ndimage.distance_transform_edt(~np.isfinite(cost), return_indices=True)
+    return np.stack(near, axis=-1)
 
 
 @dataclasses.dataclass
