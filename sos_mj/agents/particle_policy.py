@@ -178,9 +178,7 @@ class ParticlePolicy:
         inside = ~np.isfinite(cost[cells[:, 0], cells[:, 1]])
         if not inside.any():
             return xy
-        if self._near_now is None:  # only once a particle is inside: the EDT is not free
-            self._near_now = _nearest_passable(cost)
-        snapped = self._start_cells(xy[inside], cost, self._near_now)
+        snapped = self._start_cells(xy[inside], cost, self._nearest())
         found = snapped[:, 0] >= 0
         start = xy.copy()
         start[np.flatnonzero(inside)[found]] = spec.cell_to_world(snapped[found])
@@ -437,8 +435,17 @@ class ParticlePolicy:
         cell = np.clip(self.spec.world_to_cell(point), 0, np.array(cost.shape) - 1)
         if np.isfinite(cost[tuple(cell)]):
             return int(cell[0]), int(cell[1])
-        _, (iy, ix) = ndimage.distance_transform_edt(~np.isfinite(cost), return_indices=True)
-        return int(iy[tuple(cell)]), int(ix[tuple(cell)])
+        iy, ix = self._nearest()[cell[0], cell[1]]
+        return int(iy), int(ix)
+
+    def _nearest(self) -> np.ndarray:
+        """:func:`_nearest_passable` of :meth:`_cost`, kept until the obstacles change and
+        made only when asked for: the distance transform is not free."""
+        if self.frontier:
+            return self._snap().near
+        if self._near_now is None:
+            self._near_now = _nearest_passable(self._cost())
+        return self._near_now
 
 
 _DRIVING, _EXPLORING, _STOPPED = 0, 1, 2  # a frontier particle's mode (the agent's status)
