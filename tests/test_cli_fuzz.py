@@ -141,12 +141,15 @@ def _target(folder: Path, kind: str, name: str) -> str:
 TARGETS = st.sampled_from(["ok", "dir", "fifo", "missing_dir", "device", "no_suffix"])
 
 
+COMMANDS = ("run", "run", "generate", "bench", "survey", "validate")
+
+
 @st.composite
-def hostile_argv(draw, folder: Path) -> list[str]:
+def hostile_argv(draw, folder: Path, commands: tuple[str, ...] = COMMANDS) -> list[str]:
     quick = quick_scenario(folder)
     (folder / "garbage.xml").write_bytes(b"\x00\xffnot xml")
     scenario = draw(st.sampled_from([str(quick), str(folder / "missing.xml"), str(folder), "-"]))
-    command = draw(st.sampled_from(["run", "run", "generate", "bench", "survey", "validate"]))
+    command = draw(st.sampled_from(commands))
     seed = draw(st.sampled_from(["0", "3", "-1", "1.5", "nan", "", "9" * 40, "0x10", "1e3"]))
     if command == "validate":
         return ["validate", scenario]
@@ -272,10 +275,10 @@ def _scenario_case(content: bytes, capfd) -> None:
         _assert_clean(["validate", str(path)], folder, capfd)
 
 
-def _argv_case(data, capfd) -> None:
+def _argv_case(data, capfd, commands: tuple[str, ...] = COMMANDS) -> None:
     with tempfile.TemporaryDirectory(prefix="sos-mj-fuzz-") as tmp:
         folder = Path(tmp)
-        argv = data.draw(hostile_argv(folder))
+        argv = data.draw(hostile_argv(folder, commands))
         _assert_clean(argv, folder, capfd)
 
 
@@ -289,6 +292,14 @@ def test_mutated_scenarios_validate_or_fail_in_one_line(content, capfd):
 @given(data=st.data())
 def test_hostile_command_lines_exit_0_or_2_in_one_line(data, capfd):
     _argv_case(data, capfd)
+
+
+@settings(FUZZ, max_examples=8)
+@given(data=st.data())
+def test_hostile_generate_command_lines_exit_0_or_2_in_one_line(data, capfd):
+    # the mixed set above, derandomized, happens to draw no `generate` case: this one
+    # draws nothing else, so the generator's options and outputs always meet the fuzz
+    _argv_case(data, capfd, commands=("generate",))
 
 
 @pytest.mark.slow
