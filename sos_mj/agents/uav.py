@@ -154,6 +154,10 @@ class UavParams:
     # comes within δ_t of where X* parts from the predicted path ("parting"); the paper waits
     # for the self trigger alone ("none"), by when the UGV may be past the turn-off
     reroute_trigger: str = "parting"
+    # a particle meets water when the UGV's body there would: its position within the UGV's
+    # radius of a water cell ("body"); the paper's eq. 3 tests the position alone ("point"),
+    # and a UGV whose centre passes a pool's corner a wheel's width off drives into it
+    hazard_check: str = "body"
 
     def __post_init__(self) -> None:
         _choose("delta_x_to", self.delta_x_to, ("goal", "front"))
@@ -163,6 +167,7 @@ class UavParams:
         _choose("checkpoint", self.checkpoint, CHECKPOINTS)
         _choose("particle_advance", self.particle_advance, ("seen", "range"))
         _choose("reroute_trigger", self.reroute_trigger, ("parting", "none"))
+        _choose("hazard_check", self.hazard_check, ("body", "point"))
 
     @property
     def path_check_limits(self) -> tuple[float, float]:
@@ -428,7 +433,7 @@ class UavAgent:
         self._checked = len(self.predictor.history)
         hazard = (
             bool(fresh)
-            and particles_in_hazard(np.concatenate(fresh), self.map.water, self.spec).any()
+            and particles_in_hazard(np.concatenate(fresh), self._hazard(), self.spec).any()
         )
         if hazard and self.phase not in HAZARD_PHASES:
             self.checkpoint = self._last_safe_mean()
@@ -484,9 +489,15 @@ class UavAgent:
         walled = occupied.any(axis=1)
         return bool((observed[:, 0] & (observed[:, -1] | walled)).all())
 
+    def _hazard(self) -> np.ndarray:
+        """(ny, nx) bool: where a particle's position puts the UGV in water (hazard_check)."""
+        if self.p.hazard_check == "point":
+            return self.map.water
+        return self.map.hazard_mask(inflate=self.brief.ugv.radius)
+
     def _last_safe_mean(self) -> np.ndarray:
         """x_c: the last mean position before the particles first split or met water."""
-        water, spec, delta_c = self.map.water, self.spec, self.p.delta_c
+        water, spec, delta_c = self._hazard(), self.spec, self.p.delta_c
 
         def unsafe(positions: np.ndarray) -> bool:
             split = n_clusters(cluster_particles(positions, delta_c)) > 1

@@ -14,7 +14,8 @@ a time (:mod:`sos_mj.experiments.ablation`).
              trigger at every fork, no replays, each cell's own 1/C_t, MPPI's X'
              always delivered, waypoints dropped for any new obstacle on the whole
              path, x_c before the latest trouble, particles advanced to R_a alone,
-             a better route asked for at Δ_X's peak alone,
+             a better route asked for at Δ_X's peak alone, a particle in water
+             only where its position is,
              and the ideal bound as one A* plan on the full map.
 ``lab``      the paper's method with its lab experiments' parameters (Sec. VI-B):
              LiDAR range 1 m, UAV sensor range 1.6 m, the UAV 4 × the UGV's speed;
@@ -182,6 +183,15 @@ SWITCHES: tuple[Switch, ...] = (
         "Δ_X keeps rising while the UGV drives on towards the turn-off: on env06 the meeting "
         "came past it, in the deep mud, where the skid-steer UGV had to turn",
         lambda m: m.with_uav(reroute_trigger="none"),
+    ),
+    Switch(
+        "hazard_check",
+        "a particle is in a hazard when its position x_p lies on a hazard cell (eq. 3)",
+        "when its position lies within the UGV's radius of a water cell: where the UGV's "
+        "body would overlap the water",
+        "the UGV drives into water with its side, not its centre: on b16_challenge_relief "
+        "the particles passed a pool's corner 0.1 m off, and the UGV drove into it",
+        lambda m: m.with_uav(hazard_check="point"),
     ),
     Switch(
         "ideal_plan",

@@ -4,6 +4,7 @@ import numpy as np
 
 from sos_mj.agents.messages import StateReport
 from sos_mj.agents.uav import Fork, MissionBrief, Phase, UavAgent, UavParams
+from sos_mj.agents.uav_decisions import particles_in_hazard
 from sos_mj.agents.ugv import UgvParams
 from sos_mj.mapping.grid import OCCUPIED
 from sos_mj.planning.grid import GridSpec
@@ -132,3 +133,23 @@ def test_ground_behind_a_mapped_wall_does_not_hold_the_particles_back():
     uav.map.observed[wall] = True
     uav.map.occupancy[wall] = OCCUPIED  # a wall 0.2 m ahead, mapped
     assert uav._ahead_is_seen()
+
+
+def hazard_at(y: float, hazard_check: str) -> bool:
+    """Whether a particle at (-0.75, y) is in water by the UAV's map: a pool over
+    y ∈ [0.1, 0.5], x ∈ [-1, -0.5] (its cells' centres at y = 0.15 … 0.45)."""
+    uav = agent()
+    uav.p = UavParams(hazard_check=hazard_check)
+    centres = SPEC.cell_to_world(np.argwhere(np.ones(SPEC.shape, bool))).reshape(*SPEC.shape, 2)
+    x, yy = centres[..., 0], centres[..., 1]
+    uav.map.water[:] = (x > -1.0) & (x < -0.5) & (yy > 0.1) & (yy < 0.5)
+    return bool(particles_in_hazard(np.array([[-0.75, y]]), uav._hazard(), SPEC)[0])
+
+
+def test_a_particle_whose_side_would_be_in_the_water_is_in_a_hazard():
+    """The UGV enters water with its body (0.113 m half-width): a particle 0.08 m from a
+    pool's edge is in it; eq. 3's position test ("point", the paper's) says it is not
+    (b16_challenge_relief: the particles passed a pool's corner, the UGV drove into it)."""
+    assert hazard_at(0.02, "body") and not hazard_at(0.02, "point")
+    assert not hazard_at(-0.3, "body")  # 0.4 m off: dry either way
+    assert hazard_at(0.2, "point") and hazard_at(0.2, "body")  # in the pool
