@@ -158,6 +158,10 @@ class UavParams:
     # radius of a water cell ("body"); the paper's eq. 3 tests the position alone ("point"),
     # and a UGV whose centre passes a pool's corner a wheel's width off drives into it
     hazard_check: str = "body"
+    # once the particles have split, the predicted path V_g is the mean path of the largest
+    # cluster, the branch the UAV follows ("branch"); the paper's V_g is the mean of all
+    # particles ("mean"), which after a split runs through the obstacle between the branches
+    predicted_path: str = "branch"
 
     def __post_init__(self) -> None:
         _choose("delta_x_to", self.delta_x_to, ("goal", "front"))
@@ -168,6 +172,7 @@ class UavParams:
         _choose("particle_advance", self.particle_advance, ("seen", "range"))
         _choose("reroute_trigger", self.reroute_trigger, ("parting", "none"))
         _choose("hazard_check", self.hazard_check, ("body", "point"))
+        _choose("predicted_path", self.predicted_path, ("branch", "mean"))
 
     @property
     def path_check_limits(self) -> tuple[float, float]:
@@ -439,12 +444,27 @@ class UavAgent:
             self.checkpoint = self._last_safe_mean()
             self._log("hazard_predicted", f"particles in water; x_c = {_fmt(self.checkpoint)}")
             self._enter(Phase.EXPLORE, "hazard on the predicted path")
-        traj_xy, traj_t = self.predictor.trajectory()
+        traj_xy, traj_t = self._predicted_path(labels)
         self.rendezvous = rendezvous_point(self._xy(), p.speed, traj_xy, traj_t, self.time)
         if self.phase in HAZARD_PHASES:
             self._explore_for_safe_route()
         else:
             self._follow_and_compare(traj_xy, traj_t, labels)
+
+    def _predicted_path(self, labels: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """V_g: positions (k, 2) m and times t_p (k,) s of the UGV's predicted path.
+
+        The particles' mean path, or once they have split (``labels`` (n,), the newest
+        period's clusters) the mean path of the largest cluster, which the UAV follows
+        (``predicted_path`` "branch"). The mean of two branches lies between them: on
+        b16_fork it stood inside the block the corridors part round, so no route on
+        from it existed and Δ_X was never scored while the UGV took the longer branch.
+        """
+        traj_xy, traj_t = self.predictor.trajectory()
+        if self.p.predicted_path == "mean" or n_clusters(labels) == 1:
+            return traj_xy, traj_t
+        branch = labels == largest_cluster(labels)
+        return np.stack(self.predictor.history)[:, branch].mean(axis=1), traj_t
 
     def _extend(self) -> None:
         """Advance the particles until their front is R_a from the UAV (or the goal).

@@ -15,7 +15,7 @@ a time (:mod:`sos_mj.experiments.ablation`).
              always delivered, waypoints dropped for any new obstacle on the whole
              path, x_c before the latest trouble, particles advanced to R_a alone,
              a better route asked for at Δ_X's peak alone, a particle in water
-             only where its position is,
+             only where its position is, V_g the mean of all particles,
              and the ideal bound as one A* plan on the full map.
 ``lab``      the paper's method with its lab experiments' parameters (Sec. VI-B):
              LiDAR range 1 m, UAV sensor range 1.6 m, the UAV 4 × the UGV's speed;
@@ -192,6 +192,15 @@ SWITCHES: tuple[Switch, ...] = (
         "the UGV drives into water with its side, not its centre: on b16_challenge_relief "
         "the particles passed a pool's corner 0.1 m off, and the UGV drove into it",
         lambda m: m.with_uav(hazard_check="point"),
+    ),
+    Switch(
+        "predicted_path",
+        "V_g is the mean position of all particles, period by period",
+        "once the particles have split, the mean path of the largest cluster (the branch "
+        "the UAV follows)",
+        "the mean of two branches runs between them: on b16_fork it stood inside the block "
+        "the corridors part round, so Δ_X went unscored while the UGV took the longer branch",
+        lambda m: m.with_uav(predicted_path="mean"),
     ),
     Switch(
         "ideal_plan",

@@ -7,6 +7,7 @@ from sos_mj.agents.uav import Fork, MissionBrief, Phase, UavAgent, UavParams
 from sos_mj.agents.uav_decisions import particles_in_hazard
 from sos_mj.agents.ugv import UgvParams
 from sos_mj.mapping.grid import OCCUPIED
+from sos_mj.planning.clusters import cluster_particles
 from sos_mj.planning.grid import GridSpec
 from sos_mj.planning.rendezvous import Rendezvous
 from sos_mj.scenario.semantics import ScenarioInfo
@@ -153,3 +154,25 @@ def test_a_particle_whose_side_would_be_in_the_water_is_in_a_hazard():
     assert hazard_at(0.02, "body") and not hazard_at(0.02, "point")
     assert not hazard_at(-0.3, "body")  # 0.4 m off: dry either way
     assert hazard_at(0.2, "point") and hazard_at(0.2, "body")  # in the pool
+
+
+def predicted_y(predicted_path: str) -> float:
+    """y of V_g's end after four particles part round a block: three north, one south."""
+    uav = agent()
+    uav.p = UavParams(predicted_path=predicted_path)
+    parted = np.array([[0.0, 1.0], [0.0, 1.0], [0.0, 1.0], [0.0, -1.0]])
+    uav.predictor.history = [np.zeros((4, 2)), parted]
+    uav.predictor.times = [0.0, 0.1]
+    uav.predictor.trajectory = lambda: (np.array([h.mean(axis=0) for h in uav.predictor.history]),
+                                        np.array(uav.predictor.times))  # fmt: skip
+    labels = cluster_particles(parted, uav.p.delta_c)
+    xy, t = uav._predicted_path(labels)
+    assert xy.shape == (2, 2) and t.shape == (2,)
+    return float(xy[-1, 1])
+
+
+def test_after_a_split_the_predicted_path_is_the_largest_branch_not_the_mean():
+    """The mean of two branches lies between them, inside what they part round (b16_fork);
+    the paper's V_g ("mean") is that mean."""
+    assert predicted_y("branch") == 1.0
+    assert predicted_y("mean") == 0.5
