@@ -62,12 +62,31 @@ class ParticleParams:
     # noisy or not (tests/sim/test_particles.py). mujoco.sysid fits 7.8 ± 0.3e-3 against a
     # world run (sos_mj/sim/sysid_fit.py; the cost is flat over 7-10e-3).
     wheel_armature: float = 0.008
+    # semi-implicit Euler ("euler") or the world's "implicitfast". With the heavier rotor the
+    # servo's time constant (about 13 ms) lies inside explicit Euler's stability limit at
+    # 20 ms (twice it), contacts are implicit in MuJoCo either way, and Euler tracks the
+    # 2 ms world as closely (after 10 s: 4.9 against 5.0 cm on floor, within 2 cm on mud;
+    # tests/sim/test_particles.py) for about 0.6 of the cost per step: it skips the
+    # implicit integrator's velocity derivatives and their factorisation every step
+    integrator: str = "euler"
     control_period: float = 0.1  # s, the UGV's control rate
     sigma_v: float = 0.05  # σ_g on v, m/s (eq. 8)
     sigma_omega: float = 0.15  # σ_g on ω, rad/s (eq. 8)
     friction_spread: float = 0.0  # relative std of each particle's tyre grip on mud
     mass_spread: float = 0.0  # relative std of each particle's chassis mass
     nthread: int = 2
+
+    def __post_init__(self) -> None:
+        if self.integrator not in INTEGRATORS:
+            raise ValueError(
+                f"integrator must be one of {', '.join(INTEGRATORS)}, got {self.integrator!r}"
+            )
+
+
+INTEGRATORS = {
+    "euler": mujoco.mjtIntegrator.mjINT_EULER,
+    "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
+}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -228,6 +247,7 @@ def _belief_model(info: ScenarioInfo, grid: Grid, params: ParticleParams) -> muj
     spec.modelname = "belief"
     compose.set_options(spec)
     spec.option.timestep = params.timestep
+    spec.option.integrator = INTEGRATORS[params.integrator]
     compose.add_assets(spec)
     floor = spec.worldbody.add_geom(
         name="floor",
