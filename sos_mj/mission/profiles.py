@@ -187,11 +187,10 @@ SWITCHES: tuple[Switch, ...] = (
     Switch(
         "hazard_check",
         "a particle is in a hazard when its position x_p lies on a hazard cell (eq. 3)",
-        "when its position lies within the UGV's radius plus clearance of a water cell, "
-        "the margin kept from obstacles: where the UGV's body could overlap the water",
-        "the UGV drives into water with its side, not its centre, and its path can lie 10 cm "
-        "off the particles': on b16_challenge_relief the particles passed a pool's corner "
-        "0.1 m off, and the UGV drove into it",
+        "when its position lies within the UGV's radius of a water cell: where the UGV's "
+        "body would overlap the water",
+        "the UGV drives into water with its side, not its centre: on b16_challenge_relief "
+        "the particles passed a pool's corner 0.1 m off, and the UGV drove into it",
         lambda m: m.with_uav(hazard_check="point"),
     ),
     Switch(
