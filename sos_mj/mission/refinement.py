@@ -29,7 +29,7 @@ class MppiRefiner:
     state the UGV reported. ``budget_s``: s of wall time for one refinement;
     None runs all iterations, which keeps a mission bit-identical per seed on
     any machine (a wall-clock cut would not). Water counts as entered within the
-    UGV's radius plus clearance of a water cell, the margin kept from obstacles.
+    UGV's half width of a water cell, where its footprint would touch it.
     """
 
     def __init__(

@@ -148,13 +148,11 @@ def hazard_at(y: float, hazard_check: str) -> bool:
 
 
 def test_a_particle_whose_side_would_be_in_the_water_is_in_a_hazard():
-    """The UGV enters water with its body (0.113 m half-width), and its path may lie 10 cm
-    off the particles': a particle 0.08 m from a pool's edge is in it ("body": within the
-    UGV's radius plus clearance, 0.25 m, of a water cell's centre); eq. 3's position test
-    ("point", the paper's) says it is not (b16_challenge_relief: the particles passed a
-    pool's corner, the UGV drove into it)."""
+    """The UGV enters water with its body (0.113 m half-width): a particle 0.08 m from a
+    pool's edge is in it; eq. 3's position test ("point", the paper's) says it is not
+    (b16_challenge_relief: the particles passed a pool's corner, the UGV drove into it)."""
     assert hazard_at(0.02, "body") and not hazard_at(0.02, "point")
-    assert not hazard_at(-0.3, "body")  # 0.4 m from the nearest water cell's centre: dry
+    assert not hazard_at(-0.3, "body")  # 0.4 m off: dry either way
     assert hazard_at(0.2, "point") and hazard_at(0.2, "body")  # in the pool
 
 

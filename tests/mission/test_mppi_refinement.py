@@ -4,7 +4,6 @@ import numpy as np
 import pytest
 
 from sos_mj.agents.ugv import UgvParams
-from sos_mj.mapping.grid import OCCUPIED, OccupancyMap
 from sos_mj.mapping.truth import grid_spec_for, rasterise
 from sos_mj.mission.refinement import MppiRefiner
 from sos_mj.planning import astar, mppi, smoothing
@@ -69,25 +68,3 @@ def test_refined_waypoints_at_least_halve_the_share_of_rollouts_entering_water(n
     assert before.mean() > 0.05, "the raw route must be risky for the test to mean anything"
     assert after.mean() <= 0.5 * before.mean()
     assert np.array_equal(refined[0], raw[0]) and np.array_equal(refined[-1], raw[-1])
-
-
-def test_a_rollout_meets_water_as_near_as_it_meets_an_obstacle(near_the_pool):
-    """Water counts within the UGV's radius plus clearance (0.25 m), the obstacles' margin:
-    the rollouts are the particle model, whose path can lie 10 cm off the world's (env20)."""
-    scen, spec, truth, _, _ = near_the_pool
-    ugv = UgvParams(radius=rosbot.RADIUS)
-    refiner = MppiRefiner(
-        scen.info, spec, mppi.MPPIParams(n_samples=4), ParticleParams(), ugv, 1.0,
-        np.random.default_rng(0),
-    )  # fmt: skip
-    one = OccupancyMap(spec)
-    cell = np.array(spec.shape) // 2
-    one.water[tuple(cell)] = True
-    centre = spec.cell_to_world(cell[None])[0]
-    cost = refiner.cost(one)
-    near, far = centre + [0.2, 0.0], centre + [0.4, 0.0]
-    assert cost.hazard(near[None])[0] and not cost.hazard(far[None])[0]
-    wall = OccupancyMap(spec)
-    wall.occupancy[tuple(cell)] = OCCUPIED
-    obstacle = refiner.cost(wall)
-    assert obstacle.occupied(near[None])[0] and not obstacle.occupied(far[None])[0]
