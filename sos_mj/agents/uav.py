@@ -154,11 +154,9 @@ class UavParams:
     # comes within δ_t of where X* parts from the predicted path ("parting"); the paper waits
     # for the self trigger alone ("none"), by when the UGV may be past the turn-off
     reroute_trigger: str = "parting"
-    # a particle meets water when the UGV's body there could: its position within the UGV's
-    # radius plus clearance of a water cell ("body"), the margin its planner keeps from
-    # obstacles, which also covers the particles' path lying 10 cm off the world's after a
-    # turn (env20 seeds 0 and 7); the paper's eq. 3 tests the position alone ("point"), and
-    # a UGV whose centre passes a pool's corner a wheel's width off drives into it
+    # a particle meets water when the UGV's body there would: its position within the UGV's
+    # radius of a water cell ("body"); the paper's eq. 3 tests the position alone ("point"),
+    # and a UGV whose centre passes a pool's corner a wheel's width off drives into it
     hazard_check: str = "body"
     # once the particles have split, the predicted path V_g is the mean path of the largest
     # cluster, the branch the UAV follows ("branch"); the paper's V_g is the mean of all
@@ -353,7 +351,6 @@ class UavAgent:
         self._replay_at: float | None = None
         self._last_replay = -np.inf
         self._checked = 0  # particle periods already checked for water
-        self._checked_against: np.ndarray | None = None  # the hazard mask they were checked on
         self._handover: _Handover | None = None  # the check before a meeting (CHECK_HANDOVER)
         self._refined: np.ndarray | None = None  # waypoints to send again (RESEND)
         self._reseed(first_report, None)
@@ -436,17 +433,13 @@ class UavAgent:
             self._log(
                 "particle_split", f"{n_clusters(labels)} clusters; x_c = {_fmt(self.checkpoint)}"
             )
-        water = self._hazard()
-        if water is not self._checked_against:
-            # the body-wide mask grew: ground beside a particle's path, unseen when the particle
-            # passed, may be water now, so the periods still ahead of the UGV are checked again
-            # (a particle's own cell was seen, so under "point" each one needs checking once)
-            ahead = int(np.searchsorted(self.predictor.times, self.time))
-            self._checked = min(self._checked, ahead)
-            self._checked_against = water
+        # particles only drive over seen ground, so each position needs checking once
         fresh = self.predictor.history[self._checked :]
         self._checked = len(self.predictor.history)
-        hazard = bool(fresh) and particles_in_hazard(np.concatenate(fresh), water, self.spec).any()
+        hazard = (
+            bool(fresh)
+            and particles_in_hazard(np.concatenate(fresh), self._hazard(), self.spec).any()
+        )
         if hazard and self.phase not in HAZARD_PHASES:
             self.checkpoint = self._last_safe_mean()
             self._log("hazard_predicted", f"particles in water; x_c = {_fmt(self.checkpoint)}")
@@ -520,7 +513,7 @@ class UavAgent:
         """(ny, nx) bool: where a particle's position puts the UGV in water (hazard_check)."""
         if self.p.hazard_check == "point":
             return self.map.water
-        return self.map.hazard_mask(inflate=self.brief.ugv.inflate)
+        return self.map.hazard_mask(inflate=self.brief.ugv.radius)
 
     def _last_safe_mean(self) -> np.ndarray:
         """x_c: the last mean position before the particles first split or met water."""

@@ -16,6 +16,7 @@ from sos_mj.agents.uav_decisions import keeps_clearance
 from sos_mj.agents.ugv import steer
 from sos_mj.mapping.grid import OCCUPIED, OccupancyMap
 from sos_mj.planning import mppi
+from sos_mj.sim import rosbot
 from sos_mj.sim.particles import ParticleEngine, ParticleParams
 
 _OWN_BUDGET = object()  # refine(): the refiner's own time budget
@@ -65,15 +66,12 @@ class MppiRefiner:
         return out
 
     def cost(self, uav_map: OccupancyMap) -> mppi.WaypointCost:
-        # a rollout collides where the UGV's own planner would not go: within the radius
-        # plus its clearance of a mapped obstacle; and it meets water as near, not only
-        # where its half-width would touch: the rollouts are the particle model, whose path
-        # after a turn can lie 10 cm from the world's, and with the half-width alone X' ran
-        # 0.17 m from a pool the UGV then clipped (env20 seeds 0 and 7)
-        reach = self.ugv_params.inflate
+        half_width = rosbot.FOOTPRINT_HALF[1]
         return mppi.WaypointCost.from_params(
-            _grid_lookup(uav_map.obstacle_mask(inflate=reach), self.spec),
-            _grid_lookup(uav_map.hazard_mask(inflate=reach), self.spec),
+            # a rollout collides where the UGV's own planner would not go: within the
+            # radius plus its clearance of a mapped obstacle
+            _grid_lookup(uav_map.obstacle_mask(inflate=self.ugv_params.inflate), self.spec),
+            _grid_lookup(uav_map.hazard_mask(inflate=half_width), self.spec),
             _grid_lookup(uav_map.ct, self.spec, fill=1.0),
             self.params,
         )
