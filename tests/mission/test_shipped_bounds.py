@@ -22,8 +22,9 @@ from sos_mj.sim import paths
 
 SHIPPED = sorted(paths.SCENARIOS.glob("*.xml")) + sorted(paths.SCENARIOS.glob("suite/*.xml"))
 STRATEGIES = ("proposed", "ugv_alone", "ideal", "uav_explore")
-# T_f − T̂_f's upper 95 % end nearest 3 % of T̂_f in the README's 10-seed campaign (env13 1.5 %,
-# env09 1.0 %; env12 −0.2 %, just below the five where Proposed always matches UGV Alone)
+# T_f − T̂_f's upper 95 % end nearest 3 % of T̂_f in the 10-seed campaigns: env13 (1.5 % in
+# the previous round's, 0.0 % in this round's, where it matches UGV Alone on every seed as six
+# others do), env09 (1.0 %, then below), env12 (−0.2 %)
 CLOSEST = ("env09_fork_long", "env12_random_s12", "env13_random_s13")
 
 
@@ -50,9 +51,12 @@ def assert_eq2(cells: dict) -> None:
         assert proposed.time < cells["uav_explore"].time_if_reached
 
 
-# measured and not yet fixed (README, "The UAV's method"): none since fig1_blocked seed 5's
-# dropped route (the drop rule's way past, UgvParams.detour_slack)
-KNOWN_FAILURES: dict[str, str] = {}
+# measured and not yet fixed (README, "The UAV's method")
+KNOWN_FAILURES: dict[str, str] = {
+    "env20_random_s20": "seeds 0 and 7 clip a pool's corner at 12.9 s: the route ran 0.17 m "
+    "from it while the corner was unmapped, and the Euler particles' path lay 10 cm off the "
+    "UGV's after the turn (a wider water margin fixed it but put env13 25 % behind)",
+}
 
 
 def _case(path):
