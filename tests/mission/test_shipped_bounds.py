@@ -55,7 +55,7 @@ def assert_eq2(cells: dict) -> None:
 KNOWN_FAILURES: dict[str, str] = {
     "env20_random_s20": "seeds 0 and 7 clip a pool's corner at 12.9 s: the route ran 0.17 m "
     "from it while the corner was unmapped, and the Euler particles' path lay 10 cm off the "
-    "UGV's after the turn (a wider water margin fixed it but put env13 25 % behind)",
+    "UGV's after the turn (a wider water margin fixed it but put env13 up to 30 % behind)",
 }
 
 
