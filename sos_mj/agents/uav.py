@@ -47,6 +47,8 @@ from sos_mj.agents.uav_decisions import (
     particles_in_hazard,
     parting_point,
     polyline_cost,
+    route_ahead,
+    water_near_route,
 )
 from sos_mj.agents.ugv import UgvParams, blocks_waypoints, drop_reach
 from sos_mj.mapping.grid import OCCUPIED, OccupancyMap
@@ -162,6 +164,11 @@ class UavParams:
     # cluster, the branch the UAV follows ("branch"); the paper's V_g is the mean of all
     # particles ("mean"), which after a split runs through the obstacle between the branches
     predicted_path: str = "branch"
+    # water the camera maps within the UGV's planner margin of the waypoints it holds calls a
+    # meeting at once with a route planned round it ("meet"); the paper looks at a delivered
+    # route through its particles alone ("particles"), and a route planned before a pool's
+    # corner was mapped can pass it closer than the UGV keeps to its own path
+    water_on_route: str = "meet"
 
     def __post_init__(self) -> None:
         _choose("delta_x_to", self.delta_x_to, ("goal", "front"))
@@ -173,6 +180,7 @@ class UavParams:
         _choose("reroute_trigger", self.reroute_trigger, ("parting", "none"))
         _choose("hazard_check", self.hazard_check, ("body", "point"))
         _choose("predicted_path", self.predicted_path, ("branch", "mean"))
+        _choose("water_on_route", self.water_on_route, ("meet", "particles"))
 
     @property
     def path_check_limits(self) -> tuple[float, float]:
@@ -351,6 +359,7 @@ class UavAgent:
         self._replay_at: float | None = None
         self._last_replay = -np.inf
         self._checked = 0  # particle periods already checked for water
+        self._water_seen = np.zeros(self.spec.shape, dtype=bool)  # water cells already weighed
         self._handover: _Handover | None = None  # the check before a meeting (CHECK_HANDOVER)
         self._refined: np.ndarray | None = None  # waypoints to send again (RESEND)
         self._reseed(first_report, None)
@@ -375,6 +384,7 @@ class UavAgent:
             fresh = self.predictor.set_belief(self.map.occupancy == OCCUPIED, self.map.ct)
             if self.p.replay and fresh.any() and self._crosses_prediction_waypoints(fresh):
                 self._replay_at = self._last_replay + self.p.replay_every
+            self._check_route_for_water()
         if self._replay_at is not None and time >= self._replay_at:
             self._log("replay", "a newly mapped obstacle crosses the UGV's waypoints")
             self.predictor.replay(time)
@@ -756,6 +766,37 @@ class UavAgent:
             drop_reach(ugv, self.spec.res),
             ugv,
         )
+
+    def _check_route_for_water(self) -> None:
+        """Meet the UGV at once if newly mapped water lies near the waypoints it holds.
+
+        The particles see a pool only where their positions come within the UGV's radius
+        of it; the UGV strays up to its clearance off the line they predict. A route
+        handed over before a pool's corner was mapped can run nearer than the margin any
+        planner here keeps (the UGV's radius plus clearance, and half a cell for the
+        cells' size): on env20 (seeds 0 and 7) the route ran 0.21 m from the corner's
+        cells, the particles passed dry and the UGV, 6 cm off their line, drove into it.
+        """
+        water = self.map.water
+        new = water & ~self._water_seen
+        self._water_seen |= water
+        waypoints = self.predictor.waypoints
+        if (
+            self.p.water_on_route != "meet"
+            or waypoints is None
+            or not new.any()
+            or self.phase in MEETING_PHASES
+            or self.phase is Phase.CHECK_HANDOVER
+        ):
+            return
+        held = np.vstack([self.predictor.history[0].mean(axis=0)[None], waypoints])
+        reach = self.brief.ugv.inflate + 0.5 * self.spec.res
+        ahead = route_ahead(held, self._predicted_now())
+        near = water_near_route(self.spec.cell_to_world(np.argwhere(new)), ahead, reach)
+        if len(near):
+            where = _fmt(near[0])
+            self._log("event_trigger", f"water mapped within {reach:.2f} m of the route at {where}")
+            self._prepare("event trigger (water by the route)", check=False)
 
     def _reseed(self, report: StateReport, delivered: np.ndarray | None) -> None:
         """Restart the particles from the report; the UGV holds ``delivered`` if it just got

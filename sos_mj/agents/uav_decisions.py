@@ -121,6 +121,31 @@ def keeps_clearance(
     return bool(distance_to_polyline(obstacles, candidate).min() >= need)
 
 
+def route_ahead(route_xy: np.ndarray, xy: np.ndarray) -> np.ndarray:
+    """The polyline ``route_xy`` (k, 2) m from the point on it nearest ``xy`` (2,) m on.
+
+    What of a delivered route the UGV still has to drive, from where it is now.
+    """
+    route_xy = np.asarray(route_xy, dtype=float).reshape(-1, 2)
+    if len(route_xy) < 2:
+        return route_xy
+    a, d = route_xy[:-1], np.diff(route_xy, axis=0)
+    length2 = np.maximum((d * d).sum(axis=1), 1e-12)
+    t = np.clip(((np.asarray(xy, dtype=float) - a) * d).sum(axis=1) / length2, 0.0, 1.0)
+    feet = a + t[:, None] * d
+    i = int(np.argmin(np.linalg.norm(feet - xy, axis=1)))
+    return np.vstack([feet[i][None], route_xy[i + 1 :]])
+
+
+def water_near_route(water_xy: np.ndarray, route_xy: np.ndarray, reach: float) -> np.ndarray:
+    """Water cell centres (n, 2) m within ``reach`` m of the polyline ``route_xy`` (k, 2) m,
+    as (m, 2) m (empty when the route keeps clear)."""
+    water_xy = np.asarray(water_xy, dtype=float).reshape(-1, 2)
+    if len(water_xy) == 0 or len(route_xy) == 0:
+        return water_xy[:0]
+    return water_xy[distance_to_polyline(water_xy, np.asarray(route_xy, dtype=float)) < reach]
+
+
 def cap_waypoints(waypoints: np.ndarray, limit: int) -> np.ndarray:
     """At most ``limit`` waypoints: a longer list keeps its last point and is thinned evenly."""
     waypoints = np.asarray(waypoints, dtype=float)
