@@ -203,6 +203,17 @@ SWITCHES: tuple[Switch, ...] = (
         lambda m: m.with_uav(predicted_path="mean"),
     ),
     Switch(
+        "water_on_route",
+        "a delivered route is checked for water only through the particles that track it",
+        "water the camera maps within the UGV's planner margin (radius plus clearance, and "
+        "half a cell) of the waypoints it holds calls a meeting at once, with a route planned "
+        "round it",
+        "a route planned before a pool's corner was mapped can pass it nearer than the UGV "
+        "keeps to a line: on env20 the particles passed 0.21 m from the corner's cells dry, "
+        "and the UGV, 6 cm off their line, drove into it",
+        lambda m: m.with_uav(water_on_route="particles"),
+    ),
+    Switch(
         "ideal_plan",
         "T*_f: one A* plan on the full map",
         "four plans (two clearances, two terrain reaches), each rehearsed, the fastest dry one",

@@ -176,3 +176,46 @@ def test_after_a_split_the_predicted_path_is_the_largest_branch_not_the_mean():
     the paper's V_g ("mean") is that mean."""
     assert predicted_y("branch") == 1.0
     assert predicted_y("mean") == 0.5
+
+
+def meetings_for_water_at(y: float, water_on_route: str = "meet", seen: bool = False) -> list:
+    """The meetings asked when the camera maps a pool's edge at y (x ∈ [0.5, 0.8]) while the
+    UGV, at x = -1.5, holds waypoints due east along y = 0 (its margin: 0.25 + 0.05 m)."""
+    uav = agent()
+    uav.p = UavParams(water_on_route=water_on_route)
+    uav.predictor.waypoints = np.array([[1.5, 0.0]])
+    uav.predictor.history = [np.full((4, 2), [-1.5, 0.0])]
+    uav.predictor.trajectory = lambda: (np.array([[-1.5, 0.0]]), np.array([0.0]))
+    asked = []
+    uav._prepare = lambda why, check=True, meet_at=None: asked.append((why, check))
+    centres = SPEC.cell_to_world(np.argwhere(np.ones(SPEC.shape, bool))).reshape(*SPEC.shape, 2)
+    x, yy = centres[..., 0], centres[..., 1]
+    uav.map.water[:] = (x > 0.5) & (x < 0.8) & (np.abs(yy - y) < 0.01)
+    if seen:
+        uav._check_route_for_water()  # mapped before: weighed already
+        asked.clear()
+    uav._check_route_for_water()
+    return asked
+
+
+def test_water_mapped_by_the_waypoints_calls_a_meeting_at_once():
+    """A route handed over before a pool's corner was mapped may pass it nearer than any
+    planner keeps (env20: 0.21 m); the particles can pass it dry where the UGV does not."""
+    assert meetings_for_water_at(0.25) == [("event trigger (water by the route)", False)]
+    assert meetings_for_water_at(-0.25) == [("event trigger (water by the route)", False)]
+    assert meetings_for_water_at(0.35) == []  # outside the margin: the particles judge it
+    assert meetings_for_water_at(0.25, seen=True) == []  # only newly mapped water counts
+    assert meetings_for_water_at(0.25, "particles") == []  # the paper: particles alone
+
+
+def test_water_behind_the_ugv_calls_no_meeting():
+    uav = agent()
+    uav.predictor.waypoints = np.array([[1.5, 0.0]])
+    uav.predictor.history = [np.full((4, 2), [-1.5, 0.0])]
+    uav.predictor.trajectory = lambda: (np.array([[1.0, 0.0]]), np.array([0.0]))  # at x = 1
+    asked = []
+    uav._prepare = lambda why, check=True, meet_at=None: asked.append(why)
+    centres = SPEC.cell_to_world(np.argwhere(np.ones(SPEC.shape, bool))).reshape(*SPEC.shape, 2)
+    uav.map.water[:] = (np.abs(centres[..., 0]) < 0.2) & (np.abs(centres[..., 1] - 0.15) < 0.01)
+    uav._check_route_for_water()
+    assert asked == []

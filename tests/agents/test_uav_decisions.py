@@ -10,6 +10,8 @@ from sos_mj.agents.uav_decisions import (
     last_safe_mean,
     parting_point,
     polyline_cost,
+    route_ahead,
+    water_near_route,
 )
 from sos_mj.planning.grid import GridSpec
 
@@ -101,3 +103,18 @@ def test_parting_point_of_a_route_off_from_its_start_is_its_start():
     point = parting_point(np.array([[0.0, 1.0], [1.0, 1.0]]), np.array([[0.0, 0.0], [1.0, 0.0]]),
                           0.5, 0.1)  # fmt: skip
     assert np.array_equal(point, [0.0, 1.0])
+
+
+def test_the_route_ahead_starts_at_the_foot_of_the_robot_on_its_nearest_leg():
+    route = np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 2.0]])
+    np.testing.assert_allclose(route_ahead(route, [1.0, 0.3]), [[1.0, 0.0], [2.0, 0.0], [2.0, 2.0]])
+    np.testing.assert_allclose(route_ahead(route, [2.3, 1.0]), [[2.0, 1.0], [2.0, 2.0]])
+    np.testing.assert_allclose(route_ahead(route, [-1.0, 0.0]), route)  # not yet at its start
+
+
+def test_water_near_a_route_is_the_cells_within_reach_of_any_leg():
+    route = np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 2.0]])
+    water = np.array([[1.0, 0.25], [2.35, 1.0], [1.0, -0.31], [3.0, 3.0]])
+    np.testing.assert_allclose(water_near_route(water, route, 0.3), water[:1])
+    np.testing.assert_allclose(water_near_route(water, route, 0.4), water[:3])
+    assert water_near_route(np.zeros((0, 2)), route, 0.3).shape == (0, 2)
