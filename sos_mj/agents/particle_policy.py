@@ -242,7 +242,9 @@ class ParticlePolicy:
     def _field(self, key: int) -> np.ndarray:
         if key not in self._fields:
             point = self.goal if key < 0 else self.waypoints[key]
-            self._fields[key] = cost_to_go(self._cost(), self._target_cell(point), self.spec.res)
+            self._fields[key] = cost_to_go(
+                self._cost(), self._target_cell(point), self.spec.res, self._edges()
+            )
         return self._fields[key]
 
     def _cost(self) -> np.ndarray:

@@ -14,6 +14,7 @@ from __future__ import annotations
 import dataclasses
 import heapq
 import logging
+import math
 
 import numba
 import numpy as np
@@ -25,6 +26,7 @@ logger = logging.getLogger(__name__)
 SQRT2 = float(np.sqrt(2.0))
 # (diy, dix) of the 8 neighbours; the first four are the orthogonal ones.
 NEIGHBOUR_STEPS = ((0, 1), (1, 0), (0, -1), (-1, 0), (1, 1), (1, -1), (-1, 1), (-1, -1))
+_STEPS_NB = np.array(NEIGHBOUR_STEPS, dtype=np.int64)  # the same, as the compiled search reads it
 
 
 @dataclasses.dataclass(frozen=True)
@@ -61,13 +63,18 @@ def edge_costs(cost: np.ndarray, res: float) -> np.ndarray:
 
     out = np.empty((len(NEIGHBOUR_STEPS), ny, nx))
     for d, (diy, dix) in enumerate(NEIGHBOUR_STEPS):
-        step = res * (SQRT2 if diy and dix else 1.0)
+        step = _step_length((diy, dix), res)
         out[d] = step * 0.5 * (cost + shifted(diy, dix))
         if diy and dix:
             corners_free = np.isfinite(shifted(diy, 0)) & np.isfinite(shifted(0, dix))
             out[d] = np.where(corners_free, out[d], np.inf)
     # Steps into or out of an impassable cell are inf already: inf + c = inf for c >= 0.
     return out
+
+
+def _step_length(step: tuple[int, int], res: float) -> float:
+    """m: the length of the move ``step`` (diy, dix) between cell centres."""
+    return res * (SQRT2 if step[0] and step[1] else 1.0)
 
 
 def heuristic(cost: np.ndarray, goal: tuple[int, int], res: float) -> np.ndarray:
@@ -100,11 +107,16 @@ def astar(
     if start is None:
         return None, np.inf
     ny, nx = cost.shape
-    steps = np.ascontiguousarray(edge_costs(cost, res).reshape(len(NEIGHBOUR_STEPS), -1).T)
-    h = heuristic(cost, goal, res).ravel()
-    offsets = np.array([diy * nx + dix for diy, dix in NEIGHBOUR_STEPS], dtype=np.int64)
+    # The step costs and the heuristic are worked out per cell reached, as edge_costs
+    # and heuristic would give them: on a 60 × 40 m map the whole-grid tables took ten
+    # times as long as the search, which reaches a few per cent of the cells.
+    finite = cost[np.isfinite(cost)]
+    c_min = float(finite.min()) if finite.size else 0.0
+    half_steps = np.array([_step_length(d, res) * 0.5 for d in NEIGHBOUR_STEPS])
     start_i, goal_i = start[0] * nx + start[1], goal[0] * nx + goal[1]
-    parent, g = _search(steps, h, offsets, start_i, goal_i)
+    parent, g = _search(
+        np.ascontiguousarray(cost), c_min * res, half_steps, _STEPS_NB, start_i, goal_i
+    )
     if not np.isfinite(g):
         return None, np.inf
     chain = [goal_i]
@@ -149,33 +161,50 @@ def astar_reference(
 
 
 @numba.njit(cache=True)
-def _search(steps, h, offsets, start_i, goal_i):  # pragma: no cover - compiled
+def _search(cost, h_per_m, half_steps, steps, start_i, goal_i):  # pragma: no cover - compiled
     """The search of :func:`astar_reference` over flat cell indices; (parent (N,), cost).
 
     Same heap entries (f, g, node), so the same pops, ties and path; cost inf when
-    the goal is not reached.
+    the goal is not reached. A step's cost and a cell's heuristic are worked out
+    when reached, by the arithmetic of :func:`edge_costs` and :func:`heuristic`
+    (``h_per_m``: c_min × res), so each is the same float.
     """
-    n = h.shape[0]
+    ny, nx = cost.shape
+    n = ny * nx
+    gy, gx = goal_i // nx, goal_i % nx
     g_best = np.full(n, np.inf)
     parent = np.full(n, -1, dtype=np.int64)
     g_best[start_i] = 0.0
-    heap = [(h[start_i], 0.0, np.int64(start_i))]
+    sy, sx = start_i // nx, start_i % nx
+    h0 = h_per_m * math.hypot(float(sy - gy), float(sx - gx))
+    heap = [(h0, 0.0, np.int64(start_i))]
     while len(heap) > 0:
         _, g, node = heapq.heappop(heap)
         if node == goal_i:
             return parent, g
         if g > g_best[node]:
             continue
-        for d in range(offsets.shape[0]):
-            step_cost = steps[node, d]
+        y, x = node // nx, node % nx
+        here = cost[y, x]
+        for d in range(steps.shape[0]):
+            dy, dx = steps[d, 0], steps[d, 1]
+            ny_, nx_ = y + dy, x + dx
+            if ny_ < 0 or ny_ >= ny or nx_ < 0 or nx_ >= nx:
+                continue
+            there = cost[ny_, nx_]
+            diagonal = dy != 0 and dx != 0
+            if diagonal and not (np.isfinite(cost[ny_, x]) and np.isfinite(cost[y, nx_])):
+                continue  # a diagonal may not cut an impassable corner
+            step_cost = half_steps[d] * (here + there)
             if step_cost == np.inf:
                 continue
-            nbr = node + offsets[d]
+            nbr = ny_ * nx + nx_
             g_new = g + step_cost
             if g_new < g_best[nbr]:
                 g_best[nbr] = g_new
                 parent[nbr] = node
-                heapq.heappush(heap, (g_new + h[nbr], g_new, nbr))
+                h = h_per_m * math.hypot(float(ny_ - gy), float(nx_ - gx))
+                heapq.heappush(heap, (g_new + h, g_new, nbr))
     return parent, np.inf
 
 

@@ -199,3 +199,22 @@ def test_compiled_astar_is_the_python_reference_path_for_path():
             assert cells is None
         else:
             np.testing.assert_array_equal(cells, ref_cells)
+
+
+def test_compiled_astar_breaks_ties_as_the_reference_on_open_floor():
+    """Open floor has many equal-cost paths: the heuristic and step costs the search works
+    out per cell must be the very floats of heuristic() and edge_costs(), or the ties fall
+    differently."""
+    from sos_mj.planning.astar import astar_reference
+
+    rng = np.random.default_rng(11)
+    for _ in range(12):
+        ny, nx = rng.integers(40, 150, size=2)
+        cost = np.where(rng.random((ny, nx)) < 0.02, np.inf, 1.0)
+        start = (int(rng.integers(ny)), int(rng.integers(nx)))
+        goal = (int(rng.integers(ny)), int(rng.integers(nx)))
+        cells, total = astar(cost, start, goal, 0.1)
+        ref_cells, ref_total = astar_reference(cost, start, goal, 0.1)
+        assert total == ref_total
+        if ref_cells is not None:
+            np.testing.assert_array_equal(cells, ref_cells)
