@@ -98,6 +98,8 @@ class ParticlePolicy:
         self._edges_now: np.ndarray | None = None
         self._near_now: np.ndarray | None = None  # nearest passable cell of each cell
         self._edge = _edge_band(spec, params.inflate)
+        # one map for every cost made again: its inflated mask grows by the new cells alone
+        self._belief = OccupancyMap(spec)
 
     def sense(self, hits_xy: np.ndarray, xy: np.ndarray | None = None) -> bool:
         """Add LiDAR hit points (k, 2) m of any particle; True if the map changed.
@@ -255,8 +257,8 @@ class ParticlePolicy:
         if self.frontier:
             return self._snap().cost
         if self._cost_now is None:
-            belief = OccupancyMap(self.spec)
-            belief.occupancy[self.obstacles] = OCCUPIED
+            belief = self._belief
+            belief.occupancy[:] = np.where(self.obstacles, OCCUPIED, UNKNOWN)
             cost = belief.cost_map(inflate=self.params.inflate, unknown_cost=1.0)
             cost[self._edge] = np.inf
             self._cost_now = cost

@@ -224,20 +224,29 @@ class OccupancyMap:
 
         Read-only: it may be the one made for an earlier call with the same obstacles.
         """
-        return self._remembered(
-            ("obstacles", inflate),
-            self.occupancy == OCCUPIED,
-            lambda occupied: _inflate(occupied, inflate, self.spec.res),
-        )
+        return self._inflated(("obstacles", inflate), self.occupancy == OCCUPIED, inflate)
 
     def hazard_mask(self, inflate: float = 0.0) -> np.ndarray:
         """Cells (ny, nx) bool whose centre lies within ``inflate`` m of a water cell's centre.
 
         Read-only, like :meth:`obstacle_mask`.
         """
-        return self._remembered(
-            ("water", inflate), self.water, lambda water: _inflate(water, inflate, self.spec.res)
-        )
+        return self._inflated(("water", inflate), self.water, inflate)
+
+    def _inflated(self, key: tuple[str, float], layer: np.ndarray, radius: float) -> np.ndarray:
+        """``_inflate(layer, radius)``, remembered; when ``layer`` only gained cells since
+        the last call, the last mask grown by the new cells' discs alone (the same cells:
+        a cell is in the mask when some layer cell's centre lies within ``radius``)."""
+        kept = self._derived.get(key)
+        if kept is not None and not (kept[0] & ~layer).any():
+            added = layer & ~kept[0]
+            if not added.any():
+                return kept[1]
+            out = kept[1] | _inflate_added(added, radius, self.spec.res)
+            out.flags.writeable = False
+            self._derived[key] = (layer.copy(), out)
+            return out
+        return self._remembered(key, layer, lambda mask: _inflate(mask, radius, self.spec.res))
 
     def _remembered(self, key: tuple[str, float], layer: np.ndarray, make) -> np.ndarray:
         """``make(layer)``, made again only when ``layer`` differs from the last one's."""
@@ -355,6 +364,18 @@ def _inflate(mask: np.ndarray, radius: float, res: float) -> np.ndarray:
     dist = ndimage.distance_transform_edt(~mask, sampling=res)
     # The slack keeps cells at exactly ``radius`` in despite rounding in the transform.
     return dist <= radius + 1e-9 * res
+
+
+def _inflate_added(added: np.ndarray, radius: float, res: float) -> np.ndarray:
+    """:func:`_inflate` of ``added`` (ny, nx) bool, worked out over the cells within
+    ``radius`` of its bounding box only (a few new cells on a 60 × 40 m map)."""
+    pad = int(np.ceil(radius / res)) + 1
+    rows, cols = np.flatnonzero(added.any(axis=1)), np.flatnonzero(added.any(axis=0))
+    y0, y1 = max(rows[0] - pad, 0), min(rows[-1] + pad + 1, added.shape[0])
+    x0, x1 = max(cols[0] - pad, 0), min(cols[-1] + pad + 1, added.shape[1])
+    out = np.zeros_like(added)
+    out[y0:y1, x0:x1] = _inflate(added[y0:y1, x0:x1], radius, res)
+    return out
 
 
 def _worst_within(values: np.ndarray, radius: float, res: float) -> np.ndarray:

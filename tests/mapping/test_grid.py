@@ -175,6 +175,25 @@ def test_inflation_covers_exactly_cells_within_radius(radius):
     np.testing.assert_array_equal(m.obstacle_mask(inflate=radius), expected)
 
 
+@pytest.mark.parametrize("radius", [0.0, 0.15, 0.25, 0.37])
+def test_a_mask_grown_cell_by_cell_is_the_mask_made_afresh(radius):
+    """The remembered mask grown by new cells' discs alone (obstacles the sensors add a
+    few at a time) equals the whole-grid transform at every step, and after a removal."""
+    spec = GridSpec(origin=(0.0, 0.0), res=RES, shape=(40, 60))
+    rng = np.random.default_rng(3)
+    grown = OccupancyMap(spec)
+    for step in range(12):
+        if step == 8:  # a cell cleared: the mask is made again
+            grown.occupancy[tuple(np.argwhere(grown.occupancy == OCCUPIED)[0])] = FREE
+        cells = np.argwhere(rng.random(spec.shape) < 0.004)
+        grown.occupancy[tuple(cells.T)] = OCCUPIED
+        grown.water[tuple(cells[::2].T)] = True
+        fresh = OccupancyMap(spec)
+        fresh.occupancy[:], fresh.water[:] = grown.occupancy, grown.water
+        np.testing.assert_array_equal(grown.obstacle_mask(radius), fresh.obstacle_mask(radius))
+        np.testing.assert_array_equal(grown.hazard_mask(radius), fresh.hazard_mask(radius))
+
+
 def test_cost_map_is_inverse_ct_on_mud_and_inf_on_water_and_obstacles():
     spec = GridSpec(origin=(0.0, 0.0), res=RES, shape=(5, 9))
     m = OccupancyMap(spec)
