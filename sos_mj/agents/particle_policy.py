@@ -55,7 +55,7 @@ from sos_mj.mapping.grid import FREE, OCCUPIED, UNKNOWN, OccupancyMap
 from sos_mj.planning import frontier
 from sos_mj.planning.astar import edge_costs
 from sos_mj.planning.grid import GridSpec
-from sos_mj.planning.navfield import cost_to_go, descent_paths
+from sos_mj.planning.navfield import Field, cost_to_go, descent_paths
 from sos_mj.planning.smoothing import segments_clear
 
 SIGHT = 2.0  # m of each descent path searched for the farthest point in straight sight
@@ -94,6 +94,9 @@ class ParticlePolicy:
         self._next = None  # (n,) index of each particle's next waypoint
         # cost-to-go fields: per target key (int), and per x_f* cell ("f", flat index)
         self._fields: dict[int | tuple[str, int], np.ndarray] = {}
+        # with A* navigation, per target key: fields kept, and those the map changed under
+        self._trees: dict[int, Field] = {}
+        self._stale: set[int] = set()
         self._cost_now: np.ndarray | None = None
         self._edges_now: np.ndarray | None = None
         self._near_now: np.ndarray | None = None  # nearest passable cell of each cell
@@ -116,6 +119,7 @@ class ParticlePolicy:
         self.obstacles[new[:, 0], new[:, 1]] = True
         self.known[new[:, 0], new[:, 1]] = True
         self._fields.clear()
+        self._stale = set(self._trees)
         self._cost_now = self._edges_now = self._near_now = None
         self._snapshot = None
         if self._per is not None:
@@ -242,12 +246,32 @@ class ParticlePolicy:
         return np.where((self._next >= last) | self._dropped, -1, self._next)
 
     def _field(self, key: int) -> np.ndarray:
-        if key not in self._fields:
-            point = self.goal if key < 0 else self.waypoints[key]
-            self._fields[key] = cost_to_go(
-                self._cost(), self._target_cell(point), self.spec.res, self._edges()
-            )
-        return self._fields[key]
+        """The cost-to-go field (ny, nx) to target ``key``'s cell.
+
+        With A* navigation the particles' map only gains obstacles until they are seeded
+        again, so a field is repaired where the new cells cut its routes rather than made
+        afresh (on a 60 × 40 m map a sweep took a fifth of the prediction's time).
+        """
+        if self.frontier:
+            if key not in self._fields:
+                point = self.goal if key < 0 else self.waypoints[key]
+                self._fields[key] = cost_to_go(
+                    self._cost(), self._target_cell(point), self.spec.res, self._edges()
+                )
+            return self._fields[key]
+        field = self._trees.get(key)
+        if field is not None and key not in self._stale:
+            return field.values
+        self._stale.discard(key)
+        target = self._target_cell(self.goal if key < 0 else self.waypoints[key])
+        if not np.isfinite(self._cost()[target]):
+            self._trees.pop(key, None)
+            return np.full(self.spec.shape, np.inf)
+        if field is None or field.target != target:
+            field = self._trees[key] = Field(self._edges(), target)
+        else:
+            field.update(self._edges())
+        return field.values
 
     def _cost(self) -> np.ndarray:
         """The UGV's own route cost (UgvAgent.cost) over the particles' obstacle cells.

@@ -39,7 +39,30 @@ def cost_to_go(
     if not np.isfinite(cost[target]):
         return np.full((ny, nx), np.inf)
     edges = np.ascontiguousarray(edge_costs(cost, res) if edges is None else edges)  # (8, ny, nx)
-    return _dijkstra(edges, int(target[0]), int(target[1]), _STEPS_NB)
+    return _dijkstra(edges, int(target[0]), int(target[1]), _STEPS_NB)[0]
+
+
+class Field:
+    """A cost-to-go field kept across a growing obstacle map: made again only where
+    the new obstacles cut the optimal routes.
+
+    ``values`` (ny, nx) is :func:`cost_to_go` of the map last given, to ``target``.
+    :meth:`update` takes the edge costs of a map on which no step got cheaper (the
+    particles only ever add obstacles); the cells whose optimal route to the target
+    still costs what it did keep their value, the rest are searched again from them.
+    The least cost over each cell's neighbours has one solution, so the values are the
+    very floats a fresh sweep gives (tested against it).
+    """
+
+    def __init__(self, edges: np.ndarray, target: tuple[int, int]):
+        self.target = (int(target[0]), int(target[1]))
+        self._edges = np.ascontiguousarray(edges)
+        self.values, self._parent = _dijkstra(self._edges, *self.target, _STEPS_NB)
+
+    def update(self, edges: np.ndarray) -> None:
+        """Take the map's new edge costs (8, ny, nx), none lower than before."""
+        self._edges = np.ascontiguousarray(edges)
+        _repair(self._edges, self.values, self._parent, *self.target, _STEPS_NB)
 
 
 def cost_to_go_reference(cost: np.ndarray, target: tuple[int, int], res: float) -> np.ndarray:
@@ -70,11 +93,20 @@ def _dijkstra(edges, ty, tx, steps):  # pragma: no cover - compiled
     """
     ny, nx = edges.shape[1], edges.shape[2]
     dist = np.full((ny, nx), np.inf)
+    parent = np.full(ny * nx, -1, dtype=np.int64)
     done = np.zeros((ny, nx), dtype=np.bool_)
     keys = np.empty(8 * ny * nx + 1)
     cells = np.empty(8 * ny * nx + 1, dtype=np.int64)
     dist[ty, tx] = 0.0
-    keys[0], cells[0], size = 0.0, ty * nx + tx, 1
+    keys[0], cells[0] = 0.0, ty * nx + tx
+    _sweep(edges, dist, parent, done, keys, cells, 1, steps)
+    return dist, parent
+
+
+@numba.njit(cache=True)
+def _sweep(edges, dist, parent, done, keys, cells, size, steps):  # pragma: no cover - compiled
+    """Dijkstra's pops from a heap of ``size`` entries over the cells not ``done``."""
+    nx = edges.shape[2]
     while size > 0:
         d, node = keys[0], cells[0]
         size -= 1
@@ -91,9 +123,66 @@ def _dijkstra(edges, ty, tx, steps):  # pragma: no cover - compiled
             new = d + w
             if new < dist[v_y, v_x]:
                 dist[v_y, v_x] = new
+                parent[v_y * nx + v_x] = node
                 _push(keys, cells, size, new, v_y * nx + v_x)
                 size += 1
-    return dist
+
+
+@numba.njit(cache=True)
+def _repair(edges, dist, parent, ty, tx, steps):  # pragma: no cover - compiled
+    """Make ``dist`` and ``parent`` (a sweep's, on a map whose steps have since got no
+    cheaper) those of ``edges``.
+
+    A cell keeps its value when its parent keeps its own and the step from it costs
+    what it did: that route is still there, and no other got cheaper. Walking the
+    tree of parents from the target finds the others; they are searched again,
+    starting from the values of their kept neighbours.
+    """
+    ny, nx = edges.shape[1], edges.shape[2]
+    n = ny * nx
+    lost = np.zeros(n, dtype=np.bool_)
+    queue = np.empty(n, dtype=np.int64)
+    queue[0], head, tail = ty * nx + tx, 0, 1
+    while head < tail:
+        u = queue[head]
+        head += 1
+        uy, ux = u // nx, u % nx
+        for k in range(8):
+            vy, vx = uy + steps[k, 0], ux + steps[k, 1]
+            if vy < 0 or vy >= ny or vx < 0 or vx >= nx or parent[vy * nx + vx] != u:
+                continue
+            v = vy * nx + vx
+            lost[v] = lost[u] or dist[uy, ux] + edges[k, uy, ux] != dist[vy, vx]
+            queue[tail] = v
+            tail += 1
+    done = np.ones((ny, nx), dtype=np.bool_)
+    count = 0
+    for v in range(n):
+        if lost[v]:
+            dist[v // nx, v % nx] = np.inf
+            parent[v] = -1
+            done[v // nx, v % nx] = False
+            count += 1
+    keys = np.empty(8 * count + 1)
+    cells = np.empty(8 * count + 1, dtype=np.int64)
+    size = 0
+    for v in range(n):
+        if not lost[v]:
+            continue
+        vy, vx = v // nx, v % nx
+        for k in range(8):  # from each kept neighbour u, the step k' from u onto v
+            uy, ux = vy - steps[k, 0], vx - steps[k, 1]
+            if uy < 0 or uy >= ny or ux < 0 or ux >= nx or not done[uy, ux]:
+                continue
+            if dist[uy, ux] == np.inf:
+                continue
+            new = dist[uy, ux] + edges[k, uy, ux]
+            if new < dist[vy, vx]:
+                dist[vy, vx] = new
+                parent[v] = uy * nx + ux
+                _push(keys, cells, size, new, v)
+                size += 1
+    _sweep(edges, dist, parent, done, keys, cells, size, steps)
 
 
 @numba.njit(cache=True)

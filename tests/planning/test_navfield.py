@@ -5,7 +5,7 @@ import pytest
 
 from sos_mj.planning import astar
 from sos_mj.planning.grid import GridSpec
-from sos_mj.planning.navfield import cost_to_go, descend, descent_paths
+from sos_mj.planning.navfield import Field, cost_to_go, descend, descent_paths
 
 
 def random_cost(rng, shape=(30, 40)):
@@ -115,3 +115,26 @@ def test_compiled_field_is_scipys_dijkstra_cell_for_cell(seed):
     target = (int(rng.integers(cost.shape[0])), int(rng.integers(cost.shape[1])))
     expected = cost_to_go_reference(cost, target, 0.1)  # inf everywhere if target is blocked
     np.testing.assert_array_equal(cost_to_go(cost, target, 0.1), expected)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_a_field_repaired_as_obstacles_appear_is_the_fresh_sweep_float_for_float(seed):
+    """Obstacles added a few cells at a time, as the particles' LiDAR finds them (inflated
+    discs, mud kept): after each update every value equals a fresh sweep's, exactly,
+    cut-off cells included."""
+    rng = np.random.default_rng(seed)
+    ny, nx = rng.integers(20, 70, size=2)
+    res = 0.1
+    cost = rng.choice([1.0, 1.0, 1.0, 2.0, 1 / 0.3], size=(ny, nx))
+    target = (int(rng.integers(ny)), int(rng.integers(nx)))
+    field = Field(astar.edge_costs(cost, res), target)
+    iy, ix = np.indices((ny, nx))
+    for _ in range(15):
+        for cy, cx in rng.integers([0, 0], [ny, nx], size=(int(rng.integers(1, 4)), 2)):
+            if (cy, cx) == target:
+                continue
+            disc = (iy - cy) ** 2 + (ix - cx) ** 2 <= int(rng.integers(0, 10))
+            disc[target] = False
+            cost[disc] = np.inf
+        field.update(astar.edge_costs(cost, res))
+        np.testing.assert_array_equal(field.values, cost_to_go(cost, target, res))
