@@ -138,13 +138,21 @@ class ParticlePredictor:
         if self.policy.frontier:
             self._sweep()
             return
-        unseen = self._belief & ~self.policy.obstacles
-        if not unseen.any():
-            return
         poses = self.engine.poses()
         lidar = self.params.lidar
+        # only cells within the beams' reach of some particle can be hit: on a 60 × 40 m
+        # map the window round the particles is a few per cent of the grid
+        reach = lidar.max_range + 2.0 * self.spec.res
+        lo = np.maximum(self.spec.world_to_cell(poses[:, :2].min(axis=0) - reach), 0)
+        hi = np.minimum(
+            self.spec.world_to_cell(poses[:, :2].max(axis=0) + reach) + 1, self.spec.shape
+        )
+        window = (slice(lo[0], hi[0]), slice(lo[1], hi[1]))
+        unseen = self._belief[window] & ~self.policy.obstacles[window]
+        if not unseen.any():
+            return
         angles = poses[:, 2:3] + lidar.local_angles()[None]
-        targets = self.spec.cell_to_world(np.argwhere(unseen))
+        targets = self.spec.cell_to_world(np.argwhere(unseen) + lo)
         sensor, beam = beams_facing(
             poses[:, :2],
             angles,

@@ -101,3 +101,28 @@ def test_frontier_particles_track_the_real_frontier_ugv_in_the_open(tmp_path):
         # looser than route mode's 0.3 m: the particles start from no known cells and pick
         # their own x_f* on a union map (agents.particle_policy's docstring)
         assert np.linalg.norm(xy - row[1:3]) < 0.5, t
+
+
+def test_the_beams_cast_map_what_every_beam_of_every_particle_would():
+    """Only beams aimed at a mapped cell the particles lack, from particles within reach,
+    are cast: a scan gives the particles' map the cells every beam would hit. Each check
+    starts the particles' map empty, so the scan has the walls in reach to find."""
+    from sos_mj.mapping.raycast import sweep
+
+    pred = predictor_at_start(paths.SCENARIOS / "fig1_blocked.xml")
+    lidar = pred.params.lidar
+    found = 0
+    for _ in range(8):
+        for _ in range(25):
+            pred.step()
+        poses = pred.poses()
+        angles = poses[:, 2:3] + lidar.local_angles()[None]
+        hits, _ = sweep(pred._belief, pred.spec, poses[:, :2], angles, lidar.max_range)
+        cells = pred.spec.world_to_cell(hits)
+        every = np.zeros(pred.spec.shape, dtype=bool)
+        every[cells[:, 0], cells[:, 1]] = True
+        pred.policy.obstacles[:] = False
+        pred._sense()
+        np.testing.assert_array_equal(pred.policy.obstacles, every)
+        found += int(every.sum())
+    assert found > 0  # the particles came within reach of walls
