@@ -146,6 +146,11 @@ def _farthest_acceptable(
     """Largest j > i whose shortcut i→j is visible and no costlier than the path i..j."""
     for hi in range(len(points) - 1, i + 1, -SHORTCUT_BATCH):
         js = np.arange(hi, max(hi - SHORTCUT_BATCH, i + 1), -1)
+        # the compiled sight test first: most far shortcuts are blocked, and only the
+        # visible ones need their cost integrated (segments_clear is isfinite of it)
+        js = js[segments_clear(cost, spec, points[i], points[js])]
+        if len(js) == 0:
+            continue
         shortcut = segment_costs(cost, spec, points[i], points[js])
         replaced = cumulative[js] - cumulative[i]
         ok = np.isfinite(shortcut) & (shortcut <= replaced + COST_RTOL * np.maximum(1.0, replaced))
