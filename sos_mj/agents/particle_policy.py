@@ -268,9 +268,9 @@ class ParticlePolicy:
             self._trees.pop(key, None)
             return np.full(self.spec.shape, np.inf)
         if field is None or field.target != target:
-            field = self._trees[key] = Field(self._edges(), target)
+            field = self._trees[key] = Field(self._cost(), self._edges(), target)
         else:
-            field.update(self._edges())
+            field.update(self._cost(), self._edges())
         return field.values
 
     def _cost(self) -> np.ndarray:

@@ -54,15 +54,18 @@ class Field:
     very floats a fresh sweep gives (tested against it).
     """
 
-    def __init__(self, edges: np.ndarray, target: tuple[int, int]):
+    def __init__(self, cost: np.ndarray, edges: np.ndarray, target: tuple[int, int]):
         self.target = (int(target[0]), int(target[1]))
-        self._edges = np.ascontiguousarray(edges)
-        self.values, self._parent = _dijkstra(self._edges, *self.target, _STEPS_NB)
+        self._cost = cost
+        self.values, self._parent = _dijkstra(np.ascontiguousarray(edges), *self.target, _STEPS_NB)
 
-    def update(self, edges: np.ndarray) -> None:
-        """Take the map's new edge costs (8, ny, nx), none lower than before."""
-        self._edges = np.ascontiguousarray(edges)
-        _repair(self._edges, self.values, self._parent, *self.target, _STEPS_NB)
+    def update(self, cost: np.ndarray, edges: np.ndarray) -> None:
+        """Take the map's new cost (ny, nx), no cell cheaper than before, and its edge
+        costs (8, ny, nx)."""
+        changed = np.flatnonzero(cost != self._cost)
+        self._cost = cost
+        if len(changed):
+            _repair(np.ascontiguousarray(edges), self.values, self._parent, changed, _STEPS_NB)
 
 
 def cost_to_go_reference(cost: np.ndarray, target: tuple[int, int], res: float) -> np.ndarray:
@@ -129,48 +132,62 @@ def _sweep(edges, dist, parent, done, keys, cells, size, steps):  # pragma: no c
 
 
 @numba.njit(cache=True)
-def _repair(edges, dist, parent, ty, tx, steps):  # pragma: no cover - compiled
-    """Make ``dist`` and ``parent`` (a sweep's, on a map whose steps have since got no
-    cheaper) those of ``edges``.
+def _repair(edges, dist, parent, changed, steps):  # pragma: no cover - compiled
+    """Make ``dist`` and ``parent`` (a sweep's, on a map whose cells ``changed`` (flat
+    indices) have since got no cheaper) those of ``edges``.
 
     A cell keeps its value when its parent keeps its own and the step from it costs
-    what it did: that route is still there, and no other got cheaper. Walking the
-    tree of parents from the target finds the others; they are searched again,
-    starting from the values of their kept neighbours.
+    what it did: that route is still there, and no other got cheaper. Only steps
+    within a changed cell's 3 × 3 block can cost more (a diagonal also reads the two
+    cells it passes between); the cells they lead to, and every cell whose route runs
+    through one, are searched again from the values of their kept neighbours.
     """
     ny, nx = edges.shape[1], edges.shape[2]
     n = ny * nx
     lost = np.zeros(n, dtype=np.bool_)
     queue = np.empty(n, dtype=np.int64)
-    queue[0], head, tail = ty * nx + tx, 0, 1
-    while head < tail:
+    tail = 0
+    for c in changed:
+        cy, cx = c // nx, c % nx
+        for vy in range(max(cy - 1, 0), min(cy + 2, ny)):
+            for vx in range(max(cx - 1, 0), min(cx + 2, nx)):
+                v = vy * nx + vx
+                p = parent[v]
+                if lost[v] or p < 0:
+                    continue
+                py, px = p // nx, p % nx
+                k = _step_index(vy - py, vx - px, steps)
+                if dist[py, px] + edges[k, py, px] != dist[vy, vx]:
+                    lost[v] = True
+                    queue[tail] = v
+                    tail += 1
+    head = 0
+    while head < tail:  # every cell whose route runs through a lost one is lost
         u = queue[head]
         head += 1
         uy, ux = u // nx, u % nx
         for k in range(8):
             vy, vx = uy + steps[k, 0], ux + steps[k, 1]
-            if vy < 0 or vy >= ny or vx < 0 or vx >= nx or parent[vy * nx + vx] != u:
+            if vy < 0 or vy >= ny or vx < 0 or vx >= nx:
                 continue
             v = vy * nx + vx
-            lost[v] = lost[u] or dist[uy, ux] + edges[k, uy, ux] != dist[vy, vx]
-            queue[tail] = v
-            tail += 1
+            if parent[v] == u and not lost[v]:
+                lost[v] = True
+                queue[tail] = v
+                tail += 1
     done = np.ones((ny, nx), dtype=np.bool_)
-    count = 0
-    for v in range(n):
-        if lost[v]:
-            dist[v // nx, v % nx] = np.inf
-            parent[v] = -1
-            done[v // nx, v % nx] = False
-            count += 1
-    keys = np.empty(8 * count + 1)
-    cells = np.empty(8 * count + 1, dtype=np.int64)
+    for i in range(tail):
+        v = queue[i]
+        dist[v // nx, v % nx] = np.inf
+        parent[v] = -1
+        done[v // nx, v % nx] = False
+    keys = np.empty(8 * tail + 1)
+    cells = np.empty(8 * tail + 1, dtype=np.int64)
     size = 0
-    for v in range(n):
-        if not lost[v]:
-            continue
+    for i in range(tail):
+        v = queue[i]
         vy, vx = v // nx, v % nx
-        for k in range(8):  # from each kept neighbour u, the step k' from u onto v
+        for k in range(8):  # from each kept neighbour u, the step k from u onto v
             uy, ux = vy - steps[k, 0], vx - steps[k, 1]
             if uy < 0 or uy >= ny or ux < 0 or ux >= nx or not done[uy, ux]:
                 continue
@@ -183,6 +200,15 @@ def _repair(edges, dist, parent, ty, tx, steps):  # pragma: no cover - compiled
                 _push(keys, cells, size, new, v)
                 size += 1
     _sweep(edges, dist, parent, done, keys, cells, size, steps)
+
+
+@numba.njit(cache=True)
+def _step_index(dy, dx, steps):  # pragma: no cover - compiled
+    """The index k of the step (dy, dx) in ``steps``."""
+    for k in range(steps.shape[0]):
+        if steps[k, 0] == dy and steps[k, 1] == dx:
+            return k
+    return -1
 
 
 @numba.njit(cache=True)

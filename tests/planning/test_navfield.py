@@ -127,7 +127,7 @@ def test_a_field_repaired_as_obstacles_appear_is_the_fresh_sweep_float_for_float
     res = 0.1
     cost = rng.choice([1.0, 1.0, 1.0, 2.0, 1 / 0.3], size=(ny, nx))
     target = (int(rng.integers(ny)), int(rng.integers(nx)))
-    field = Field(astar.edge_costs(cost, res), target)
+    field = Field(cost.copy(), astar.edge_costs(cost, res), target)
     iy, ix = np.indices((ny, nx))
     for _ in range(15):
         for cy, cx in rng.integers([0, 0], [ny, nx], size=(int(rng.integers(1, 4)), 2)):
@@ -136,5 +136,5 @@ def test_a_field_repaired_as_obstacles_appear_is_the_fresh_sweep_float_for_float
             disc = (iy - cy) ** 2 + (ix - cx) ** 2 <= int(rng.integers(0, 10))
             disc[target] = False
             cost[disc] = np.inf
-        field.update(astar.edge_costs(cost, res))
+        field.update(cost.copy(), astar.edge_costs(cost, res))
         np.testing.assert_array_equal(field.values, cost_to_go(cost, target, res))
