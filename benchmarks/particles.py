@@ -5,7 +5,7 @@
 1. Particle engine steps/s ÷ raw ``mujoco.rollout`` steps/s on the same belief
    model, batch (64) and threads (2), under the same wheel targets (those the engine's
    noisy closed loop applied, replayed open loop): the cost of closed-loop stepping
-   through ``mujoco.batch`` (target ≥ 0.9).
+   through ``mujoco.batch`` (target ≥ 0.9); each side the best of three runs.
 2. One MPPI refinement, 256 samples × 2 s horizon, on particle rollouts, against a raw
    ``mujoco.rollout`` of the same 256 × 2 s on the world's UGV model (the 2 ms fidelity
    model, same threads; target ≤ 0.15); each the best of three runs.
@@ -48,7 +48,7 @@ from sos_mj.sim.world import World  # noqa: E402
 
 FIG1 = paths.SCENARIOS / "fig1_blocked.xml"
 N, THREADS, PERIODS = 64, 2, 50
-REPEATS = 3  # timings of the MPPI ratio, each side's best
+REPEATS = 3  # timings of the engine and MPPI ratios, each side's best
 
 
 def engine_and_state():
@@ -158,8 +158,11 @@ def main(argv=None) -> dict:
     )
     args = parser.parse_args(argv)
     engine, qpos, qvel = engine_and_state()
-    ours, applied = particle_steps_per_second(engine, qpos, qvel)
-    raw = rollout_steps_per_second(engine, qpos, qvel, applied)
+    # best of REPEATS for both sides, as for MPPI below: 50 periods take a fifth of a
+    # second, so one run is at the mercy of whatever else the machine does
+    runs = [particle_steps_per_second(engine, qpos, qvel) for _ in range(REPEATS)]
+    ours, applied = max(runs, key=lambda run: run[0])
+    raw = max(rollout_steps_per_second(engine, qpos, qvel, applied) for _ in range(REPEATS))
     print(f"particle engine           {ours:10.0f} steps/s")
     print(f"raw mujoco.rollout        {raw:10.0f} steps/s")
     ratio = ours / raw

@@ -52,11 +52,7 @@ def assert_eq2(cells: dict) -> None:
 
 
 # measured and not yet fixed (README, "The UAV's method")
-KNOWN_FAILURES: dict[str, str] = {
-    "env20_random_s20": "seeds 0 and 7 clip a pool's corner at 12.9 s: the route ran 0.17 m "
-    "from it while the corner was unmapped, and the Euler particles' path lay 10 cm off the "
-    "UGV's after the turn (a wider water margin fixed it but put env13 up to 30 % behind)",
-}
+KNOWN_FAILURES: dict[str, str] = {}  # scenario stem -> the mechanism, as the README gives it
 
 
 def _case(path):
