@@ -53,7 +53,7 @@ from sos_mj.agents.ugv import (
 )
 from sos_mj.mapping.grid import FREE, OCCUPIED, UNKNOWN, OccupancyMap
 from sos_mj.planning import frontier
-from sos_mj.planning.astar import edge_costs
+from sos_mj.planning.astar import edge_costs, update_edge_costs
 from sos_mj.planning.grid import GridSpec
 from sos_mj.planning.navfield import Field, cost_to_go, descent_paths
 from sos_mj.planning.smoothing import segments_clear
@@ -99,6 +99,7 @@ class ParticlePolicy:
         self._stale: set[int] = set()
         self._cost_now: np.ndarray | None = None
         self._edges_now: np.ndarray | None = None
+        self._edges_of: tuple[np.ndarray, np.ndarray] | None = None  # (cost, its edge costs)
         self._near_now: np.ndarray | None = None  # nearest passable cell of each cell
         self._edge = _edge_band(spec, params.inflate)
         # one map for every cost made again: its inflated mask grows by the new cells alone
@@ -454,7 +455,13 @@ class ParticlePolicy:
         if self.frontier:
             return self._snap().edges
         if self._edges_now is None:
-            self._edges_now = edge_costs(self._cost(), self.spec.res)
+            cost, kept = self._cost(), self._edges_of
+            if kept is not None:  # only the steps round the new obstacles' cells change
+                update_edge_costs(kept[1], kept[0], cost, self.spec.res)
+                self._edges_now = kept[1]
+            else:
+                self._edges_now = edge_costs(cost, self.spec.res)
+            self._edges_of = (cost, self._edges_now)
         return self._edges_now
 
     def _target_cell(self, point: np.ndarray) -> tuple[int, int]:

@@ -72,6 +72,27 @@ def edge_costs(cost: np.ndarray, res: float) -> np.ndarray:
     return out
 
 
+def update_edge_costs(
+    edges: np.ndarray, old_cost: np.ndarray, cost: np.ndarray, res: float
+) -> None:
+    """Make ``edges`` (8, ny, nx), :func:`edge_costs` of ``old_cost``, those of ``cost``, in
+    place: only the steps out of cells next to a changed cell can differ (a step reads
+    its two cells and, on a diagonal, the two it passes between), so only those are
+    worked out again, by :func:`edge_costs` itself on a window one cell wider."""
+    changed = old_cost != cost
+    if not changed.any():
+        return
+    ny, nx = cost.shape
+    rows, cols = np.flatnonzero(changed.any(axis=1)), np.flatnonzero(changed.any(axis=0))
+    y0, y1 = max(rows[0] - 1, 0), min(rows[-1] + 2, ny)  # the cells whose steps change
+    x0, x1 = max(cols[0] - 1, 0), min(cols[-1] + 2, nx)
+    wy0, wy1, wx0, wx1 = max(y0 - 1, 0), min(y1 + 1, ny), max(x0 - 1, 0), min(x1 + 1, nx)
+    window = edge_costs(cost[wy0:wy1, wx0:wx1], res)
+    # the window's own edge reads as off the grid, which it is only where it meets the
+    # grid's: its outer ring is left out unless so
+    edges[:, y0:y1, x0:x1] = window[:, y0 - wy0 : y1 - wy0, x0 - wx0 : x1 - wx0]
+
+
 def _step_length(step: tuple[int, int], res: float) -> float:
     """m: the length of the move ``step`` (diy, dix) between cell centres."""
     return res * (SQRT2 if step[0] and step[1] else 1.0)

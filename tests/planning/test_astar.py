@@ -218,3 +218,21 @@ def test_compiled_astar_breaks_ties_as_the_reference_on_open_floor():
         assert total == ref_total
         if ref_cells is not None:
             np.testing.assert_array_equal(cells, ref_cells)
+
+
+def test_edge_costs_updated_where_cells_changed_are_edge_costs_made_afresh():
+    """Obstacles added or cleared anywhere, the grid's edges included: the steps worked
+    out again round the changed cells give the whole grid's table, value for value."""
+    from sos_mj.planning.astar import edge_costs, update_edge_costs
+
+    rng = np.random.default_rng(5)
+    for _ in range(30):
+        ny, nx = rng.integers(4, 40, size=2)
+        cost = rng.choice([1.0, 1.0, 2.0, np.inf], size=(ny, nx))
+        edges = edge_costs(cost, 0.1)
+        new = cost.copy()
+        cy, cx = int(rng.integers(ny)), int(rng.integers(nx))
+        h, w = rng.integers(1, 5, size=2)
+        new[cy : cy + h, cx : cx + w] = rng.choice([1.0, np.inf, 3.0])
+        update_edge_costs(edges, cost, new, 0.1)
+        np.testing.assert_array_equal(edges, edge_costs(new, 0.1))
