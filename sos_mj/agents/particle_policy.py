@@ -47,6 +47,7 @@ from sos_mj.agents.ugv import (
     _edge_band,
     blocks_waypoints,
     detour_past,
+    distance_to_polyline,
     drop_reach,
     is_frontier,
     steer,
@@ -141,7 +142,8 @@ class ParticlePolicy:
         if self.waypoints is None or len(self.waypoints) == 0:
             return
         reach, p, goal = drop_reach(self.params, self.spec.res), self.params, self.goal
-        left = [(i, self.waypoints[targets[i] :]) for i in np.flatnonzero(targets >= 0)]
+        near = self._may_block(centres, xy, targets, reach)
+        left = [(i, self.waypoints[targets[i] :]) for i in np.flatnonzero(near)]
         blocked = np.array(
             [i for i, ahead in left if blocks_waypoints(centres, xy[i], ahead, goal, reach, p)],
             dtype=int,
@@ -152,6 +154,32 @@ class ParticlePolicy:
             extra = detour_past(self._cost(), self.spec, xy[mine].mean(axis=0), ahead, goal, p)
             if not extra <= p.detour_slack:
                 self._dropped[mine] = True
+
+    def _may_block(
+        self, centres: np.ndarray, xy: np.ndarray, targets: np.ndarray, reach: float
+    ) -> np.ndarray:
+        """(n,) bool: the particles tracking waypoints whose path xy → waypoints[target:]
+        passes within ``reach`` (and a micrometre) of a new cell's centre (k, 2) m.
+
+        The path :func:`blocks_waypoints` tests lies on this one, so no particle left out
+        here is blocked; the test itself runs only for the rest, not for all 64.
+        """
+        near = np.zeros(len(xy), dtype=bool)
+        slack = reach + 1e-6
+        for key in np.unique(targets[targets >= 0]):
+            mine = np.flatnonzero(targets == key)
+            tail = self.waypoints[key:]
+            if (distance_to_polyline(centres, tail) < slack).any():
+                near[mine] = True
+                continue
+            a, d = xy[mine], tail[0] - xy[mine]  # each particle's leg into waypoint key
+            rel = centres[None, :, :] - a[:, None, :]  # (p, k, 2)
+            u = (rel * d[:, None, :]).sum(axis=-1) / np.maximum((d * d).sum(axis=-1), 1e-12)[
+                :, None
+            ]
+            foot = a[:, None, :] + np.clip(u, 0.0, 1.0)[..., None] * d[:, None, :]
+            near[mine] = (np.linalg.norm(centres[None] - foot, axis=-1) < slack).any(axis=1)
+        return near
 
     def see(self, seen: np.ndarray) -> bool:
         """Add cells (ny, nx) bool the particles' beams swept; True if any was unknown."""

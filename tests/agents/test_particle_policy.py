@@ -172,3 +172,28 @@ def test_route_particles_ignore_the_known_layer():
     assert not policy.frontier
     v, _ = policy(np.array([[-4.0, 0.0, 0.0]]))  # unknown floor ahead: straight on
     assert v[0] > 0.4
+
+
+@pytest.mark.parametrize("drop_rule", ["ahead", "path"])
+def test_the_particles_left_out_of_the_drop_test_are_never_blocked(drop_rule):
+    """The cheap look over every particle at once leaves out only particles whose path no
+    new cell comes near: blocks_waypoints says none of them is blocked, and it still
+    leaves most of them out when the cells are off to one side."""
+    from sos_mj.agents.ugv import blocks_waypoints, drop_reach
+
+    params = UgvParams(detour_slack=0.0, drop_rule=drop_rule)
+    policy, _ = policy_with_waypoints(params)
+    reach = drop_reach(params, SPEC.res)
+    rng = np.random.default_rng(2)
+    left_out = 0
+    for _ in range(200):
+        xy = rng.uniform(-4.0, 4.0, size=(16, 2))
+        targets = rng.integers(-1, 3, size=16)
+        centres = rng.uniform(-4.0, 4.0, size=(int(rng.integers(1, 6)), 2))
+        near = policy._may_block(centres, xy, targets, reach)
+        assert not near[targets < 0].any()
+        for i in np.flatnonzero((targets >= 0) & ~near):
+            ahead = policy.waypoints[targets[i] :]
+            assert not blocks_waypoints(centres, xy[i], ahead, GOAL, reach, params)
+            left_out += 1
+    assert left_out > 1000
