@@ -50,6 +50,7 @@ from sos_mj.agents.ugv import (
     distance_to_polyline,
     drop_reach,
     is_frontier,
+    segment_distances,
     steer,
 )
 from sos_mj.mapping.grid import FREE, OCCUPIED, UNKNOWN, OccupancyMap
@@ -172,13 +173,8 @@ class ParticlePolicy:
             if (distance_to_polyline(centres, tail) < slack).any():
                 near[mine] = True
                 continue
-            a, d = xy[mine], tail[0] - xy[mine]  # each particle's leg into waypoint key
-            rel = centres[None, :, :] - a[:, None, :]  # (p, k, 2)
-            u = (rel * d[:, None, :]).sum(axis=-1) / np.maximum((d * d).sum(axis=-1), 1e-12)[
-                :, None
-            ]
-            foot = a[:, None, :] + np.clip(u, 0.0, 1.0)[..., None] * d[:, None, :]
-            near[mine] = (np.linalg.norm(centres[None] - foot, axis=-1) < slack).any(axis=1)
+            legs = segment_distances(centres, xy[mine], np.broadcast_to(tail[0], xy[mine].shape))
+            near[mine] = (legs < slack).any(axis=0)  # each particle's leg into waypoint key
         return near
 
     def see(self, seen: np.ndarray) -> bool:

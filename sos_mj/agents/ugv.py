@@ -590,9 +590,13 @@ def distance_to_polyline(points: np.ndarray, polyline: np.ndarray) -> np.ndarray
     """Distance (n,) m from each point (n, 2) to the polyline (k, 2)."""
     if len(polyline) == 1:
         return np.linalg.norm(points - polyline[0], axis=1)
-    a, b = polyline[:-1], polyline[1:]
+    return segment_distances(points, polyline[:-1], polyline[1:]).min(axis=1)
+
+
+def segment_distances(points: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distance (n, k) m from each point (n, 2) to each segment a[j] → b[j] (k, 2)."""
     d = b - a
     rel = points[:, None, :] - a[None, :, :]
     u = np.clip(np.einsum("nkj,kj->nk", rel, d) / np.maximum((d**2).sum(axis=1), 1e-12), 0.0, 1.0)
     nearest = a[None] + u[..., None] * d[None]
-    return np.linalg.norm(points[:, None, :] - nearest, axis=-1).min(axis=1)
+    return np.linalg.norm(points[:, None, :] - nearest, axis=-1)

@@ -28,7 +28,7 @@ import logging
 import numpy as np
 from scipy import ndimage
 
-from sos_mj.planning.grid import GridSpec
+from sos_mj.planning.grid import GridSpec, padded_window
 
 log = logging.getLogger(__name__)
 
@@ -237,23 +237,24 @@ class OccupancyMap:
         """``_inflate(layer, radius)``, remembered; when ``layer`` only gained cells since
         the last call, the last mask grown by the new cells' discs alone (the same cells:
         a cell is in the mask when some layer cell's centre lies within ``radius``)."""
-        kept = self._derived.get(key)
-        if kept is not None and not (kept[0] & ~layer).any():
-            added = layer & ~kept[0]
-            if not added.any():
-                return kept[1]
-            out = kept[1] | _inflate_added(added, radius, self.spec.res)
-            out.flags.writeable = False
-            self._derived[key] = (layer.copy(), out)
-            return out
-        return self._remembered(key, layer, lambda mask: _inflate(mask, radius, self.spec.res))
+        res = self.spec.res
+        return self._remembered(
+            key,
+            layer,
+            lambda mask: _inflate(mask, radius, res),
+            grow=lambda added: _inflate_added(added, radius, res),
+        )
 
-    def _remembered(self, key: tuple[str, float], layer: np.ndarray, make) -> np.ndarray:
-        """``make(layer)``, made again only when ``layer`` differs from the last one's."""
+    def _remembered(self, key: tuple[str, float], layer: np.ndarray, make, grow=None) -> np.ndarray:
+        """``make(layer)``, made again only when ``layer`` differs from the last one's; with
+        ``grow``, when ``layer`` only gained cells, the last result or ``grow(added)``."""
         kept = self._derived.get(key)
         if kept is not None and np.array_equal(kept[0], layer):
             return kept[1]
-        out = make(layer)
+        if kept is not None and grow is not None and not (kept[0] & ~layer).any():
+            out = kept[1] | grow(layer & ~kept[0])
+        else:
+            out = make(layer)
         out.flags.writeable = False
         self._derived[key] = (layer.copy(), out)
         return out
@@ -369,12 +370,9 @@ def _inflate(mask: np.ndarray, radius: float, res: float) -> np.ndarray:
 def _inflate_added(added: np.ndarray, radius: float, res: float) -> np.ndarray:
     """:func:`_inflate` of ``added`` (ny, nx) bool, worked out over the cells within
     ``radius`` of its bounding box only (a few new cells on a 60 × 40 m map)."""
-    pad = int(np.ceil(radius / res)) + 1
-    rows, cols = np.flatnonzero(added.any(axis=1)), np.flatnonzero(added.any(axis=0))
-    y0, y1 = max(rows[0] - pad, 0), min(rows[-1] + pad + 1, added.shape[0])
-    x0, x1 = max(cols[0] - pad, 0), min(cols[-1] + pad + 1, added.shape[1])
+    window = padded_window(added, int(np.ceil(radius / res)) + 1)
     out = np.zeros_like(added)
-    out[y0:y1, x0:x1] = _inflate(added[y0:y1, x0:x1], radius, res)
+    out[window] = _inflate(added[window], radius, res)
     return out
 
 

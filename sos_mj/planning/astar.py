@@ -19,14 +19,14 @@ import math
 import numba
 import numpy as np
 
-from sos_mj.planning.grid import GridSpec
+from sos_mj.planning.grid import GridSpec, padded_window
 
 logger = logging.getLogger(__name__)
 
 SQRT2 = float(np.sqrt(2.0))
 # (diy, dix) of the 8 neighbours; the first four are the orthogonal ones.
 NEIGHBOUR_STEPS = ((0, 1), (1, 0), (0, -1), (-1, 0), (1, 1), (1, -1), (-1, 1), (-1, -1))
-_STEPS_NB = np.array(NEIGHBOUR_STEPS, dtype=np.int64)  # the same, as the compiled search reads it
+STEPS = np.array(NEIGHBOUR_STEPS, dtype=np.int64)  # the same (8, 2), as compiled code reads it
 
 
 @dataclasses.dataclass(frozen=True)
@@ -82,15 +82,14 @@ def update_edge_costs(
     changed = old_cost != cost
     if not changed.any():
         return
-    ny, nx = cost.shape
-    rows, cols = np.flatnonzero(changed.any(axis=1)), np.flatnonzero(changed.any(axis=0))
-    y0, y1 = max(rows[0] - 1, 0), min(rows[-1] + 2, ny)  # the cells whose steps change
-    x0, x1 = max(cols[0] - 1, 0), min(cols[-1] + 2, nx)
-    wy0, wy1, wx0, wx1 = max(y0 - 1, 0), min(y1 + 1, ny), max(x0 - 1, 0), min(x1 + 1, nx)
-    window = edge_costs(cost[wy0:wy1, wx0:wx1], res)
+    ys, xs = padded_window(changed, 1)  # the cells whose steps change
+    wys, wxs = padded_window(changed, 2)  # and every cell those steps read
+    window = edge_costs(cost[wys, wxs], res)
     # the window's own edge reads as off the grid, which it is only where it meets the
     # grid's: its outer ring is left out unless so
-    edges[:, y0:y1, x0:x1] = window[:, y0 - wy0 : y1 - wy0, x0 - wx0 : x1 - wx0]
+    inner = (slice(ys.start - wys.start, ys.stop - wys.start),
+             slice(xs.start - wxs.start, xs.stop - wxs.start))  # fmt: skip
+    edges[:, ys, xs] = window[:, inner[0], inner[1]]
 
 
 def _step_length(step: tuple[int, int], res: float) -> float:
@@ -135,9 +134,7 @@ def astar(
     c_min = float(finite.min()) if finite.size else 0.0
     half_steps = np.array([_step_length(d, res) * 0.5 for d in NEIGHBOUR_STEPS])
     start_i, goal_i = start[0] * nx + start[1], goal[0] * nx + goal[1]
-    parent, g = _search(
-        np.ascontiguousarray(cost), c_min * res, half_steps, _STEPS_NB, start_i, goal_i
-    )
+    parent, g = _search(np.ascontiguousarray(cost), c_min * res, half_steps, STEPS, start_i, goal_i)
     if not np.isfinite(g):
         return None, np.inf
     chain = [goal_i]

@@ -61,3 +61,14 @@ class GridSpec:
         x0, y0 = self.origin
         ny, nx = self.shape
         return x0, x0 + nx * self.res, y0, y0 + ny * self.res
+
+
+def padded_window(mask: np.ndarray, pad: int) -> tuple[slice, slice]:
+    """(rows, cols) slices of the bounding box of ``mask`` (ny, nx) bool's True cells,
+    grown by ``pad`` cells and clipped to the grid; ``mask`` must hold a True cell."""
+    rows, cols = np.flatnonzero(mask.any(axis=1)), np.flatnonzero(mask.any(axis=0))
+    ny, nx = mask.shape
+    return (
+        slice(max(rows[0] - pad, 0), min(rows[-1] + pad + 1, ny)),
+        slice(max(cols[0] - pad, 0), min(cols[-1] + pad + 1, nx)),
+    )

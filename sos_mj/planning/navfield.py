@@ -16,11 +16,9 @@ import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 
-from sos_mj.planning.astar import NEIGHBOUR_STEPS, edge_costs
+from sos_mj.planning.astar import STEPS, edge_costs
 from sos_mj.planning.grid import GridSpec
 
-_STEPS = np.array(NEIGHBOUR_STEPS)  # (8, 2) [diy, dix]
-_STEPS_NB = _STEPS.astype(np.int64)  # the same, as the compiled descent reads it
 TIE_BREAK = 1e-7  # cost units; far below any real cost difference (0.1 m × 4e-6)
 
 
@@ -39,7 +37,7 @@ def cost_to_go(
     if not np.isfinite(cost[target]):
         return np.full((ny, nx), np.inf)
     edges = np.ascontiguousarray(edge_costs(cost, res) if edges is None else edges)  # (8, ny, nx)
-    return _dijkstra(edges, int(target[0]), int(target[1]), _STEPS_NB)[0]
+    return _dijkstra(edges, int(target[0]), int(target[1]), STEPS)[0]
 
 
 class Field:
@@ -57,7 +55,7 @@ class Field:
     def __init__(self, cost: np.ndarray, edges: np.ndarray, target: tuple[int, int]):
         self.target = (int(target[0]), int(target[1]))
         self._cost = cost
-        self.values, self._parent = _dijkstra(np.ascontiguousarray(edges), *self.target, _STEPS_NB)
+        self.values, self._parent = _dijkstra(np.ascontiguousarray(edges), *self.target, STEPS)
 
     def update(self, cost: np.ndarray, edges: np.ndarray) -> None:
         """Take the map's new cost (ny, nx), no cell cheaper than before, and its edge
@@ -65,17 +63,17 @@ class Field:
         changed = np.flatnonzero(cost != self._cost)
         self._cost = cost
         if len(changed):
-            _repair(np.ascontiguousarray(edges), self.values, self._parent, changed, _STEPS_NB)
+            _repair(np.ascontiguousarray(edges), self.values, self._parent, changed, STEPS)
 
 
 def cost_to_go_reference(cost: np.ndarray, target: tuple[int, int], res: float) -> np.ndarray:
     """:func:`cost_to_go` through ``scipy.sparse.csgraph.dijkstra`` (the reference)."""
     ny, nx = cost.shape
     edges = edge_costs(cost, res)  # (8, ny, nx)
-    src = np.broadcast_to(np.arange(ny * nx).reshape(ny, nx), (len(_STEPS), ny, nx))
+    src = np.broadcast_to(np.arange(ny * nx).reshape(ny, nx), (len(STEPS), ny, nx))
     iy, ix = np.indices((ny, nx))
-    dst_y = iy[None] + _STEPS[:, 0, None, None]
-    dst_x = ix[None] + _STEPS[:, 1, None, None]
+    dst_y = iy[None] + STEPS[:, 0, None, None]
+    dst_x = ix[None] + STEPS[:, 1, None, None]
     keep = np.isfinite(edges)
     graph = csr_matrix(
         (edges[keep], (src[keep], (dst_y * nx + dst_x)[keep])), shape=(ny * nx, ny * nx)
@@ -323,7 +321,7 @@ def descent_paths_reference(
     rows = np.arange(len(cells))
     visited = [cells]
     for _ in range(steps):
-        around = cells[:, None, :] + _STEPS[None]  # (n, 8, 2)
+        around = cells[:, None, :] + STEPS[None]  # (n, 8, 2)
         ahead = padded[around[..., 0] + 1, around[..., 1] + 1]
         values = ahead + steps_cost[:, cells[:, 0], cells[:, 1]].T
         if toward is not None:
@@ -349,7 +347,7 @@ def _descend(field, steps_cost, cells, xy, line, use_line, ox, oy, res, steps): 
         for k in range(steps):
             best, best_value, best_ahead = 0, np.inf, np.inf
             for d in range(8):
-                y, x = cy + _STEPS_NB[d, 0], cx + _STEPS_NB[d, 1]
+                y, x = cy + STEPS[d, 0], cx + STEPS[d, 1]
                 ahead = field[y, x] if 0 <= y < ny and 0 <= x < nx else np.inf
                 value = ahead + steps_cost[d, cy, cx]
                 if use_line:
@@ -360,6 +358,6 @@ def _descend(field, steps_cost, cells, xy, line, use_line, ox, oy, res, steps): 
                 if d == 0 or value < best_value:
                     best, best_value, best_ahead = d, value, ahead
             if best_ahead < field[cy, cx]:
-                cy, cx = cy + _STEPS_NB[best, 0], cx + _STEPS_NB[best, 1]
+                cy, cx = cy + STEPS[best, 0], cx + STEPS[best, 1]
             visited[i, k + 1, 0], visited[i, k + 1, 1] = cy, cx
     return visited
