@@ -13,6 +13,14 @@ built from the UAV's map, never the ground truth:
 - water is left out: the UGV cannot sense it, and the UAV checks particle
   positions against its own hazard map instead.
 
+A particle that drove where an obstacle is mapped later stands inside the
+raised heightfield: the contact would fling it out at metres per second (seen
+on b16_challenge_relief with the paper's advance to R_a: 29 of 64 particles,
+one off the arena and reset by MuJoCo's unstable-acceleration check). The real
+UGV would have stopped at that obstacle, so such a particle *stalls*: it keeps
+its pose and is no longer stepped until the next reseed. A simulation that MuJoCo
+resets all the same raises :class:`SimulationDiverged`.
+
 All particles step together in a :class:`mujoco.batch.Batch` (C++ threads, GIL
 released), each on its own model copy (``set_models``), which also carries its
 drawn friction and mass when model uncertainty is on. The closed-loop
@@ -124,13 +132,13 @@ class ParticleEngine:
         # persistent: each particle keeps its own MjData between control periods instead of
         # reloading its state into a shared one each call; the same steps, bit for bit
         # (tests/sim/test_particles.py), at about 1.5x the speed for 5 substeps a call
-        self.batch = mjbatch.Batch(
-            self.model, params.n_particles, params.nthread, persistent=True
-        )
+        self.batch = mjbatch.Batch(self.model, params.n_particles, params.nthread, persistent=True)
         self.batch.set_models(self._models)
         self._qpos, self._qvel = self.batch.bind("qpos"), self.batch.bind("qvel")
-        self._ctrl = self.batch.bind("ctrl")
+        self._ctrl, self._time = self.batch.bind("ctrl"), self.batch.bind("time")
         self._command = np.zeros((params.n_particles, 2))
+        self._occupied = np.zeros(grid.shape, dtype=bool)
+        self.stalled = np.zeros(params.n_particles, dtype=bool)  # inside a mapped obstacle
         self.time = 0.0  # s, t_p of eq. 9, since the last reseed
 
     @property
@@ -141,6 +149,9 @@ class ParticleEngine:
 
     def set_belief(self, occupied: np.ndarray, ct: np.ndarray) -> None:
         """Mapped obstacles (ny, nx) bool and terrain C_t (ny, nx) of the UAV's map."""
+        occupied = np.asarray(occupied, dtype=bool)
+        self._stall_inside(occupied & ~self._occupied)
+        self._occupied = occupied.copy()
         heights = _vertex_heights(occupied).ravel()
         if not np.array_equal(heights, self._models[0].hfield_data[self._hfield_slice()]):
             for model in self._models:
@@ -148,6 +159,25 @@ class ParticleEngine:
         self._ct_map = np.asarray(ct, dtype=float).copy()
         self._ct_of[:] = np.nan  # force the terrain contact to be written again
         self._apply_terrain()
+
+    def _stall_inside(self, raised: np.ndarray) -> None:
+        """Stall the particles whose footprint the newly raised cells (ny, nx) reach into.
+
+        A raised cell's block slopes down within half a cell of its outline, so a
+        particle is inside when a raised cell's centre lies within its circumscribed
+        radius plus one cell.
+        """
+        if not raised.any():
+            return
+        reach = int(np.ceil((rosbot.RADIUS + self.grid.res) / self.grid.res))
+        i, j = np.mgrid[-reach : reach + 1, -reach : reach + 1]
+        disc = (i * i + j * j) <= reach * reach
+        near = ndimage.binary_dilation(raised, structure=disc)
+        inside = near[tuple(self._cells(self.positions()).T)] & ~self.stalled
+        if inside.any():
+            log.debug("particles %s stall inside newly mapped obstacles", np.flatnonzero(inside))
+            self.stalled |= inside
+            self._qvel[inside] = 0.0
 
     def _hfield_slice(self) -> slice:
         start = int(self._hfield.adr[0])
@@ -189,6 +219,7 @@ class ParticleEngine:
         self._ctrl[:] = rosbot.wheel_targets(*self._command.T)
         self.batch.forward()
         self.time = 0.0
+        self.stalled[:] = False
         self._ct_of[:] = np.nan
         self._apply_terrain()
 
@@ -211,10 +242,15 @@ class ParticleEngine:
         v, omega = rosbot.limit_command(v, omega, *self._command.T, p.control_period)
         self._command = np.column_stack([v, omega])
         self._ctrl[:] = rosbot.wheel_targets(v, omega)
-        self.batch.step(nstep=self._substeps)
+        moving = None if not self.stalled.any() else np.flatnonzero(~self.stalled)
+        started = self._time.copy()
+        if moving is None or len(moving):
+            self.batch.step(ids=moving, nstep=self._substeps)
         self.time += p.control_period
-        if not np.isfinite(self._qpos).all():
-            bad = np.flatnonzero(~np.isfinite(self._qpos).all(axis=1))
+        # MuJoCo resets a simulation whose accelerations blow up (its clock restarts at 0)
+        reset = ~self.stalled & (self._time < started + 0.5 * p.control_period)
+        bad = np.flatnonzero(reset | ~np.isfinite(self._qpos).all(axis=1))
+        if len(bad):
             raise SimulationDiverged(
                 f"virtual particles {bad[:5].tolist()} diverged at t_p = {self.time:.2f} s"
             )
