@@ -169,6 +169,12 @@ class UavParams:
     # route through its particles alone ("particles"), and a route planned before a pool's
     # corner was mapped can pass it closer than the UGV keeps to its own path
     water_on_route: str = "meet"
+    # an unknown cell costs at least the worst known 1/C_t within unknown_terrain_reach m
+    # ("nearby": mud goes on past its mapped edge, as under a wall's camera shadow); the
+    # paper plans through every unknown cell as plain floor ("floor"), and on b16_dead_end a
+    # route ran along an unseen strip between a wall and mapped mud, through that mud
+    unknown_terrain: str = "nearby"
+    unknown_terrain_reach: float = 0.5  # m
 
     def __post_init__(self) -> None:
         _choose("delta_x_to", self.delta_x_to, ("goal", "front"))
@@ -181,6 +187,7 @@ class UavParams:
         _choose("hazard_check", self.hazard_check, ("body", "point"))
         _choose("predicted_path", self.predicted_path, ("branch", "mean"))
         _choose("water_on_route", self.water_on_route, ("meet", "particles"))
+        _choose("unknown_terrain", self.unknown_terrain, ("nearby", "floor"))
 
     @property
     def path_check_limits(self) -> tuple[float, float]:
@@ -277,6 +284,8 @@ class UavMap:
         self.goal = brief.goal
         self.inflate = brief.ugv.inflate + params.clearance
         self.terrain_reach = brief.ugv.terrain_reach if params.terrain_cost == "reach" else 0.0
+        nearby = params.unknown_terrain == "nearby"
+        self.unknown_terrain_reach = params.unknown_terrain_reach if nearby else None
         # The arena's bounds are part of the mission, known to both robots: its walls stand
         # on them, so a route keeps its inflation from them even where the UAV has not yet
         # seen a wall (the grid's margin beyond the bounds is unknown, not free).
@@ -292,6 +301,7 @@ class UavMap:
             unknown_cost=unknown_cost,
             water_inflate=self.inflate,
             terrain_reach=self.terrain_reach,
+            unknown_terrain_reach=self.unknown_terrain_reach,
         )
         cost[self._off_arena] = np.inf
         return cost

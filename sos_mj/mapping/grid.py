@@ -266,6 +266,7 @@ class OccupancyMap:
         water_impassable: bool = True,
         water_inflate: float = 0.0,
         terrain_reach: float = 0.0,
+        unknown_terrain_reach: float | None = None,
     ) -> np.ndarray:
         """Cost per metre travelled (ny, nx) float, in metres of plain floor per metre.
 
@@ -276,18 +277,25 @@ class OccupancyMap:
         optimistically through the unknown); inf on obstacles grown by
         ``inflate`` m and, if ``water_impassable``, on water grown by
         ``water_inflate`` m. Travel time over a cell is its cost times the
-        distance over the UGV's top speed.
+        distance over the UGV's top speed. With ``unknown_terrain_reach`` an
+        unknown cell costs at least the worst known 1/C_t within that many m:
+        ground next to mapped mud is likely the same mud.
         """
-        terrain = self._remembered(
-            ("terrain", terrain_reach),
-            self.ct,
-            lambda ct: _worst_within(1.0 / ct, terrain_reach, self.spec.res),
-        )
-        cost = np.where(self.occupancy == UNKNOWN, unknown_cost, terrain)
+        terrain = self._terrain_within(terrain_reach)
+        unknown = unknown_cost
+        if unknown_terrain_reach is not None:
+            unknown = np.maximum(unknown_cost, self._terrain_within(unknown_terrain_reach))
+        cost = np.where(self.occupancy == UNKNOWN, unknown, terrain)
         cost[self.obstacle_mask(inflate)] = np.inf
         if water_impassable:
             cost[self.hazard_mask(water_inflate)] = np.inf
         return cost
+
+    def _terrain_within(self, reach: float) -> np.ndarray:
+        """(ny, nx): each cell's worst 1/C_t within ``reach`` m (unknown cells count 1)."""
+        return self._remembered(
+            ("terrain", reach), self.ct, lambda ct: _worst_within(1.0 / ct, reach, self.spec.res)
+        )
 
     def frontier_cells(self) -> np.ndarray:
         """FREE cells with an UNKNOWN 4-neighbour, (k, 2) int ``[iy, ix]`` in row-major order."""

@@ -214,6 +214,15 @@ SWITCHES: tuple[Switch, ...] = (
         lambda m: m.with_uav(water_on_route="particles"),
     ),
     Switch(
+        "unknown_terrain",
+        "the UAV plans through every unknown cell as plain floor",
+        "an unknown cell costs at least the worst mapped 1/C_t within 0.5 m",
+        "mud goes on past its mapped edge: on b16_dead_end the camera could not see the strip "
+        "between a wall and the mud beyond it, and the route handed over ran along that "
+        "strip, through the mud, instead of round the clear side",
+        lambda m: m.with_uav(unknown_terrain="floor"),
+    ),
+    Switch(
         "ideal_plan",
         "T*_f: one A* plan on the full map",
         "four plans (two clearances, two terrain reaches), each rehearsed, the fastest dry one",
