@@ -212,11 +212,15 @@ class ParticleEngine:
 
     def reseed(self, qpos: np.ndarray, qvel: np.ndarray, command: np.ndarray) -> None:
         """Put every particle at the UGV's state (its 11 qpos, 10 qvel, (v, ω) command)."""
+        p = self.params
         self.batch.reset(stage=mujoco.mjtStage.mjSTAGE_NONE)
         self._qpos[:] = qpos
         self._qvel[:] = qvel
         self._command[:] = command
         self._ctrl[:] = rosbot.wheel_targets(*self._command.T)
+        # the simulations' clocks start one period in: MuJoCo's reset puts a clock back
+        # to 0, so a period after it the clock lags even in the first period (advance)
+        self._time[:] = p.control_period
         self.batch.forward()
         self.time = 0.0
         self.stalled[:] = False
@@ -247,8 +251,8 @@ class ParticleEngine:
         if moving is None or len(moving):
             self.batch.step(ids=moving, nstep=self._substeps)
         self.time += p.control_period
-        # MuJoCo resets a simulation whose accelerations blow up (its clock restarts at 0)
-        reset = ~self.stalled & (self._time < started + 0.5 * p.control_period)
+        # a simulation MuJoCo reset (its state blew up) lags the others' clock
+        reset = ~self.stalled & (self._time < started + p.control_period - 0.5 * p.timestep)
         bad = np.flatnonzero(reset | ~np.isfinite(self._qpos).all(axis=1))
         if len(bad):
             raise SimulationDiverged(

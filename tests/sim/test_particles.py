@@ -9,7 +9,7 @@ from sos_mj.mapping.truth import grid_spec_for, rasterise
 from sos_mj.scenario.load import load_scenario
 from sos_mj.sim import paths
 from sos_mj.sim.particles import ParticleEngine, ParticleParams
-from sos_mj.sim.world import World
+from sos_mj.sim.world import SimulationDiverged, World
 
 OPEN_FIELD = """
 <geom name="floor" type="plane" size="8 8 0.1"/>
@@ -77,6 +77,63 @@ def test_mapped_obstacles_rise_from_the_heightfield_and_stop_particles():
     for _ in range(200):  # 20 s straight at the pocket's back wall (x = 1.4)
         engine.advance(lambda p: (np.full(len(p), 0.5), np.zeros(len(p))))
     assert np.all(engine.positions()[:, 0] < 1.4 - 0.09)
+
+
+def _drive(engine, periods):
+    for _ in range(periods):
+        engine.advance(lambda p: (np.full(len(p), 0.5), np.zeros(len(p))))
+
+
+def _block_at(spec, xy, half):
+    """Occupied cells (ny, nx) of a square of half side ``half`` m centred on ``xy``."""
+    centres = spec.cell_to_world(np.argwhere(np.ones(spec.shape, dtype=bool)))
+    inside = np.all(np.abs(centres - np.asarray(xy)) <= half, axis=1)
+    return inside.reshape(spec.shape)
+
+
+def test_a_particle_under_a_newly_mapped_obstacle_stalls_instead_of_being_flung(field):
+    """An obstacle mapped where particles already drove: they stop, none is thrown out."""
+    engine = engine_for(field, n_particles=8)
+    world = World(field, with_uav=False)
+    engine.reseed(*world.ugv_state(), world.command)
+    _drive(engine, 20)  # 2 s east at 0.5 m/s
+    spec = grid_spec_for(field.info)
+    here = engine.positions().mean(axis=0)
+    ahead = here + [3.0, 0.0]
+    occupied = _block_at(spec, here, 0.3) | _block_at(spec, ahead, 0.3)
+    engine.set_belief(occupied, np.ones(spec.shape))
+    assert engine.stalled.all()
+    stalled_at = engine.positions()
+    _drive(engine, 10)
+    np.testing.assert_array_equal(engine.positions(), stalled_at)
+    assert np.all(engine._qpos[:, 2] < 0.2)  # still on the ground
+
+
+def test_an_obstacle_mapped_away_from_the_particles_stalls_none(field):
+    engine = engine_for(field, n_particles=8)
+    world = World(field, with_uav=False)
+    engine.reseed(*world.ugv_state(), world.command)
+    _drive(engine, 5)
+    spec = grid_spec_for(field.info)
+    # a wall 0.4 m ahead: its nearest cell centre lies beyond the footprint plus a cell
+    ahead = engine.positions().mean(axis=0) + [0.4 + 0.3, 0.0]
+    engine.set_belief(_block_at(spec, ahead, 0.3), np.ones(spec.shape))
+    assert not engine.stalled.any()
+    before = engine.positions()
+    _drive(engine, 2)
+    assert np.all(engine.positions()[:, 0] > before[:, 0])  # they drive on
+    engine.reseed(*world.ugv_state(), world.command)
+    assert not engine.stalled.any()
+
+
+def test_a_particle_mujoco_resets_raises_simulation_diverged(field):
+    """MuJoCo resets a simulation whose accelerations blow up; the engine must not go on."""
+    engine = engine_for(field, n_particles=4)
+    world = World(field, with_uav=False)
+    engine.reseed(*world.ugv_state(), world.command)
+    engine._qvel[2, :3] = 1e12  # absurd speed: the unstable-acceleration check fires
+    with pytest.raises(SimulationDiverged, match=r"virtual particles \[2\]"):
+        _drive(engine, 1)
 
 
 def test_particles_on_mapped_mud_slow_to_its_ct(tmp_path):
