@@ -279,3 +279,21 @@ def test_terrain_reach_charges_each_cell_the_worst_ct_within_reach():
     assert near.max() <= 2 + 1e-9 and (reach == 2.0).sum() == 13  # the cells of a radius-2 disc
     assert reach[4, 7] == 1.0 and reach[2, 2] == 1.0  # 3 and 2√2 cells away
     assert np.array_equal(m.cost_map(terrain_reach=0.05), plain)  # under a cell: no reach
+
+
+def test_unknown_cells_next_to_mapped_mud_cost_that_mud_and_known_ground_its_own():
+    """Mud goes on past its mapped edge: the unknown beside it is priced as that mud."""
+    spec = GridSpec(origin=(0.0, 0.0), res=RES, shape=(9, 12))
+    m = OccupancyMap(spec)
+    known = np.argwhere(np.ones((9, 6), bool))  # columns 0-5 mapped, 6-11 unknown
+    m.integrate_classes(known, [Terrain.FREE] * len(known))
+    m.integrate_classes(np.array([[4, 5]]), [Terrain.MUD], ct=[0.4])
+    reach = 3 * RES
+    cost = m.cost_map(unknown_cost=1.0, unknown_terrain_reach=reach)
+    assert cost[4, 8] == pytest.approx(1 / 0.4)  # unknown, 3 cells from the mud
+    assert cost[4, 9] == 1.0 and cost[0, 11] == 1.0  # unknown, farther off
+    assert cost[4, 4] == 1.0  # known floor keeps its own cost (no terrain_reach here)
+    assert cost[4, 5] == pytest.approx(1 / 0.4)
+    assert m.cost_map(unknown_cost=3.0, unknown_terrain_reach=reach)[4, 7] == 3.0  # never cheaper
+    assert np.array_equal(m.cost_map(unknown_cost=1.0), m.cost_map(unknown_terrain_reach=None))
+    assert m.cost_map()[4, 8] == 1.0  # without the reach the unknown is plain floor
