@@ -93,6 +93,8 @@ class Phase(enum.Enum):
 
 HAZARD_PHASES = (Phase.EXPLORE, Phase.CHECK_ROUTE)
 MEETING_PHASES = (Phase.RENDEZVOUS, Phase.RESEND)
+# m: the UAV counts as over a search point this close, and searches back in steps this long
+SEARCH_STEP = 0.5
 
 
 class Fork(enum.Enum):
@@ -370,6 +372,7 @@ class UavAgent:
         self._last_replay = -np.inf
         self._checked = 0  # particle periods already checked for water
         self._water_seen = np.zeros(self.spec.shape, dtype=bool)  # water cells already weighed
+        self._lag = 0.0  # m the UAV has searched back along V_g for a UGV not where predicted
         self._handover: _Handover | None = None  # the check before a meeting (CHECK_HANDOVER)
         self._refined: np.ndarray | None = None  # waypoints to send again (RESEND)
         self._reseed(first_report, None)
@@ -706,6 +709,7 @@ class UavAgent:
             return
         self._enter(Phase.RENDEZVOUS, h.why)
         self._handover = None
+        self._lag = 0.0
 
     def _can_wait(self, meet_at: np.ndarray | None) -> bool:
         """At a fork: whether the UAV could still reach x_c before the UGV is predicted there."""
@@ -726,13 +730,25 @@ class UavAgent:
         if seen is not None:
             self.body.fly(seen)  # the UGV is in the camera's footprint: track it by sight
             return
-        self.body.fly(self._predicted_now())
+        target = self._predicted_now(behind=self._lag)
+        if np.linalg.norm(target - self._xy()) < SEARCH_STEP:
+            # arrived and the UGV is not in sight: it is behind its prediction (slower in
+            # mud than the particles were); search back along V_g towards the last meeting
+            self._lag += SEARCH_STEP
+            target = self._predicted_now(behind=self._lag)
+        self.body.fly(target)
 
-    def _predicted_now(self) -> np.ndarray:
-        """V_g at the current time (its last point if the prediction ends sooner), (2,) m."""
+    def _predicted_now(self, behind: float = 0.0) -> np.ndarray:
+        """V_g at the current time (its last point if the prediction ends sooner), (2,) m;
+        ``behind``: that many m back along V_g from there (at most to its start)."""
         traj_xy, traj_t = self.predictor.trajectory()
         k = int(np.clip(np.searchsorted(traj_t, self.time), 0, len(traj_xy) - 1))
-        return traj_xy[k]
+        if behind <= 0.0 or k == 0:
+            return traj_xy[k]
+        arc = np.concatenate(
+            [[0.0], np.cumsum(np.linalg.norm(np.diff(traj_xy[: k + 1], axis=0), axis=1))]
+        )
+        return traj_xy[int(np.searchsorted(arc, arc[-1] - behind))]
 
     def _meet(self, report: StateReport) -> None:
         """Within r_c: plan from the pose the UGV believes, refine, send, restart the particles."""

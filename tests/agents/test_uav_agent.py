@@ -92,7 +92,7 @@ def advanced_to(particle_advance: str) -> float:
 
 
 def test_particles_advance_only_over_seen_ground_unless_the_papers_rule_is_chosen():
-    """"seen": stop while the next half metre is unmapped; "range" (paper): on to R_a."""
+    """ "seen": stop while the next half metre is unmapped; "range" (paper): on to R_a."""
     assert advanced_to("seen") < -1.0 - 0.5 + 1e-9
     assert advanced_to("range") > -1.5 + 0.3  # periods_per_cycle periods, R_a not reached
 
@@ -115,7 +115,7 @@ def turn_off_asks(parts_at: float, reroute_trigger: str = "parting") -> list:
 def test_a_reroute_meeting_is_asked_before_the_ugv_passes_the_turn_off():
     """x_r within δ_t of where X* leaves X̂: meet now, ahead of the turn-off, not at Δ_X's
     peak (env06: met in the deep mud past the turn-off onto the firm band)."""
-    (why, meet_at), = turn_off_asks(1.5)
+    ((why, meet_at),) = turn_off_asks(1.5)
     assert why == "event trigger (turn-off)"
     assert np.linalg.norm(meet_at - [-1.5, 0.0]) < 2.0 and meet_at[1] > 0.5 - 0.05
     assert turn_off_asks(2.5) == []  # the turn-off is more than δ_t ahead: wait
@@ -219,3 +219,56 @@ def test_water_behind_the_ugv_calls_no_meeting():
     uav.map.water[:] = (np.abs(centres[..., 0]) < 0.2) & (np.abs(centres[..., 1] - 0.15) < 0.01)
     uav._check_route_for_water()
     assert asked == []
+
+
+class Predicted(Particles):
+    """V_g: x from -1.5 to 1.5 m along y = 0 over 3 s, 0.1 s a point."""
+
+    def trajectory(self):
+        t = np.arange(31) * 0.1
+        return np.column_stack([-1.5 + t, np.zeros_like(t)]), t
+
+
+class Searching:
+    """A body that reaches every point it is sent to; sees the UGV when it is within 1 m."""
+
+    def __init__(self, at, ugv):
+        self.at, self.ugv, self.sent = np.asarray(at, float), np.asarray(ugv, float), []
+
+    def position(self):
+        return np.array([*self.at, 3.0])
+
+    def sight_ugv(self):
+        return self.ugv if np.linalg.norm(self.ugv - self.at) <= 1.0 else None
+
+    def fly(self, xy):
+        self.sent.append(np.asarray(xy, float))
+        self.at = self.sent[-1]
+
+
+def test_a_ugv_not_where_it_is_predicted_is_searched_for_back_along_its_predicted_path():
+    """The UGV crawls in mud behind its prediction: the UAV goes back along V_g until it
+    sees it, then flies at it, and never searches past V_g's start."""
+    uav = agent()
+    uav.predictor, uav.time, uav.phase = Predicted(), 5.0, Phase.RENDEZVOUS
+    uav.body = Searching(at=(1.5, 0.0), ugv=(-0.6, 0.05))
+    for _ in range(8):
+        uav._fly_to_meet(None)
+    xs = [xy[0] for xy in uav.body.sent]
+    assert xs[0] < 1.5 and np.all(np.diff(xs[: xs.index(min(xs)) + 1]) < 0)  # back along V_g
+    np.testing.assert_allclose(uav.body.sent[-1], (-0.6, 0.05))  # then at the UGV it saw
+    lost = agent()
+    lost.predictor, lost.time, lost.phase = Predicted(), 5.0, Phase.RENDEZVOUS
+    lost.body = Searching(at=(1.5, 0.0), ugv=(5.0, 5.0))
+    for _ in range(20):
+        lost._fly_to_meet(None)
+    np.testing.assert_allclose(lost.body.sent[-1], (-1.5, 0.0))  # V_g's start at most
+
+
+def test_a_ugv_seen_where_it_is_predicted_is_met_there():
+    uav = agent()
+    uav.predictor, uav.time, uav.phase = Predicted(), 5.0, Phase.RENDEZVOUS
+    uav.body = Searching(at=(0.0, 0.0), ugv=(5.0, 5.0))
+    uav._fly_to_meet(None)
+    np.testing.assert_allclose(uav.body.sent[-1], (1.5, 0.0))  # V_g now: its last point
+    assert uav._lag == 0.0
