@@ -300,6 +300,14 @@ def run(
     """
     wall0 = time.perf_counter()
     config = config or MissionConfig()
+    if observer is None:  # an observer must watch the mission itself
+        rehearsed = _rehearsed_result(strategy, scen, seed, config)
+        if rehearsed is not None:
+            return dataclasses.replace(
+                rehearsed,
+                config=resolved_config(config, strategy, profile, switches),
+                wall_time_s=time.perf_counter() - wall0,
+            )
     rng = np.random.default_rng(seed)
     world = World(scen, with_uav=strategy.with_uav, control_period=config.control_period)
     # the UGV's sensor noise has its own stream, so for one seed every strategy's UGV sees
@@ -319,7 +327,7 @@ def run(
         )
     timeout = config.timeout_for(scen)
     goal = np.asarray(scen.info.goal)
-    ctx.log_event("start", f"strategy {strategy.name}, timeout {timeout:.0f} s")
+    ctx.log_event("start", _start_detail(strategy.name, timeout))
     for warning in missed_feature_warnings(scen.info, spec):
         log.warning("%s: %s", scen.info.name, warning)
         ctx.log_event("warning", warning)
@@ -441,29 +449,69 @@ def _plan_on_truth(
         return
     best, detail = 0, ""
     if len(plans) > 1:
-        best, detail = _rehearse(plans, scen, seed, ctx.config, strategy.name)
+        best, detail, _ = _rehearse(plans, scen, seed, ctx.config, strategy.name)
     ctx.log_event("plan", f"ground-truth route with {len(plans[best])} waypoints{detail}")
     ugv.receive_waypoints(plans[best], source="the ground-truth plan")
 
 
+def _rehearsed_result(
+    strategy, scen: Scenario, seed: int, config: MissionConfig
+) -> MissionResult | None:
+    """The mission of a strategy that offers several plans on the truth, as its best rehearsal.
+
+    The mission hands the UGV the plan whose rehearsal won and nothing after, with the
+    same seed: it would repeat that rehearsal step for step, so the rehearsal is the
+    mission, its plan event noting the rehearsals. None when there is nothing to
+    rehearse or no rehearsal reached x_d dry (the mission is then run as it is).
+    """
+    offer = getattr(strategy, "plans_on_truth", None)
+    if offer is None:
+        return None
+    plans = offer(scen.info, grid_spec_for(scen.info, config.map_res), config)
+    if len(plans) < 2:
+        return None
+    best, detail, result = _rehearse(plans, scen, seed, config, strategy.name)
+    if result is None:
+        return None
+    # the rehearsal may have run under a cut-off (it finished before it): the mission's own
+    # timeout, and the note of the rehearsals on its plan
+    start = _start_detail(strategy.name, config.timeout_for(scen))
+    events = tuple(
+        dataclasses.replace(e, detail=e.detail + detail)
+        if e.kind == "plan"
+        else dataclasses.replace(e, detail=start)
+        if e.kind == "start"
+        else e
+        for e in result.events
+    )
+    return dataclasses.replace(result, events=events)
+
+
+def _start_detail(name: str, timeout: float) -> str:
+    return f"strategy {name}, timeout {timeout:.0f} s"
+
+
 def _rehearse(
     plans: list[np.ndarray], scen: Scenario, seed: int, config: MissionConfig, name: str
-) -> tuple[int, str]:
-    """Index of the plan whose rehearsal reaches x_d dry soonest, and a note of the times."""
+) -> tuple[int, str, MissionResult | None]:
+    """Index of the plan whose rehearsal reaches x_d dry soonest, a note of the times and
+    that rehearsal (None if none reached dry)."""
     from sos_mj.mission.strategies import FixedRoute  # strategies build on this module
 
     times: list[float] = []
+    results: list[MissionResult] = []
     for waypoints in plans:
         best_so_far = min(times, default=np.inf)
         limit = config if not np.isfinite(best_so_far) else _cut_off(config, scen, best_so_far + 1)
         result = run(scen, FixedRoute(waypoints, name), seed, limit)
         dry = result.outcome == "reached" and result.hazard_entries == 0
         times.append(result.mission_time_s if dry else np.inf)
+        results.append(result)
     best = int(np.argmin(times))
     if not np.isfinite(times[best]):
-        return 0, " (no rehearsal reached the goal dry)"
+        return 0, " (no rehearsal reached the goal dry)", None
     shown = ", ".join(f"{t:.1f}" if np.isfinite(t) else "slower or failed" for t in times)
-    return best, f" (plan {best + 1} of {len(plans)} rehearsed: {shown} s)"
+    return best, f" (plan {best + 1} of {len(plans)} rehearsed: {shown} s)", results[best]
 
 
 _NO_RADIO = {"sent": 0, "delivered": 0, "lost": 0, "out_of_range": 0, "bytes": 0, "bytes_sent": 0}

@@ -152,6 +152,31 @@ def test_ideal_delivers_the_plan_whose_rehearsal_is_fastest_and_repeats_it_exact
     assert fig1["ideal"].mission_time_s <= cautious.mission_time_s
 
 
+class _Watching:
+    """An observer: its presence makes the runner drive the mission itself."""
+
+    def start(self, run) -> None:
+        self.steps = 0
+
+    def __call__(self, world) -> None:
+        self.steps += 1
+
+
+def test_the_ideal_mission_taken_from_its_best_rehearsal_is_the_mission_driven_again(fig1):
+    """Without an observer the runner hands back the winning rehearsal instead of driving
+    it again: the same record, the same events (the mission's own timeout, the note of the
+    rehearsals on its plan) and the same trajectory as the mission driven in full."""
+    watched = _Watching()
+    driven = run_mission(paths.SCENARIOS / "fig1_blocked.xml", "ideal", 0, observer=watched)
+    driven = driven.to_json_dict()
+    taken = fig1["ideal"].to_json_dict()
+    assert watched.steps > 0
+    for record in (driven, taken):
+        record.pop("wall_time_s"), record.pop("realtime_factor")
+    assert taken == driven
+    assert "rehearsed" in next(e["detail"] for e in taken["events"] if e["kind"] == "plan")
+
+
 def test_a_rehearsal_cut_off_early_is_the_same_run_until_then(fig1):
     """The cut-off rehearsal drives exactly as the full one: only its end moves."""
     path = paths.SCENARIOS / "fig1_blocked.xml"
