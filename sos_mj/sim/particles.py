@@ -17,9 +17,12 @@ A particle that drove where an obstacle is mapped later stands inside the
 raised heightfield: the contact would fling it out at metres per second (seen
 on b16_challenge_relief with the paper's advance to R_a: 29 of 64 particles,
 one off the arena and reset by MuJoCo's unstable-acceleration check). The real
-UGV would have stopped at that obstacle, so such a particle *stalls*: it keeps
-its pose and is no longer stepped until the next reseed. A simulation that MuJoCo
-resets all the same raises :class:`SimulationDiverged`.
+UGV would have stopped at that obstacle, so a particle with the new block under
+its chassis *stalls*: it keeps its pose and is no longer stepped until the next
+reseed. (Within 2 cells of a raised cell's centre: at 1 cell particles were
+still thrown at 9.6 m/s there, at 2 the fastest moved 0.7 m/s; a wider reach
+stalled particles beside walls in the default profile and froze its prediction.)
+A simulation that MuJoCo resets all the same raises :class:`SimulationDiverged`.
 
 All particles step together in a :class:`mujoco.batch.Batch` (C++ threads, GIL
 released), each on its own model copy (``set_models``), which also carries its
@@ -39,7 +42,7 @@ from collections.abc import Callable
 import mujoco
 import numpy as np
 from mujoco import batch as mjbatch
-from scipy import ndimage
+from scipy import ndimage, spatial
 
 from sos_mj.scenario import compose
 from sos_mj.scenario.semantics import ScenarioInfo
@@ -50,6 +53,7 @@ log = logging.getLogger(__name__)
 
 OBSTACLE_HEIGHT = 0.6  # m, height of mapped obstacles in the belief world
 SUNK = 0.002  # m, the heightfield's zero level lies this far under the floor
+STALL_REACH = 2.0  # cells: a particle this near a newly raised cell's centre stalls
 
 Controller = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
 
@@ -161,19 +165,19 @@ class ParticleEngine:
         self._apply_terrain()
 
     def _stall_inside(self, raised: np.ndarray) -> None:
-        """Stall the particles whose footprint the newly raised cells (ny, nx) reach into.
+        """Stall the particles standing on the newly raised cells (ny, nx).
 
-        A raised cell's block slopes down within half a cell of its outline, so a
-        particle is inside when a raised cell's centre lies within its circumscribed
-        radius plus one cell.
+        A raised cell's block slopes down within half a cell of its outline: a particle
+        whose centre lies within STALL_REACH of a raised cell's centre has the block or
+        its slope under its chassis, and the contact would throw it. One merely touching
+        a block with a wheel is pushed off it as by any wall, and drives on.
         """
         if not raised.any():
             return
-        reach = int(np.ceil((rosbot.RADIUS + self.grid.res) / self.grid.res))
-        i, j = np.mgrid[-reach : reach + 1, -reach : reach + 1]
-        disc = (i * i + j * j) <= reach * reach
-        near = ndimage.binary_dilation(raised, structure=disc)
-        inside = near[tuple(self._cells(self.positions()).T)] & ~self.stalled
+        g = self.grid
+        centres = np.asarray(g.origin) + (np.argwhere(raised)[:, ::-1] + 0.5) * g.res
+        distance, _ = spatial.cKDTree(centres).query(self.positions())
+        inside = (distance <= STALL_REACH * g.res) & ~self.stalled
         if inside.any():
             log.debug("particles %s stall inside newly mapped obstacles", np.flatnonzero(inside))
             self.stalled |= inside
