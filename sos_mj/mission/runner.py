@@ -457,12 +457,13 @@ def _plan_on_truth(
 def _rehearsed_result(
     strategy, scen: Scenario, seed: int, config: MissionConfig
 ) -> MissionResult | None:
-    """The mission of a strategy that offers several plans on the truth, as its best rehearsal.
+    """The mission of a strategy that offers several plans on the truth, as a rehearsal.
 
-    The mission hands the UGV the plan whose rehearsal won and nothing after, with the
-    same seed: it would repeat that rehearsal step for step, so the rehearsal is the
-    mission, its plan event noting the rehearsals. None when there is nothing to
-    rehearse or no rehearsal reached x_d dry (the mission is then run as it is).
+    The mission hands the UGV the plan :func:`_rehearse` chose and nothing after, with
+    the same seed: it would repeat that plan's rehearsal step for step, so the rehearsal
+    is the mission, its start event with the mission's own timeout (the rehearsal may
+    have run under a cut-off it beat) and its plan event noting the rehearsals. None
+    when there is nothing to rehearse.
     """
     offer = getattr(strategy, "plans_on_truth", None)
     if offer is None:
@@ -470,21 +471,17 @@ def _rehearsed_result(
     plans = offer(scen.info, grid_spec_for(scen.info, config.map_res), config)
     if len(plans) < 2:
         return None
-    best, detail, result = _rehearse(plans, scen, seed, config, strategy.name)
-    if result is None:
-        return None
-    # the rehearsal may have run under a cut-off (it finished before it): the mission's own
-    # timeout, and the note of the rehearsals on its plan
+    _, detail, result = _rehearse(plans, scen, seed, config, strategy.name)
     start = _start_detail(strategy.name, config.timeout_for(scen))
-    events = tuple(
-        dataclasses.replace(e, detail=e.detail + detail)
-        if e.kind == "plan"
-        else dataclasses.replace(e, detail=start)
-        if e.kind == "start"
-        else e
-        for e in result.events
-    )
-    return dataclasses.replace(result, events=events)
+
+    def as_mission(event: Event) -> Event:
+        if event.kind == "start":
+            return dataclasses.replace(event, detail=start)
+        if event.kind == "plan":
+            return dataclasses.replace(event, detail=event.detail + detail)
+        return event
+
+    return dataclasses.replace(result, events=tuple(as_mission(e) for e in result.events))
 
 
 def _start_detail(name: str, timeout: float) -> str:
@@ -493,9 +490,11 @@ def _start_detail(name: str, timeout: float) -> str:
 
 def _rehearse(
     plans: list[np.ndarray], scen: Scenario, seed: int, config: MissionConfig, name: str
-) -> tuple[int, str, MissionResult | None]:
-    """Index of the plan whose rehearsal reaches x_d dry soonest, a note of the times and
-    that rehearsal (None if none reached dry)."""
+) -> tuple[int, str, MissionResult]:
+    """Index of the plan whose rehearsal reaches x_d dry soonest (the first if none does),
+    a note of the times and that plan's rehearsal. The first plan's rehearsal runs under
+    the mission's own timeout, and a later one wins only by arriving before its cut-off,
+    so the chosen plan's rehearsal is always complete."""
     from sos_mj.mission.strategies import FixedRoute  # strategies build on this module
 
     times: list[float] = []
@@ -509,7 +508,7 @@ def _rehearse(
         results.append(result)
     best = int(np.argmin(times))
     if not np.isfinite(times[best]):
-        return 0, " (no rehearsal reached the goal dry)", None
+        return 0, " (no rehearsal reached the goal dry)", results[0]
     shown = ", ".join(f"{t:.1f}" if np.isfinite(t) else "slower or failed" for t in times)
     return best, f" (plan {best + 1} of {len(plans)} rehearsed: {shown} s)", results[best]
 

@@ -177,6 +177,19 @@ def test_the_ideal_mission_taken_from_its_best_rehearsal_is_the_mission_driven_a
     assert "rehearsed" in next(e["detail"] for e in taken["events"] if e["kind"] == "plan")
 
 
+def test_an_ideal_mission_no_rehearsal_of_which_arrives_is_the_first_plan_driven_again():
+    """With no plan reaching x_d in time the mission hands over the first plan; its
+    rehearsal, run under the mission's own timeout, is that mission."""
+    path, config = paths.SCENARIOS / "fig1_blocked.xml", MissionConfig(timeout_s=5.0)
+    driven = run_mission(path, "ideal", 0, config=config, observer=_Watching()).to_json_dict()
+    taken = run_mission(path, "ideal", 0, config=config).to_json_dict()
+    for record in (driven, taken):
+        record.pop("wall_time_s"), record.pop("realtime_factor")
+    assert taken == driven and taken["outcome"] == "timeout"
+    plan = next(e["detail"] for e in taken["events"] if e["kind"] == "plan")
+    assert "no rehearsal reached" in plan
+
+
 def test_a_rehearsal_cut_off_early_is_the_same_run_until_then(fig1):
     """The cut-off rehearsal drives exactly as the full one: only its end moves."""
     path = paths.SCENARIOS / "fig1_blocked.xml"
