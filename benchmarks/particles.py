@@ -12,10 +12,17 @@
 3. Real-time factor of a ``proposed`` mission on fig1_blocked, headless, against UGV Alone
    in the same world (target ≥ 0.5), and the same on a 30 × 20 m arena drawn by the
    generator (seed 1: 24 obstacles, 5 mud patches, 4 pools).
+4. The ceiling of that ratio: the real-time factor Proposed would reach if the UAV's
+   flight, camera and thinking cost nothing but its particles' MuJoCo steps (prediction
+   and MPPI, counted in the mission), stepped at the raw rollout's rate of item 1, on top
+   of UGV Alone's cost per simulated second. No Python, planner or sensor can beat it
+   without fewer or cheaper particle steps.
 
 ``--json OUT`` writes the figures: engine_over_rollout, mppi_ms, world_rollout_ms,
 mppi_over_world_rollout, proposed_rtf, ugv_alone_rtf, proposed_over_ugv_alone (fig1), and
-large_proposed_rtf, large_ugv_alone_rtf, large_proposed_over_ugv_alone (30 × 20 m).
+large_proposed_rtf, large_ugv_alone_rtf, large_proposed_over_ugv_alone (30 × 20 m);
+raw_rollout_steps_per_s, particle_steps, proposed_ceiling_over_ugv_alone and their
+large_ twins (item 4).
 ``--markdown`` prints the README's benchmark rows made from the figures
 (:func:`table_rows`); ``benchmarks/particles.json`` holds the run the README quotes, and
 ``tests/test_readme.py`` checks that the README's rows are the ones it gives.
@@ -28,6 +35,7 @@ import json
 import tempfile
 import time
 from pathlib import Path
+from unittest import mock
 
 from sos_mj.gl import choose_backend  # noqa: E402
 
@@ -177,11 +185,17 @@ def main(argv=None) -> dict:
         f"  raw rollout, world UGV  {world_ms:10.0f} ms     MPPI / that: {over:.3f}"
         f"    target <= 0.15: {_verdict(over <= 0.15)}"
     )
-    rtf, alone = realtime_factors(FIG1, "fig1")
+    fig1 = realtime_factors(FIG1, "fig1")
     with tempfile.TemporaryDirectory() as folder:
         large = Path(folder) / "arena_30x20.xml"
         large.write_text(large_arena_text())
-        large_rtf, large_alone = realtime_factors(large, "30x20")
+        large_run = realtime_factors(large, "30x20")
+    (rtf, alone, steps, _), (large_rtf, large_alone, large_steps, _) = fig1, large_run
+    ceiling, large_ceiling = ceiling_ratio(fig1, raw), ceiling_ratio(large_run, raw)
+    print(
+        f"ceiling of proposed / ugv_alone at raw particle steps: fig1 {ceiling:.2f}, "
+        f"30x20 {large_ceiling:.2f}"
+    )
     figures = {
         "engine_over_rollout": ratio,
         "mppi_ms": ms,
@@ -193,6 +207,11 @@ def main(argv=None) -> dict:
         "large_proposed_rtf": large_rtf,
         "large_ugv_alone_rtf": large_alone,
         "large_proposed_over_ugv_alone": large_rtf / large_alone,
+        "raw_rollout_steps_per_s": raw,
+        "particle_steps": steps,
+        "proposed_ceiling_over_ugv_alone": ceiling,
+        "large_particle_steps": large_steps,
+        "large_proposed_ceiling_over_ugv_alone": large_ceiling,
     }
     if args.json:
         with open(args.json, "w") as f:
@@ -240,6 +259,13 @@ def table_rows(figures: dict) -> list[str]:
             "≥ 0.5",
             f["large_proposed_over_ugv_alone"] >= 0.5,
         ),
+        "| `benchmarks/particles.py` ceiling of that ratio: Proposed's flight, camera and "
+        "thinking free but for its particles' MuJoCo steps (prediction and MPPI) at the raw "
+        "rollout's rate, fig1 / 30 × 20 m arena | "
+        f"{f['proposed_ceiling_over_ugv_alone']:.2f} / "
+        f"{f['large_proposed_ceiling_over_ugv_alone']:.2f} "
+        f"({f['particle_steps'] / 1e3:.0f}k / {f['large_particle_steps'] / 1e3:.0f}k steps at "
+        f"{f['raw_rollout_steps_per_s'] / 1e3:.0f}k steps/s) | — (bounds the row above) |",
     ]
 
 
@@ -250,17 +276,36 @@ def large_arena_text() -> str:
     )
 
 
-def realtime_factors(path, label: str) -> tuple[float, float]:
+def realtime_factors(path, label: str) -> tuple[float, float, int, float]:
     """Real-time factors of proposed and of ugv_alone (the world without the UAV's brain:
-    a ceiling for any UAV strategy) on the scenario at ``path``, seed 0."""
-    rtf = run_mission(path, "proposed", seed=0).realtime_factor
+    a ceiling for any UAV strategy) on the scenario at ``path``, seed 0, the MuJoCo steps
+    proposed's particle engines took and its mission time, s."""
+    engines = []
+    build = ParticleEngine.__init__
+
+    def recording_build(self, *args, **kwargs):
+        build(self, *args, **kwargs)
+        engines.append(self)
+
+    with mock.patch.object(ParticleEngine, "__init__", recording_build):
+        proposed = run_mission(path, "proposed", seed=0)
+    rtf = proposed.realtime_factor
+    steps = sum(engine.steps_taken for engine in engines)
     alone = run_mission(path, "ugv_alone", seed=0).realtime_factor
-    print(f"proposed on {label:6s} RTF   {rtf:10.2f} x")
+    print(f"proposed on {label:6s} RTF   {rtf:10.2f} x    particle steps {steps}")
     print(
         f"  ugv_alone on {label:6s} RTF {alone:8.2f} x    proposed / ugv_alone: {rtf / alone:.2f}"
         f"    target >= 0.5: {_verdict(rtf / alone >= 0.5)}"
     )
-    return rtf, alone
+    return rtf, alone, steps, proposed.mission_time_s
+
+
+def ceiling_ratio(run: tuple[float, float, int, float], raw_steps_per_s: float) -> float:
+    """Proposed ÷ UGV Alone real-time factor if Proposed's T simulated seconds cost UGV
+    Alone's wall time for them, T ÷ alone, plus its S particle steps at the raw rollout's
+    rate: T ÷ (T ÷ alone + S ÷ raw) ÷ alone = 1 ÷ (1 + alone · S ÷ (raw · T))."""
+    _, alone, steps, seconds = run
+    return 1.0 / (1.0 + alone * steps / (raw_steps_per_s * seconds))
 
 
 def _verdict(met: bool) -> str:

@@ -109,6 +109,11 @@ class Grid:
     res: float  # m
     shape: tuple[int, int]  # (ny, nx)
 
+    def cell_to_world(self, cells: np.ndarray) -> np.ndarray:
+        """World centres (..., 2) ``[x, y]`` m of the cells (..., 2) ``[iy, ix]``."""
+        ixy = np.asarray(cells)[..., ::-1].astype(float)
+        return np.asarray(self.origin) + (ixy + 0.5) * self.res
+
 
 class ParticleEngine:
     """n_p UGV simulations in a belief world, advanced one control period at a time."""
@@ -144,6 +149,7 @@ class ParticleEngine:
         self._occupied = np.zeros(grid.shape, dtype=bool)
         self.stalled = np.zeros(params.n_particles, dtype=bool)  # inside a mapped obstacle
         self.time = 0.0  # s, t_p of eq. 9, since the last reseed
+        self.steps_taken = 0  # MuJoCo steps stepped, summed over particles, since built
 
     @property
     def n(self) -> int:
@@ -174,10 +180,9 @@ class ParticleEngine:
         """
         if not raised.any():
             return
-        g = self.grid
-        centres = np.asarray(g.origin) + (np.argwhere(raised)[:, ::-1] + 0.5) * g.res
+        centres = self.grid.cell_to_world(np.argwhere(raised))
         distance, _ = spatial.cKDTree(centres).query(self.positions())
-        inside = (distance <= STALL_REACH * g.res) & ~self.stalled
+        inside = (distance <= STALL_REACH * self.grid.res) & ~self.stalled
         if inside.any():
             log.debug("particles %s stall inside newly mapped obstacles", np.flatnonzero(inside))
             self.stalled |= inside
@@ -254,6 +259,7 @@ class ParticleEngine:
         started = self._time.copy()
         if moving is None or len(moving):
             self.batch.step(ids=moving, nstep=self._substeps)
+        self.steps_taken += (self.n if moving is None else len(moving)) * self._substeps
         self.time += p.control_period
         # a simulation MuJoCo reset (its state blew up) lags the others' clock
         reset = ~self.stalled & (self._time < started + p.control_period - 0.5 * p.timestep)

@@ -126,6 +126,20 @@ def test_an_obstacle_mapped_away_from_the_particles_stalls_none(field):
     assert not engine.stalled.any()
 
 
+def test_steps_taken_counts_each_particles_mujoco_steps_and_none_of_a_stalled_one(field):
+    """The engine's step count is what MuJoCo's own clocks say each particle stepped."""
+    engine = engine_for(field, n_particles=6)
+    world = World(field, with_uav=False)
+    engine.reseed(*world.ugv_state(), world.command)
+    clocks = engine._time.copy()
+    _drive(engine, 3)
+    engine.stalled[[1, 4]] = True
+    _drive(engine, 4)
+    stepped = np.rint((engine._time - clocks) / engine.params.timestep).astype(int)
+    assert stepped.tolist() == [35, 15, 35, 35, 15, 35]  # 5 substeps a period
+    assert engine.steps_taken == stepped.sum()
+
+
 def test_a_particle_mujoco_resets_raises_simulation_diverged(field):
     """MuJoCo resets a simulation whose accelerations blow up; the engine must not go on."""
     engine = engine_for(field, n_particles=4)
