@@ -342,6 +342,9 @@ def _interrupt(argv, ready, cwd, how=None):
         env=env,
         cwd=cwd,
         start_new_session=True,
+        # a terminal's Ctrl-C: a test runner's worker may ignore SIGINT, and its children
+        # would inherit that (pytest-xdist's workers do)
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     deadline = time.monotonic() + 90
     while not ready() and proc.poll() is None and time.monotonic() < deadline:
