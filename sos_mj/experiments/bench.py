@@ -132,10 +132,31 @@ class Task:
     assets: tuple[tuple[str, bytes], ...] = ()  # its asset files, by name
     profile: str = DEFAULT_PROFILE
     paper_switches: tuple[str, ...] = ()
+    arena_area: float = 0.0  # m², for scheduling (longest_first)
 
     @property
     def key(self) -> tuple[str, str, int]:
         return self.scenario, self.strategy, self.seed
+
+
+# how long a run of each strategy takes, relative to UGV Alone's, on a 2-core machine (the
+# 20 × 4 suite campaign: Proposed 236 s, UAV Explore 112 s, Ideal 128 s, UGV Alone 37 s);
+# only the order matters
+RELATIVE_COST = {"proposed": 6.0, "ideal": 3.5, "uav_explore": 3.0, "ugv_alone": 1.0}
+
+
+def longest_first(tasks: Sequence[Task]) -> list[Task]:
+    """The tasks in the order a pool should take them: the longest expected first.
+
+    A pool handed its runs in file order ends on whatever the last files hold, one worker
+    driving a long Proposed mission while the others wait; longest first (LPT scheduling)
+    leaves only short runs for the end. Runs scale with the arena's area and the strategy.
+    """
+    return sorted(tasks, key=lambda t: (-_expected_cost(t), t.key))
+
+
+def _expected_cost(task: Task) -> float:
+    return task.arena_area * RELATIVE_COST.get(task.strategy, max(RELATIVE_COST.values()))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -238,6 +259,7 @@ def plan_tasks(
                         tuple(sorted(scen.assets.items())),
                         profile,
                         tuple(paper_switches),
+                        _area(scen.info.bounds),
                     )
                 )
     keys = {t.key for t in tasks}
@@ -245,6 +267,11 @@ def plan_tasks(
     if clash is not None:
         raise BenchError(f"{clash['reason'].split(': ')[0]}: its name is a scenario's name too")
     return tasks, failed
+
+
+def _area(bounds: tuple[float, float, float, float]) -> float:
+    x0, x1, y0, y1 = bounds
+    return (x1 - x0) * (y1 - y0)
 
 
 def error_row(key: tuple[str, str, int], reason: str) -> dict:
@@ -497,7 +524,7 @@ def run_campaign(
     _check_one_suite(results, existing, version)
     _check_one_profile(results, existing, label)
     found = {_row_key(r): r for r in existing if r["outcome"] != ERROR}
-    todo = [t for t in tasks if t.key not in found]
+    todo = longest_first([t for t in tasks if t.key not in found])
     total = len(tasks) + len(failed)
     log.info("campaign: %d runs, %d already in %s", total, len(tasks) - len(todo), results)
     rows = dict(found)

@@ -337,3 +337,22 @@ def test_a_task_loads_its_scenario_and_files_from_memory(tmp_path, monkeypatch):
     monkeypatch.setattr("pathlib.Path.write_text", no_files)
     row = bench._run_task(tasks[0])
     assert row["outcome"] != bench.ERROR and row["scenario"] == tasks[0].scenario
+
+
+def test_a_pool_takes_the_longest_runs_first_larger_arenas_and_proposed_before_baselines(suite):
+    tasks, _ = bench.plan_tasks(sorted(suite.glob("*.xml")), ["ugv_alone", "proposed"], 2)
+    assert [t.arena_area for t in tasks[:1]] == [4.0 * 2.0]  # a_open: 4 × 2 m, file order
+    order = [(t.scenario, t.strategy) for t in bench.longest_first(tasks)]
+    # b_wall's arena (4 × 2.4 m) is the larger: its Proposed runs, then a_open's, then
+    # the UGV Alone runs the same way; seeds in order within each
+    assert order == [
+        ("b_wall", "proposed"),
+        ("b_wall", "proposed"),
+        ("a_open", "proposed"),
+        ("a_open", "proposed"),
+        ("b_wall", "ugv_alone"),
+        ("b_wall", "ugv_alone"),
+        ("a_open", "ugv_alone"),
+        ("a_open", "ugv_alone"),
+    ]
+    assert [t.seed for t in bench.longest_first(tasks)][:2] == [0, 1]
