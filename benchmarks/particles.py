@@ -5,10 +5,10 @@
 1. Particle engine steps/s ÷ raw ``mujoco.rollout`` steps/s on the same belief
    model, batch (64) and threads (2), under the same wheel targets (those the engine's
    noisy closed loop applied, replayed open loop): the cost of closed-loop stepping
-   through ``mujoco.batch`` (target ≥ 0.9); each side the best of three runs.
+   through ``mujoco.batch`` (target ≥ 0.9); each side the best of five runs, interleaved.
 2. One MPPI refinement, 256 samples × 2 s horizon, on particle rollouts, against a raw
    ``mujoco.rollout`` of the same 256 × 2 s on the world's UGV model (the 2 ms fidelity
-   model, same threads; target ≤ 0.15); each the best of three runs.
+   model, same threads; target ≤ 0.15); each the best of five runs, interleaved.
 3. Real-time factor of a ``proposed`` mission on fig1_blocked, headless, against UGV Alone
    in the same world (target ≥ 0.5), and the same on a 30 × 20 m arena drawn by the
    generator (seed 1: 24 obstacles, 5 mud patches, 4 pools).
@@ -56,7 +56,7 @@ from sos_mj.sim.world import World  # noqa: E402
 
 FIG1 = paths.SCENARIOS / "fig1_blocked.xml"
 N, THREADS, PERIODS = 64, 2, 50
-REPEATS = 3  # timings of the engine and MPPI ratios, each side's best
+REPEATS = 5  # timings of the engine and MPPI ratios, each side's best
 
 
 def engine_and_state():
@@ -167,18 +167,23 @@ def main(argv=None) -> dict:
     args = parser.parse_args(argv)
     engine, qpos, qvel = engine_and_state()
     # best of REPEATS for both sides, as for MPPI below: 50 periods take a fifth of a
-    # second, so one run is at the mercy of whatever else the machine does
-    runs = [particle_steps_per_second(engine, qpos, qvel) for _ in range(REPEATS)]
-    ours, applied = max(runs, key=lambda run: run[0])
-    raw = max(rollout_steps_per_second(engine, qpos, qvel, applied) for _ in range(REPEATS))
+    # second, so one run is at the mercy of whatever else the machine does; interleaved,
+    # because on a shared (virtual) machine the time stolen from it comes and goes within
+    # seconds, and all runs of one side, then all of the other, can fall in two phases
+    ours, raw = 0.0, 0.0
+    for _ in range(REPEATS):
+        steps_per_s, applied = particle_steps_per_second(engine, qpos, qvel)
+        ours = max(ours, steps_per_s)
+        raw = max(raw, rollout_steps_per_second(engine, qpos, qvel, applied))
     print(f"particle engine           {ours:10.0f} steps/s")
     print(f"raw mujoco.rollout        {raw:10.0f} steps/s")
     ratio = ours / raw
     print(f"ratio engine / rollout    {ratio:10.2f}    target >= 0.9: {_verdict(ratio >= 0.9)}")
     # best of REPEATS for both sides, as timeit takes it: the shortest run is the one least
     # disturbed by whatever else the machine does
-    ms = min(mppi_refinement_ms() for _ in range(REPEATS))
-    world_ms = min(world_rollout_ms() for _ in range(REPEATS))
+    ms, world_ms = np.inf, np.inf
+    for _ in range(REPEATS):
+        ms, world_ms = min(ms, mppi_refinement_ms()), min(world_ms, world_rollout_ms())
     over = ms / world_ms
     print(f"MPPI 256 x 2 s, 1 iter    {ms:10.0f} ms")
     print(
