@@ -38,6 +38,7 @@ import hashlib
 import io
 import logging
 import math
+import os
 import signal
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
@@ -330,13 +331,17 @@ def _run_task(task: Task) -> dict:
 
 def _ignore_sigint() -> None:
     """Worker initialiser: Ctrl-C is the parent's to handle (no traceback from every worker);
-    the parent stops a worker with SIGTERM, which unwinds it."""
+    the parent stops a worker with SIGTERM, which ends it at once."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, _exit_quietly)
 
 
 def _exit_quietly(signum, frame) -> None:
-    raise SystemExit(1)
+    # not SystemExit: the pool's worker loop catches BaseException around each run, reports
+    # it as that run's error and takes the next queued run, so a stopped campaign waited for
+    # up to two more runs per worker (minutes on a 60 × 40 m arena). A worker holds no
+    # files; its results travel by the pool's queue.
+    os._exit(1)
 
 
 def _pool_results(tasks: Sequence[Task], workers: int) -> Iterator[dict]:

@@ -356,3 +356,25 @@ def test_a_pool_takes_the_longest_runs_first_larger_arenas_and_proposed_before_b
         ("a_open", "ugv_alone"),
     ]
     assert [t.seed for t in bench.longest_first(tasks)][:2] == [0, 1]
+
+
+def test_a_stopped_worker_ends_at_once_instead_of_taking_the_next_queued_run(tmp_path):
+    """The parent stops workers with SIGTERM; a worker must not go on to a queued run."""
+    import time
+    from concurrent.futures import ProcessPoolExecutor
+    from multiprocessing import get_context
+
+    ready = tmp_path / "ready"
+    pool = ProcessPoolExecutor(1, mp_context=get_context("spawn"), initializer=bench._ignore_sigint)
+    pool.submit(ready.touch)
+    for _ in range(3):
+        pool.submit(time.sleep, 60)  # long runs, one running and more queued
+    deadline = time.monotonic() + 60
+    while not ready.exists() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    time.sleep(0.5)  # into the first long run
+    for process in list(pool._processes.values()):
+        process.terminate()
+    start = time.monotonic()
+    pool.shutdown(wait=True, cancel_futures=True)
+    assert time.monotonic() - start < 20
