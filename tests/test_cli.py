@@ -324,10 +324,11 @@ def test_survey_png_on_a_full_disk_leaves_no_empty_file(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["s.json"]  # the JSON fitted
 
 
-def _interrupt(argv, ready, cwd, how=None):
+def _interrupt(argv, ready, cwd, how=None, on_start=None):
     """Start the CLI in its own process group, press Ctrl-C once ``ready()`` holds.
 
-    how(proc): another way to stop it (default: SIGINT to the whole group, as a terminal).
+    how(proc): another way to stop it (default: SIGINT to the whole group, as a terminal);
+    on_start(proc): called once the process is started.
     """
     import os
     import signal
@@ -346,6 +347,8 @@ def _interrupt(argv, ready, cwd, how=None):
         # would inherit that (pytest-xdist's workers do)
         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
+    if on_start is not None:
+        on_start(proc)
     deadline = time.monotonic() + 90
     while not ready() and proc.poll() is None and time.monotonic() < deadline:
         time.sleep(0.1)
@@ -358,18 +361,28 @@ def _interrupt(argv, ready, cwd, how=None):
     return proc.returncode, err
 
 
-def test_ctrl_c_during_a_mission_is_one_line_and_exit_130(tmp_path):
-    import time
+def _cpu_seconds(pid: int) -> float:
+    """User + system CPU time of a live process (Linux /proc), s."""
+    import os
 
-    t0 = time.monotonic()
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def test_ctrl_c_during_a_mission_is_one_line_and_exit_130(tmp_path):
     out = tmp_path / "r.json"
     scen = paths.SCENARIOS / "fig1_blocked.xml"  # a mission far longer than the wait
+    started = []
+    # Ctrl-C once the CLI has computed 3 s, well into the mission: its imports take about
+    # one, and a wall-clock wait on a loaded machine could land inside them (a C
+    # extension's import interrupted fails as an ImportError, not as Ctrl-C)
     code, err = _interrupt(
         ["run", str(scen), "--strategy", "proposed", "--json", str(out)],
-        lambda: time.monotonic() > t0 + 4,
+        lambda: bool(started) and _cpu_seconds(started[0]) > 3.0,
         tmp_path,
+        on_start=lambda proc: started.append(proc.pid),
     )
-    assert code == 130
+    assert code == 130, err
     assert err.strip().splitlines() == ["interrupted: nothing was written"]
     assert list(tmp_path.iterdir()) == []
 
