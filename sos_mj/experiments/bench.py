@@ -141,9 +141,9 @@ class Task:
 
 
 # how long a run of each strategy takes, relative to UGV Alone's, on a 2-core machine (the
-# 20 × 4 suite campaign: Proposed 236 s, UAV Explore 112 s, Ideal 128 s, UGV Alone 37 s);
+# 20 × 4 suite campaign: Proposed 240 s, UAV Explore 103 s, Ideal 80 s, UGV Alone 35 s);
 # only the order matters
-RELATIVE_COST = {"proposed": 6.0, "ideal": 3.5, "uav_explore": 3.0, "ugv_alone": 1.0}
+RELATIVE_COST = {"proposed": 7.0, "uav_explore": 3.0, "ideal": 2.3, "ugv_alone": 1.0}
 
 
 def longest_first(tasks: Sequence[Task]) -> list[Task]:
@@ -260,7 +260,7 @@ def plan_tasks(
                         tuple(sorted(scen.assets.items())),
                         profile,
                         tuple(paper_switches),
-                        _area(scen.info.bounds),
+                        math.prod(scen.info.size),
                     )
                 )
     keys = {t.key for t in tasks}
@@ -268,11 +268,6 @@ def plan_tasks(
     if clash is not None:
         raise BenchError(f"{clash['reason'].split(': ')[0]}: its name is a scenario's name too")
     return tasks, failed
-
-
-def _area(bounds: tuple[float, float, float, float]) -> float:
-    x0, x1, y0, y1 = bounds
-    return (x1 - x0) * (y1 - y0)
 
 
 def error_row(key: tuple[str, str, int], reason: str) -> dict:
