@@ -19,6 +19,7 @@ import logging  # noqa: E402
 import os  # noqa: E402
 import signal  # noqa: E402
 import sys  # noqa: E402
+import threading  # noqa: E402
 from collections.abc import Sequence  # noqa: E402
 from pathlib import Path  # noqa: E402
 
@@ -748,9 +749,45 @@ def _on_sigterm(signum, frame) -> None:
     raise _Terminated
 
 
+SIGINT_RETRY_S = 0.05  # s: how soon a Ctrl-C held back is pressed again
+
+
+def _on_sigint(signum, frame) -> None:
+    """Ctrl-C, held back while it would be lost or garbled.
+
+    An interrupted C extension fails to initialise with an ImportError, which a library
+    may swallow (mujoco skips its renderer on ImportError, and the command ran on as if
+    no key had been pressed) or which ends as a traceback; and numba's compiler calls
+    back into Python through ctypes, which drops an exception raised there. So inside an
+    import or a JIT compilation the signal is sent again shortly, until it lands outside.
+    """
+    if _held_back(frame):
+        again = threading.Timer(SIGINT_RETRY_S, os.kill, (os.getpid(), signal.SIGINT))
+        again.daemon = True
+        again.start()
+        return
+    raise KeyboardInterrupt
+
+
+# modules where a KeyboardInterrupt is lost or turned into another error
+_HOLD_IN = ("importlib", "numba", "llvmlite")
+
+
+def _held_back(frame) -> bool:
+    """Whether a module of :data:`_HOLD_IN` runs on the stack below ``frame``."""
+    while frame is not None:
+        module = frame.f_globals.get("__name__", "")
+        if module.split(".", 1)[0] in _HOLD_IN or frame.f_code.co_filename.startswith(
+            "<frozen importlib"
+        ):
+            return True
+        frame = frame.f_back
+    return False
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     _kept[0] = "nothing was written"
-    previous = _handle_sigterm()
+    previous = _install(signal.SIGTERM, _on_sigterm), _install(signal.SIGINT, _on_sigint)
     try:
         return _main(argv)
     except KeyboardInterrupt as stop:
@@ -758,15 +795,19 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"{'terminated' if terminated else 'interrupted'}: {_kept[0]}", file=sys.stderr)
         return 128 + signal.SIGTERM if terminated else 130
     finally:
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
+        for signum, handler in zip((signal.SIGTERM, signal.SIGINT), previous, strict=True):
+            if handler is not None:
+                signal.signal(signum, handler)
 
 
-def _handle_sigterm():
-    """Install the SIGTERM handler; the one it replaces (None off the main thread, where
-    Python allows no handler: an embedding program keeps its own)."""
+def _install(signum: int, handler):
+    """Install ``handler`` for ``signum``; the one it replaces, or None where it is left
+    alone: off the main thread (Python allows no handler there: an embedding program keeps
+    its own) and for a Ctrl-C that is ignored (a background job's)."""
     try:
-        return signal.signal(signal.SIGTERM, _on_sigterm)
+        if signum == signal.SIGINT and signal.getsignal(signum) is signal.SIG_IGN:
+            return None
+        return signal.signal(signum, handler)
     except ValueError:
         return None
 

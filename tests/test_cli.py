@@ -1,7 +1,10 @@
 """`sos-mj validate`: one summary line, or one `error:` line and exit 2."""
 
+import contextlib
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -373,9 +376,8 @@ def test_ctrl_c_during_a_mission_is_one_line_and_exit_130(tmp_path):
     out = tmp_path / "r.json"
     scen = paths.SCENARIOS / "fig1_blocked.xml"  # a mission far longer than the wait
     started = []
-    # Ctrl-C once the CLI has computed 3 s, well into the mission: its imports take about
-    # one, and a wall-clock wait on a loaded machine could land inside them (a C
-    # extension's import interrupted fails as an ImportError, not as Ctrl-C)
+    # Ctrl-C once the CLI has computed 3 s, well into the mission (its imports take about
+    # one; a wall-clock wait on a loaded machine could land inside them)
     code, err = _interrupt(
         ["run", str(scen), "--strategy", "proposed", "--json", str(out)],
         lambda: bool(started) and _cpu_seconds(started[0]) > 3.0,
@@ -385,6 +387,44 @@ def test_ctrl_c_during_a_mission_is_one_line_and_exit_130(tmp_path):
     assert code == 130, err
     assert err.strip().splitlines() == ["interrupted: nothing was written"]
     assert list(tmp_path.iterdir()) == []
+
+
+# A module that, like an interrupted C extension, turns the Ctrl-C pressed while it loads
+# into an ImportError.
+_SWALLOWS_CTRL_C = """
+import os, signal, time
+os.kill(os.getpid(), signal.SIGINT)
+try:
+    time.sleep(0.3)
+except KeyboardInterrupt:
+    raise ImportError("initialization failed") from None
+"""
+
+
+def test_a_ctrl_c_during_an_import_is_pressed_again_after_it(tmp_path, monkeypatch):
+    (tmp_path / "interrupted_extension.py").write_text(_SWALLOWS_CTRL_C)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    previous = signal.signal(signal.SIGINT, cli._on_sigint)
+    imported = False
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            # an optional part skipped on ImportError, as mujoco does for its renderer
+            with contextlib.suppress(ImportError):
+                import interrupted_extension  # noqa: F401
+            imported = True
+            time.sleep(2.0)  # the Ctrl-C held back lands here
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        sys.modules.pop("interrupted_extension", None)
+    assert imported, "the Ctrl-C broke the import instead of waiting for its end"
+
+
+@pytest.mark.parametrize(("module", "held"), [("numba.core.compiler", True), ("numbat", False)])
+def test_a_ctrl_c_is_held_back_inside_the_jit_compiler_only(module, held):
+    # numba's compiler calls back into Python through ctypes, which drops an exception
+    assert not cli._held_back(sys._getframe())
+    code_in = {"__name__": module, "cli": cli, "sys": sys}
+    assert eval("cli._held_back(sys._getframe())", code_in) is held
 
 
 def test_ctrl_c_during_a_campaign_keeps_the_finished_rows(tmp_path):
