@@ -177,6 +177,16 @@ class UavParams:
     # route ran along an unseen strip between a wall and mapped mud, through that mud
     unknown_terrain: str = "nearby"
     unknown_terrain_reach: float = 0.5  # m
+    # the paper plans round a wall's mapped end through the unknown as plain floor
+    # ("floor"); on b60_maze each meeting then moved the route a few metres on along the
+    # wall. "continues": the unknown within the planning inflation of a wall's line
+    # carried on for unknown_wall_reach m past where it was mapped into the unknown costs
+    # at least unknown_wall_cost (OccupancyMap.wall_continuations); opt-in: neither reach
+    # tried (2, 4 m) gained on b60_maze's ten seeds beyond their spread, and both cost time
+    # on b16_fork (README, the method's item 3)
+    unknown_wall: str = "floor"
+    unknown_wall_reach: float = 2.0  # m
+    unknown_wall_cost: float = 10.0  # m of floor per m
 
     def __post_init__(self) -> None:
         _choose("delta_x_to", self.delta_x_to, ("goal", "front"))
@@ -190,6 +200,7 @@ class UavParams:
         _choose("predicted_path", self.predicted_path, ("branch", "mean"))
         _choose("water_on_route", self.water_on_route, ("meet", "particles"))
         _choose("unknown_terrain", self.unknown_terrain, ("nearby", "floor"))
+        _choose("unknown_wall", self.unknown_wall, ("continues", "floor"))
 
     @property
     def path_check_limits(self) -> tuple[float, float]:
@@ -288,10 +299,16 @@ class UavMap:
         self.terrain_reach = brief.ugv.terrain_reach if params.terrain_cost == "reach" else 0.0
         nearby = params.unknown_terrain == "nearby"
         self.unknown_terrain_reach = params.unknown_terrain_reach if nearby else None
+        continues = params.unknown_wall == "continues"
+        self.unknown_wall = (
+            (params.unknown_wall_reach, params.unknown_wall_cost) if continues else None
+        )
         # The arena's bounds are part of the mission, known to both robots: its walls stand
         # on them, so a route keeps its inflation from them even where the UAV has not yet
         # seen a wall (the grid's margin beyond the bounds is unknown, not free).
-        self._off_arena = ~brief.arena.in_bounds(cell_centres(self.spec), pad=self.inflate)
+        centres = cell_centres(self.spec)
+        self._off_arena = ~brief.arena.in_bounds(centres, pad=self.inflate)
+        self._beyond = ~brief.arena.in_bounds(centres)
 
     def fold(self, view: GroundView) -> None:
         if len(view.points):
@@ -304,6 +321,8 @@ class UavMap:
             water_inflate=self.inflate,
             terrain_reach=self.terrain_reach,
             unknown_terrain_reach=self.unknown_terrain_reach,
+            unknown_wall=self.unknown_wall,
+            beyond=self._beyond,
         )
         cost[self._off_arena] = np.inf
         return cost

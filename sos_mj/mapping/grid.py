@@ -245,7 +245,7 @@ class OccupancyMap:
             grow=lambda added: _inflate_added(added, radius, res),
         )
 
-    def _remembered(self, key: tuple[str, float], layer: np.ndarray, make, grow=None) -> np.ndarray:
+    def _remembered(self, key: tuple, layer: np.ndarray, make, grow=None) -> np.ndarray:
         """``make(layer)``, made again only when ``layer`` differs from the last one's; with
         ``grow``, when ``layer`` only gained cells, the last result or ``grow(added)``."""
         kept = self._derived.get(key)
@@ -267,6 +267,8 @@ class OccupancyMap:
         water_inflate: float = 0.0,
         terrain_reach: float = 0.0,
         unknown_terrain_reach: float | None = None,
+        unknown_wall: tuple[float, float] | None = None,
+        beyond: np.ndarray | None = None,
     ) -> np.ndarray:
         """Cost per metre travelled (ny, nx) float, in metres of plain floor per metre.
 
@@ -279,12 +281,28 @@ class OccupancyMap:
         ``water_inflate`` m. Travel time over a cell is its cost times the
         distance over the UGV's top speed. With ``unknown_terrain_reach`` an
         unknown cell costs at least the worst known 1/C_t within that many m:
-        ground next to mapped mud is likely the same mud.
+        ground next to mapped mud is likely the same mud. With ``unknown_wall``
+        ``(reach, cost)`` an unknown cell within ``inflate`` m of where a mapped wall
+        would run on for ``reach`` m (:meth:`wall_continuations`) costs at least
+        ``cost``: a wall mapped to the edge of what was seen likely goes on. ``beyond``
+        (ny, nx) bool: cells outside the world, into which no wall is carried.
         """
         terrain = self._terrain_within(terrain_reach)
         unknown = unknown_cost
         if unknown_terrain_reach is not None:
             unknown = np.maximum(unknown_cost, self._terrain_within(unknown_terrain_reach))
+        if unknown_wall is not None:
+            reach, wall_cost = unknown_wall
+            # made again only as the map changes (``beyond`` is fixed for a map's owner)
+            near_line = self._remembered(
+                ("wall_line", reach, inflate),
+                self.occupancy,
+                lambda occupancy: (
+                    _inflate(self.wall_continuations(reach, beyond), inflate, self.spec.res)
+                    & (occupancy == UNKNOWN)
+                ),
+            )
+            unknown = np.where(near_line, np.maximum(unknown, wall_cost), unknown)
         cost = np.where(self.occupancy == UNKNOWN, unknown, terrain)
         cost[self.obstacle_mask(inflate)] = np.inf
         if water_impassable:
@@ -296,6 +314,33 @@ class OccupancyMap:
         return self._remembered(
             ("terrain", reach), self.ct, lambda ct: _worst_within(1.0 / ct, reach, self.spec.res)
         )
+
+    def wall_continuations(self, reach: float, beyond: np.ndarray | None = None) -> np.ndarray:
+        """UNKNOWN cells (ny, nx) bool where mapped walls would run on, up to ``reach`` m.
+
+        A wall runs in one of the eight grid directions through a cell when the
+        ``WALL_RUN`` m of cells behind it are all occupied; where it meets unknown ground
+        (not in ``beyond``), its line is carried on over that unknown, stopping at the
+        first known cell. Sideways from a wall nothing is carried: the unknown beside a
+        wall seen from one side is not taken for wall.
+        """
+        unknown = self.occupancy == UNKNOWN
+        if beyond is not None:
+            unknown &= ~beyond
+        occupied = self.occupancy == OCCUPIED
+        run = int(round(WALL_RUN / self.spec.res))
+        out = np.zeros_like(unknown)
+        for dy, dx in _COMPASS:
+            reach_cells = int(reach / (self.spec.res * np.hypot(dy, dx)))
+            line = occupied.copy()
+            for k in range(1, run + 1):
+                line &= _shifted(occupied, k * dy, k * dx)
+            for _ in range(reach_cells):
+                line = _shifted(line, dy, dx) & unknown  # one cell on, away from behind
+                if not line.any():
+                    break
+                out |= line
+        return out
 
     def frontier_cells(self) -> np.ndarray:
         """FREE cells with an UNKNOWN 4-neighbour, (k, 2) int ``[iy, ix]`` in row-major order."""
@@ -364,6 +409,24 @@ def beam_cells(
     pts = o + mid[keep][:, None] * dirs[beam]
     cells = np.floor(pts).astype(np.intp)[:, ::-1]
     return beam, cells
+
+
+# a wall must be seen to run this far (m) through a cell to be carried on past it: a
+# 0.3 m-thick wall runs along its length, not across it
+WALL_RUN = 0.4
+_COMPASS = ((0, 1), (1, 1), (1, 0), (1, -1), (0, -1), (-1, -1), (-1, 0), (-1, 1))
+
+
+def _shifted(mask: np.ndarray, dy: int, dx: int) -> np.ndarray:
+    """``mask`` (ny, nx) bool moved so that ``out[i, j] = mask[i + dy, j + dx]`` (False off it)."""
+    ny, nx = mask.shape
+    out = np.zeros_like(mask)
+    if abs(dy) >= ny or abs(dx) >= nx:
+        return out
+    out[max(0, -dy) : ny - max(0, dy), max(0, -dx) : nx - max(0, dx)] = mask[
+        max(0, dy) : ny - max(0, -dy), max(0, dx) : nx - max(0, -dx)
+    ]
+    return out
 
 
 def _inflate(mask: np.ndarray, radius: float, res: float) -> np.ndarray:

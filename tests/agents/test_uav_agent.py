@@ -3,10 +3,10 @@
 import numpy as np
 
 from sos_mj.agents.messages import StateReport
-from sos_mj.agents.uav import Fork, MissionBrief, Phase, UavAgent, UavParams
+from sos_mj.agents.uav import Fork, MissionBrief, Phase, UavAgent, UavMap, UavParams
 from sos_mj.agents.uav_decisions import particles_in_hazard
 from sos_mj.agents.ugv import UgvParams
-from sos_mj.mapping.grid import OCCUPIED
+from sos_mj.mapping.grid import OCCUPIED, Terrain
 from sos_mj.planning.clusters import cluster_particles
 from sos_mj.planning.grid import GridSpec
 from sos_mj.planning.rendezvous import Rendezvous
@@ -272,3 +272,35 @@ def test_a_ugv_seen_where_it_is_predicted_is_met_there():
     uav._fly_to_meet(None)
     np.testing.assert_allclose(uav.body.sent[-1], (1.5, 0.0))  # V_g now: its last point
     assert uav._lag == 0.0
+
+
+def route_past_a_wall_end(unknown_wall: str) -> tuple[np.ndarray, float]:
+    """The UAV's route from south of a wall to north of it, with the wall mapped along
+    y = 0 from x = -1.5 up to x = 0, where the mapped ground (x < 0) ends."""
+    info = ScenarioInfo(name="a", bounds=(-2.0, 2.0, -1.0, 1.0), start=(-1.5, 0, 0), goal=(1.5, 0))
+    brief = MissionBrief(info, SPEC, UgvParams(), 10.0, 0.2, 1.0)
+    uav_map = UavMap(brief, UavParams(unknown_wall=unknown_wall, unknown_wall_reach=1.0))
+    cells = np.argwhere(np.ones(SPEC.shape, bool))
+    xy = SPEC.cell_to_world(cells)
+    seen = xy[:, 0] < 0.0
+    wall = seen & (np.abs(xy[:, 1] - 0.05) < 0.01) & (xy[:, 0] > -1.5)
+    uav_map.map.integrate_classes(cells[seen & ~wall], [Terrain.FREE] * (seen & ~wall).sum())
+    uav_map.map.integrate_classes(cells[wall], [Terrain.OBSTACLE] * wall.sum())
+    route = uav_map.route((-1.0, -0.6), (-1.0, 0.6))
+    assert route is not None
+    return route
+
+
+def test_a_wall_mapped_into_the_unknown_is_planned_round_as_if_it_went_on():
+    """The paper's plan turns round a wall's mapped end; with "continues" the route keeps
+    clear of the wall's line carried on for the reach (1 m) into the unknown."""
+    floor, floor_cost = route_past_a_wall_end("floor")
+    on, on_cost = route_past_a_wall_end("continues")
+
+    def crossing(route):  # where the route crosses the wall's line y = 0.05
+        i = np.flatnonzero(np.diff(np.sign(route[:, 1] - 0.05)))[0]
+        a, b = route[i], route[i + 1]
+        return a[0] + (b[0] - a[0]) * (0.05 - a[1]) / (b[1] - a[1])
+
+    assert 0.0 < crossing(floor) < 1.0 <= crossing(on)
+    assert on_cost > floor_cost

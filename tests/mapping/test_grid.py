@@ -9,6 +9,7 @@ from sos_mj.mapping.grid import (
     FREE,
     OCCUPIED,
     UNKNOWN,
+    WALL_RUN,
     OccupancyMap,
     ScanModel,
     Terrain,
@@ -297,3 +298,48 @@ def test_unknown_cells_next_to_mapped_mud_cost_that_mud_and_known_ground_its_own
     assert m.cost_map(unknown_cost=3.0, unknown_terrain_reach=reach)[4, 7] == 3.0  # never cheaper
     assert np.array_equal(m.cost_map(unknown_cost=1.0), m.cost_map(unknown_terrain_reach=None))
     assert m.cost_map()[4, 8] == 1.0  # without the reach the unknown is plain floor
+
+
+def _wall_into_the_unknown(length: int) -> OccupancyMap:
+    """9 × 12 cells, columns 0-5 mapped floor and 6-11 unknown; a wall along row 4 over
+    the ``length`` cells up to column 5, where the mapped ground ends."""
+    m = OccupancyMap(GridSpec(origin=(0.0, 0.0), res=RES, shape=(9, 12)))
+    known = np.argwhere(np.ones((9, 6), bool))
+    m.integrate_classes(known, [Terrain.FREE] * len(known))
+    wall = np.array([[4, ix] for ix in range(6 - length, 6)])
+    m.integrate_classes(wall, [Terrain.OBSTACLE] * len(wall))
+    return m
+
+
+def test_a_wall_is_carried_on_into_the_unknown_along_its_line_only():
+    """A wall mapped to the edge of the seen ground likely goes on the way it runs."""
+    m = _wall_into_the_unknown(length=5)
+    line = m.wall_continuations(reach=3 * RES)
+    assert _cells(line) == {(4, 6), (4, 7), (4, 8)}
+    beyond = np.zeros(m.spec.shape, bool)
+    beyond[:, 8:] = True
+    assert _cells(m.wall_continuations(reach=3 * RES, beyond=beyond)) == {(4, 6), (4, 7)}
+    m.integrate_classes(np.array([[4, 7]]), [Terrain.FREE])  # seen free: the wall ends
+    assert _cells(m.wall_continuations(reach=3 * RES)) == {(4, 6)}
+
+
+def test_a_wall_seen_shorter_than_its_run_or_across_its_thickness_is_not_carried_on():
+    short = _wall_into_the_unknown(length=round(WALL_RUN / RES))
+    assert not short.wall_continuations(reach=1.0).any()
+    thick = _wall_into_the_unknown(length=5)
+    rows = np.array([[iy, 5] for iy in (3, 5)])  # three cells thick at its end
+    thick.integrate_classes(rows, [Terrain.OBSTACLE] * 2)
+    line = thick.wall_continuations(reach=3 * RES)
+    assert _cells(line) == {(4, 6), (4, 7), (4, 8)}  # along its length only
+
+
+def test_unknown_cells_by_a_wall_s_continuation_cost_at_least_the_wall_prior():
+    m = _wall_into_the_unknown(length=5)
+    prior = (3 * RES, 10.0)
+    cost = m.cost_map(inflate=RES, unknown_cost=1.0, unknown_wall=prior)
+    assert cost[4, 8] == 10.0 and cost[3, 7] == 10.0 and cost[4, 9] == 10.0
+    assert cost[4, 10] == 1.0 and cost[2, 8] == 1.0  # past the reach, or beside the line
+    assert cost[2, 6] == 1.0  # unknown beside the wall's end is not taken for wall
+    assert cost[4, 3] == np.inf and cost[1, 3] == 1.0  # the wall, and known floor
+    assert m.cost_map(inflate=RES, unknown_cost=20.0, unknown_wall=prior)[4, 8] == 20.0
+    assert np.array_equal(m.cost_map(inflate=RES), m.cost_map(inflate=RES, unknown_wall=None))
