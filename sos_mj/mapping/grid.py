@@ -322,7 +322,9 @@ class OccupancyMap:
         ``WALL_RUN`` m of cells behind it are all occupied; where it meets unknown ground
         (not in ``beyond``), its line is carried on over that unknown, stopping at the
         first known cell. Sideways from a wall nothing is carried: the unknown beside a
-        wall seen from one side is not taken for wall.
+        wall seen from one side is not taken for wall. A block's rows are carried on as a
+        wall's are, but not its corners diagonally: a diagonal run counts only through a
+        cell that is not occupied on both its sides behind.
         """
         unknown = self.occupancy == UNKNOWN
         if beyond is not None:
@@ -332,9 +334,9 @@ class OccupancyMap:
         out = np.zeros_like(unknown)
         for dy, dx in _COMPASS:
             reach_cells = int(reach / (self.spec.res * np.hypot(dy, dx)))
-            line = occupied.copy()
-            for k in range(1, run + 1):
-                line &= _shifted(occupied, k * dy, k * dx)
+            line = occupied & (_run_length(occupied, (dy, dx), run) == run)
+            if dy and dx:  # a block's corner is no diagonal wall: its both sides behind are
+                line &= ~(_shifted(occupied, dy, 0) & _shifted(occupied, 0, dx))
             for _ in range(reach_cells):
                 line = _shifted(line, dy, dx) & unknown  # one cell on, away from behind
                 if not line.any():
@@ -415,6 +417,18 @@ def beam_cells(
 # 0.3 m-thick wall runs along its length, not across it
 WALL_RUN = 0.4
 _COMPASS = ((0, 1), (1, 1), (1, 0), (1, -1), (0, -1), (-1, -1), (-1, 0), (-1, 1))
+
+
+def _run_length(occupied: np.ndarray, step: tuple[int, int], most: int) -> np.ndarray:
+    """(ny, nx) int: how many cells on from each cell along ``step`` are occupied in a row,
+    at most ``most``."""
+    dy, dx = step
+    still = np.ones_like(occupied)
+    count = np.zeros(occupied.shape, dtype=np.intp)
+    for k in range(1, most + 1):
+        still &= _shifted(occupied, k * dy, k * dx)
+        count += still
+    return count
 
 
 def _shifted(mask: np.ndarray, dy: int, dx: int) -> np.ndarray:

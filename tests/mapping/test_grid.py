@@ -343,3 +343,13 @@ def test_unknown_cells_by_a_wall_s_continuation_cost_at_least_the_wall_prior():
     assert cost[4, 3] == np.inf and cost[1, 3] == 1.0  # the wall, and known floor
     assert m.cost_map(inflate=RES, unknown_cost=20.0, unknown_wall=prior)[4, 8] == 20.0
     assert np.array_equal(m.cost_map(inflate=RES), m.cost_map(inflate=RES, unknown_wall=None))
+
+
+def test_a_block_is_carried_on_along_its_rows_but_not_diagonally_from_its_corners():
+    m = OccupancyMap(GridSpec(origin=(0.0, 0.0), res=RES, shape=(12, 12)))
+    known = np.argwhere(np.ones((12, 6), bool))
+    m.integrate_classes(known, [Terrain.FREE] * len(known))
+    block = np.argwhere(np.pad(np.ones((5, 5), bool), ((4, 3), (1, 6))))  # rows 4-8, cols 1-5
+    m.integrate_classes(block, [Terrain.OBSTACLE] * len(block))
+    line = m.wall_continuations(reach=2 * RES)
+    assert _cells(line) == {(iy, ix) for iy in range(4, 9) for ix in (6, 7)}
