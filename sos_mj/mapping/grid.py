@@ -28,7 +28,7 @@ import logging
 import numpy as np
 from scipy import ndimage
 
-from sos_mj.planning.grid import GridSpec, padded_window
+from sos_mj.planning.grid import NEIGHBOUR_STEPS, GridSpec, padded_window
 
 log = logging.getLogger(__name__)
 
@@ -332,7 +332,7 @@ class OccupancyMap:
         occupied = self.occupancy == OCCUPIED
         run = int(round(WALL_RUN / self.spec.res))
         out = np.zeros_like(unknown)
-        for dy, dx in _COMPASS:
+        for dy, dx in NEIGHBOUR_STEPS:
             reach_cells = int(reach / (self.spec.res * np.hypot(dy, dx)))
             line = occupied & (_run_length(occupied, (dy, dx), run) == run)
             if dy and dx:  # a block's corner is no diagonal wall: its both sides behind are
@@ -416,7 +416,6 @@ def beam_cells(
 # a wall must be seen to run this far (m) through a cell to be carried on past it: a
 # 0.3 m-thick wall runs along its length, not across it
 WALL_RUN = 0.4
-_COMPASS = ((0, 1), (1, 1), (1, 0), (1, -1), (0, -1), (-1, -1), (-1, 0), (-1, 1))
 
 
 def _run_length(occupied: np.ndarray, step: tuple[int, int], most: int) -> np.ndarray:

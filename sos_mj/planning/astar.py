@@ -19,13 +19,11 @@ import math
 import numba
 import numpy as np
 
-from sos_mj.planning.grid import GridSpec, padded_window
+from sos_mj.planning.grid import NEIGHBOUR_STEPS, GridSpec, padded_window
 
 logger = logging.getLogger(__name__)
 
 SQRT2 = float(np.sqrt(2.0))
-# (diy, dix) of the 8 neighbours; the first four are the orthogonal ones.
-NEIGHBOUR_STEPS = ((0, 1), (1, 0), (0, -1), (-1, 0), (1, 1), (1, -1), (-1, 1), (-1, -1))
 STEPS = np.array(NEIGHBOUR_STEPS, dtype=np.int64)  # the same (8, 2), as compiled code reads it
 
 

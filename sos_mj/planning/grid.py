@@ -13,6 +13,9 @@ import dataclasses
 
 import numpy as np
 
+# (diy, dix) of the 8 neighbours; the first four are the orthogonal ones.
+NEIGHBOUR_STEPS = ((0, 1), (1, 0), (0, -1), (-1, 0), (1, 1), (1, -1), (-1, 1), (-1, -1))
+
 
 @dataclasses.dataclass(frozen=True)
 class GridSpec:
