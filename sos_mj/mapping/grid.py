@@ -334,7 +334,7 @@ class OccupancyMap:
         out = np.zeros_like(unknown)
         for dy, dx in NEIGHBOUR_STEPS:
             reach_cells = int(reach / (self.spec.res * np.hypot(dy, dx)))
-            line = occupied & (_run_length(occupied, (dy, dx), run) == run)
+            line = _runs_on(occupied, (dy, dx), run)
             if dy and dx:  # a block's corner is no diagonal wall: its both sides behind are
                 line &= ~(_shifted(occupied, dy, 0) & _shifted(occupied, 0, dx))
             for _ in range(reach_cells):
@@ -418,16 +418,14 @@ def beam_cells(
 WALL_RUN = 0.4
 
 
-def _run_length(occupied: np.ndarray, step: tuple[int, int], most: int) -> np.ndarray:
-    """(ny, nx) int: how many cells on from each cell along ``step`` are occupied in a row,
-    at most ``most``."""
+def _runs_on(occupied: np.ndarray, step: tuple[int, int], cells: int) -> np.ndarray:
+    """(ny, nx) bool: occupied cells whose next ``cells`` cells along ``step`` are occupied
+    too (an erosion by that line; off the grid counts as free)."""
     dy, dx = step
-    still = np.ones_like(occupied)
-    count = np.zeros(occupied.shape, dtype=np.intp)
-    for k in range(1, most + 1):
-        still &= _shifted(occupied, k * dy, k * dx)
-        count += still
-    return count
+    line = np.zeros((2 * cells + 1, 2 * cells + 1), dtype=bool)
+    for k in range(cells + 1):
+        line[cells + k * dy, cells + k * dx] = True
+    return ndimage.binary_erosion(occupied, structure=line, border_value=0)
 
 
 def _shifted(mask: np.ndarray, dy: int, dx: int) -> np.ndarray:
