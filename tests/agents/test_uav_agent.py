@@ -33,12 +33,17 @@ class Particles:
         self.replays += 1
 
 
-def agent() -> UavAgent:
+def brief() -> MissionBrief:
     info = ScenarioInfo(name="a", bounds=(-2.0, 2.0, -1.0, 1.0), start=(-1.5, 0, 0), goal=(1.5, 0))
-    brief = MissionBrief(info, SPEC, UgvParams(), 10.0, 0.2, 1.0)
+    return MissionBrief(info, SPEC, UgvParams(), 10.0, 0.2, 1.0)
+
+
+def agent() -> UavAgent:
     report = StateReport("ugv", 0.0, np.zeros(11), np.zeros(10), np.zeros(2), np.zeros((0, 2)),
                          np.zeros(SPEC.shape, dtype=bool))  # fmt: skip
-    return UavAgent(brief, UavParams(), None, Particles(), None, None, lambda *a: None, {}, report)
+    return UavAgent(
+        brief(), UavParams(), None, Particles(), None, None, lambda *a: None, {}, report
+    )
 
 
 def test_a_replay_forgets_the_hazard_and_the_fork_of_the_prediction_it_replaced():
@@ -277,9 +282,7 @@ def test_a_ugv_seen_where_it_is_predicted_is_met_there():
 def route_past_a_wall_end(unknown_wall: str) -> tuple[np.ndarray, float]:
     """The UAV's route from south of a wall to north of it, with the wall mapped along
     y = 0 from x = -1.5 up to x = 0, where the mapped ground (x < 0) ends."""
-    info = ScenarioInfo(name="a", bounds=(-2.0, 2.0, -1.0, 1.0), start=(-1.5, 0, 0), goal=(1.5, 0))
-    brief = MissionBrief(info, SPEC, UgvParams(), 10.0, 0.2, 1.0)
-    uav_map = UavMap(brief, UavParams(unknown_wall=unknown_wall, unknown_wall_reach=1.0))
+    uav_map = UavMap(brief(), UavParams(unknown_wall=unknown_wall, unknown_wall_reach=1.0))
     cells = np.argwhere(np.ones(SPEC.shape, bool))
     xy = SPEC.cell_to_world(cells)
     seen = xy[:, 0] < 0.0
