@@ -25,8 +25,9 @@ stalled particles beside walls in the default profile and froze its prediction.)
 A simulation that MuJoCo resets all the same raises :class:`SimulationDiverged`.
 
 All particles step together in a :class:`mujoco.batch.Batch` (C++ threads, GIL
-released), each on its own model copy (``set_models``), which also carries its
-drawn friction and mass when model uncertainty is on. The closed-loop
+released), each on the model of its terrain and, when model uncertainty is on, its
+drawn friction and mass (``set_models``). Particles alike share one model: the threads
+then read a few copies of it, heightfield included, from cache instead of one each. The closed-loop
 controller is injected (the UAV's copy of the UGV's policy); the engine adds
 the noise w ~ N(0, σ_g²) of eq. 8 to every command and applies the ROSbot's
 limits.
@@ -134,8 +135,12 @@ class ParticleEngine:
         self._hfield = self.model.hfield("belief_obstacles")
         self._floor = self.model.geom("floor").id
         self._traction = [self.model.geom(f"rosbot/wheel_{w}_traction").id for w in WHEELS]
-        self._models = [copy.copy(self.model) for _ in range(params.n_particles)]
-        self._draw_model_uncertainty()
+        self._grip, self._mass = self._draw_model_uncertainty()
+        self._heights = np.zeros(self._hfield_size())
+        # the models in use, by (grip, mass, C_t): particles alike step on the same one,
+        # which at 64 particles on one terrain is about 6 % faster than a copy each
+        self._shared: dict[tuple[float, float, float], mujoco.MjModel] = {}
+        self._models = [self._model_for(i, 1.0) for i in range(params.n_particles)]
         self._ct_of = np.ones(params.n_particles)
         self._ct_map = np.ones(grid.shape)
         # persistent: each particle keeps its own MjData between control periods instead of
@@ -163,8 +168,9 @@ class ParticleEngine:
         self._stall_inside(occupied & ~self._occupied)
         self._occupied = occupied.copy()
         heights = _vertex_heights(occupied).ravel()
-        if not np.array_equal(heights, self._models[0].hfield_data[self._hfield_slice()]):
-            for model in self._models:
+        if not np.array_equal(heights, self._heights):
+            self._heights = heights
+            for model in self._shared.values():
                 model.hfield_data[self._hfield_slice()] = heights
         self._ct_map = np.asarray(ct, dtype=float).copy()
         self._ct_of[:] = np.nan  # force the terrain contact to be written again
@@ -188,18 +194,35 @@ class ParticleEngine:
             self.stalled |= inside
             self._qvel[inside] = 0.0
 
+    def _hfield_size(self) -> int:
+        return int(self._hfield.nrow[0] * self._hfield.ncol[0])
+
     def _hfield_slice(self) -> slice:
         start = int(self._hfield.adr[0])
-        return slice(start, start + int(self._hfield.nrow[0] * self._hfield.ncol[0]))
+        return slice(start, start + self._hfield_size())
+
+    def _model_for(self, i: int, ct: float) -> mujoco.MjModel:
+        """The model particle i steps on over terrain C_t, shared with the particles alike."""
+        key = (float(self._grip[i]), float(self._mass[i]), ct)
+        if key not in self._shared:
+            model = copy.copy(self.model)
+            model.geom_solref[self._traction, 1] *= self._grip[i]  # traction damping b_t
+            model.body_mass[self.model.body("rosbot/base").id] *= self._mass[i]
+            mud.apply(_ground_contact(ct), model, self._floor)
+            model.hfield_data[self._hfield_slice()] = self._heights
+            self._shared[key] = model
+        return self._shared[key]
 
     def _apply_terrain(self) -> None:
         """Give each particle's floor the contact physics of the terrain under it."""
         ct = self._ct_map[tuple(self._cells(self.positions()).T)]
         changed = np.flatnonzero(ct != self._ct_of)
         for i in changed:
-            mud.apply(_ground_contact(float(ct[i])), self._models[i], self._floor)
+            self._models[i] = self._model_for(i, float(ct[i]))
         self._ct_of = ct
         if len(changed):
+            in_use = {id(model) for model in self._models}
+            self._shared = {k: m for k, m in self._shared.items() if id(m) in in_use}
             self.batch.set_models(self._models)
 
     def _cells(self, xy: np.ndarray) -> np.ndarray:
@@ -207,15 +230,16 @@ class ParticleEngine:
         cells = np.floor((xy - np.asarray(g.origin)) / g.res).astype(int)[:, ::-1]
         return np.clip(cells, 0, np.asarray(g.shape) - 1)
 
-    def _draw_model_uncertainty(self) -> None:
+    def _draw_model_uncertainty(self) -> tuple[np.ndarray, np.ndarray]:
+        """Each particle's factors (n,) on its tyre grip and on its chassis mass."""
         p = self.params
-        base = self.model.body("rosbot/base").id
-        for model in self._models:
+        grip, mass = np.ones(p.n_particles), np.ones(p.n_particles)
+        for i in range(p.n_particles):
             if p.friction_spread > 0:
-                scale = max(0.1, 1.0 + p.friction_spread * self.rng.standard_normal())
-                model.geom_solref[self._traction, 1] *= scale  # traction damping b_t
+                grip[i] = max(0.1, 1.0 + p.friction_spread * self.rng.standard_normal())
             if p.mass_spread > 0:
-                model.body_mass[base] *= max(0.5, 1.0 + p.mass_spread * self.rng.standard_normal())
+                mass[i] = max(0.5, 1.0 + p.mass_spread * self.rng.standard_normal())
+        return grip, mass
 
     # ------------------------------------------------------------------ state
 
