@@ -195,3 +195,23 @@ def test_batched_particles_step_exactly_as_each_one_alone_in_mujoco(field):
             for _ in range(engine._substeps):
                 mujoco.mj_step(engine._models[i], data)
             assert data.qpos[:2].tobytes() == expected[i].tobytes()
+
+
+def test_particles_alike_share_a_model_and_each_keeps_its_drawn_grip_across_terrain(field):
+    spec = grid_spec_for(field.info)
+    world = World(field, with_uav=False)
+    alike = engine_for(field, n_particles=6)
+    alike.reseed(*world.ugv_state(), world.command)
+    assert len({id(model) for model in alike._models}) == 1
+    drawn = engine_for(field, n_particles=6, friction_spread=0.3)
+    drawn.reseed(*world.ugv_state(), world.command)
+    traction = drawn._traction[0]
+    grips = [model.geom_solref[traction, 1] for model in drawn._models]
+    assert len(set(grips)) == 6
+    drawn.set_belief(np.zeros(spec.shape, bool), np.full(spec.shape, 0.5))  # all mud now
+    floor = drawn.model.geom("floor").id
+    assert [model.geom_solref[traction, 1] for model in drawn._models] == grips
+    assert all(
+        model.geom_priority[floor] != drawn.model.geom_priority[floor] for model in drawn._models
+    )  # every particle stands on mud's contact now
+    assert len(drawn._shared) == 6  # the floor models no particle uses are dropped
