@@ -215,20 +215,26 @@ class ParticleEngine:
 
     def _apply_terrain(self) -> None:
         """Give each particle's floor the contact physics of the terrain under it."""
-        ct = self._ct_map[tuple(self._cells(self.positions()).T)]
+        iy, ix = self._cells(self._qpos[:, :2])
+        ct = self._ct_map[iy, ix]
         changed = np.flatnonzero(ct != self._ct_of)
+        if not len(changed):
+            return
         for i in changed:
             self._models[i] = self._model_for(i, float(ct[i]))
         self._ct_of = ct
-        if len(changed):
-            in_use = {id(model) for model in self._models}
-            self._shared = {k: m for k, m in self._shared.items() if id(m) in in_use}
-            self.batch.set_models(self._models)
+        in_use = {id(model) for model in self._models}
+        self._shared = {k: m for k, m in self._shared.items() if id(m) in in_use}
+        self.batch.set_models(self._models)
 
-    def _cells(self, xy: np.ndarray) -> np.ndarray:
+    def _cells(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Rows and columns (n,), (n,) of the map cells under positions (n, 2), clipped."""
         g = self.grid
-        cells = np.floor((xy - np.asarray(g.origin)) / g.res).astype(int)[:, ::-1]
-        return np.clip(cells, 0, np.asarray(g.shape) - 1)
+        ix = np.floor((xy[:, 0] - g.origin[0]) / g.res).astype(np.intp)
+        iy = np.floor((xy[:, 1] - g.origin[1]) / g.res).astype(np.intp)
+        # ufuncs rather than np.clip: this runs every control period
+        rows = np.minimum(np.maximum(iy, 0), g.shape[0] - 1)
+        return rows, np.minimum(np.maximum(ix, 0), g.shape[1] - 1)
 
     def _draw_model_uncertainty(self) -> tuple[np.ndarray, np.ndarray]:
         """Each particle's factors (n,) on its tyre grip and on its chassis mass."""
@@ -266,7 +272,9 @@ class ParticleEngine:
 
     def poses(self) -> np.ndarray:
         """Particle poses (n, 3) [x, y, yaw]."""
-        return np.column_stack([self._qpos[:, :2], rosbot.yaw_of(self._qpos[:, 3:7])])
+        poses = np.empty((self.n, 3))
+        poses[:, :2], poses[:, 2] = self._qpos[:, :2], rosbot.yaw_of(self._qpos[:, 3:7])
+        return poses
 
     # ------------------------------------------------------------------ stepping
 
@@ -274,26 +282,34 @@ class ParticleEngine:
         """One control period of every particle's closed loop (eq. 8–9); returns positions."""
         p = self.params
         v, omega = controller(self.poses())
-        v = v + p.sigma_v * self.rng.standard_normal(self.n)
-        omega = omega + p.sigma_omega * self.rng.standard_normal(self.n)
+        noise = self.rng.standard_normal((2, self.n))  # the stream of two draws of n
+        v = v + p.sigma_v * noise[0]
+        omega = omega + p.sigma_omega * noise[1]
         v, omega = rosbot.limit_command(v, omega, *self._command.T, p.control_period)
-        self._command = np.column_stack([v, omega])
+        self._command = np.empty((self.n, 2))
+        self._command[:, 0], self._command[:, 1] = v, omega
         self._ctrl[:] = rosbot.wheel_targets(v, omega)
-        moving = None if not self.stalled.any() else np.flatnonzero(~self.stalled)
+        moving = np.flatnonzero(~self.stalled) if self.stalled.any() else None
         started = self._time.copy()
         if moving is None or len(moving):
             self.batch.step(ids=moving, nstep=self._substeps)
         self.steps_taken += (self.n if moving is None else len(moving)) * self._substeps
         self.time += p.control_period
-        # a simulation MuJoCo reset (its state blew up) lags the others' clock
-        reset = ~self.stalled & (self._time < started + p.control_period - 0.5 * p.timestep)
-        bad = np.flatnonzero(reset | ~np.isfinite(self._qpos).all(axis=1))
-        if len(bad):
-            raise SimulationDiverged(
-                f"virtual particles {bad[:5].tolist()} diverged at t_p = {self.time:.2f} s"
-            )
+        self._check_diverged(started)
         self._apply_terrain()
         return self.positions()
+
+    def _check_diverged(self, started: np.ndarray) -> None:
+        """Raise if a particle's state is not finite or MuJoCo reset it since ``started``."""
+        p = self.params
+        # a simulation MuJoCo reset (its state blew up) lags the others' clock
+        reset = ~self.stalled & (self._time < started + p.control_period - 0.5 * p.timestep)
+        if not reset.any() and np.isfinite(self._qpos).all():
+            return
+        bad = np.flatnonzero(reset | ~np.isfinite(self._qpos).all(axis=1))
+        raise SimulationDiverged(
+            f"virtual particles {bad[:5].tolist()} diverged at t_p = {self.time:.2f} s"
+        )
 
 
 def _ground_contact(ct: float) -> mud.GroundContact:

@@ -43,10 +43,13 @@ def unicycle_to_wheels(v, omega) -> np.ndarray:
     v = np.asarray(v, dtype=float)
     omega = np.asarray(omega, dtype=float)
     half = 0.5 * WHEEL_SEPARATION * omega
-    wheels = np.stack([(v - half) / WHEEL_RADIUS, (v + half) / WHEEL_RADIUS], axis=-1)
-    peak = np.max(np.abs(wheels), axis=-1, keepdims=True)
+    left, right = (v - half) / WHEEL_RADIUS, (v + half) / WHEEL_RADIUS
+    peak = np.maximum(np.abs(left), np.abs(right))
     scale = np.minimum(1.0, WHEEL_SPEED_MAX / np.maximum(peak, 1e-12))
-    return wheels * scale
+    # ufuncs rather than np.stack / np.max: the particles call this every control period
+    wheels = np.empty((*left.shape, 2))
+    wheels[..., 0], wheels[..., 1] = left * scale, right * scale
+    return wheels
 
 
 def wheel_targets(v, omega) -> np.ndarray:
@@ -67,12 +70,13 @@ def limit_command(v, omega, v_prev, omega_prev, dt: float, limits: DriveLimits =
 
     Works elementwise on arrays, so a batch of robots is limited in one call.
     """
-    v = np.clip(v, -limits.v_max, limits.v_max)
-    omega = np.clip(omega, -limits.omega_max, limits.omega_max)
     dv = limits.a_max * dt
     dw = limits.alpha_max * dt
-    v = np.clip(v, np.asarray(v_prev) - dv, np.asarray(v_prev) + dv)
-    omega = np.clip(omega, np.asarray(omega_prev) - dw, np.asarray(omega_prev) + dw)
+    # np.minimum / np.maximum, the same numbers as np.clip at a tenth of its call overhead
+    v = np.minimum(np.maximum(v, -limits.v_max), limits.v_max)
+    omega = np.minimum(np.maximum(omega, -limits.omega_max), limits.omega_max)
+    v = np.minimum(np.maximum(v, np.asarray(v_prev) - dv), np.asarray(v_prev) + dv)
+    omega = np.minimum(np.maximum(omega, np.asarray(omega_prev) - dw), np.asarray(omega_prev) + dw)
     return v, omega
 
 
