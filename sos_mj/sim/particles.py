@@ -283,12 +283,10 @@ class ParticleEngine:
         p = self.params
         v, omega = controller(self.poses())
         noise = self.rng.standard_normal((2, self.n))  # the stream of two draws of n
-        v = v + p.sigma_v * noise[0]
-        omega = omega + p.sigma_omega * noise[1]
-        v, omega = rosbot.limit_command(v, omega, *self._command.T, p.control_period)
-        self._command = np.empty((self.n, 2))
-        self._command[:, 0], self._command[:, 1] = v, omega
-        self._ctrl[:] = rosbot.wheel_targets(v, omega)
+        sigma = (p.sigma_v, p.sigma_omega)
+        rosbot.noisy_commands_to_targets(
+            v, omega, noise, sigma, self._command, p.control_period, self._ctrl
+        )
         moving = np.flatnonzero(~self.stalled) if self.stalled.any() else None
         started = self._time.copy()
         if moving is None or len(moving):

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 
+import numba
 import numpy as np
 
 WHEEL_RADIUS = 0.0425  # m
@@ -85,3 +86,74 @@ def yaw_of(quat) -> np.ndarray:
     q = np.asarray(quat, dtype=float)
     w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
     return np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+
+
+def noisy_commands_to_targets(
+    v: np.ndarray,
+    omega: np.ndarray,
+    noise: np.ndarray,
+    sigma: tuple[float, float],
+    command: np.ndarray,
+    dt: float,
+    targets: np.ndarray,
+    limits: DriveLimits = DriveLimits(),
+) -> None:
+    """A robot batch's control period in one compiled pass, in place.
+
+    Adds ``sigma`` (σ_v m/s, σ_ω rad/s) times ``noise`` (2, n) to the commands v, ω
+    (n,), limits them as :func:`limit_command` does from ``command`` (n, 2), the
+    commands of the period before, which it overwrites with the limited ones, and
+    writes their :func:`wheel_targets` into ``targets`` (n, 4): the same numbers, bit
+    for bit, for a tenth of the numpy calls' overhead (the particles run it every
+    period).
+    """
+    _noisy_commands_to_targets(
+        np.asarray(v, dtype=float),
+        np.asarray(omega, dtype=float),
+        noise,
+        float(sigma[0]),
+        float(sigma[1]),
+        command,
+        limits.a_max * dt,
+        limits.alpha_max * dt,
+        limits.v_max,
+        limits.omega_max,
+        targets,
+    )
+
+
+@numba.njit(cache=True)
+def _noisy_commands_to_targets(
+    v, omega, noise, sigma_v, sigma_omega, command, dv, dw, v_max, omega_max, targets
+):  # pragma: no cover - compiled
+    sides = ACTUATOR_SIDES
+    for i in range(len(v)):
+        vi = _clip(v[i] + sigma_v * noise[0, i], -v_max, v_max)
+        wi = _clip(omega[i] + sigma_omega * noise[1, i], -omega_max, omega_max)
+        vi = _clip(vi, command[i, 0] - dv, command[i, 0] + dv)
+        wi = _clip(wi, command[i, 1] - dw, command[i, 1] + dw)
+        command[i, 0], command[i, 1] = vi, wi
+        half = 0.5 * WHEEL_SEPARATION * wi
+        left, right = (vi - half) / WHEEL_RADIUS, (vi + half) / WHEEL_RADIUS
+        peak = _maximum(abs(left), abs(right))
+        scale = _minimum(1.0, WHEEL_SPEED_MAX / _maximum(peak, 1e-12))
+        for j in range(len(sides)):
+            targets[i, j] = (right if sides[j] else left) * scale
+
+
+@numba.njit(cache=True, inline="always")
+def _maximum(a, b):  # pragma: no cover - compiled
+    """np.maximum on scalars: NaN wins, so a NaN command still reaches the divergence check."""
+    return a if a >= b or a != a else b
+
+
+@numba.njit(cache=True, inline="always")
+def _minimum(a, b):  # pragma: no cover - compiled
+    """np.minimum on scalars, NaN winning likewise."""
+    return a if a <= b or a != a else b
+
+
+@numba.njit(cache=True, inline="always")
+def _clip(x, lo, hi):  # pragma: no cover - compiled
+    """np.minimum(np.maximum(x, lo), hi) on scalars."""
+    return _minimum(_maximum(x, lo), hi)
