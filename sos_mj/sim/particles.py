@@ -41,6 +41,7 @@ import logging
 from collections.abc import Callable
 
 import mujoco
+import numba
 import numpy as np
 from mujoco import batch as mjbatch
 from scipy import ndimage, spatial
@@ -215,11 +216,11 @@ class ParticleEngine:
 
     def _apply_terrain(self) -> None:
         """Give each particle's floor the contact physics of the terrain under it."""
-        iy, ix = self._cells(self._qpos[:, :2])
-        ct = self._ct_map[iy, ix]
-        changed = np.flatnonzero(ct != self._ct_of)
-        if not len(changed):
+        g = self.grid
+        ct = np.empty(self.n)
+        if not _terrain_under(self._qpos, *g.origin, g.res, self._ct_map, self._ct_of, ct):
             return
+        changed = np.flatnonzero(ct != self._ct_of)
         for i in changed:
             self._models[i] = self._model_for(i, float(ct[i]))
         self._ct_of = ct
@@ -308,6 +309,20 @@ class ParticleEngine:
         raise SimulationDiverged(
             f"virtual particles {bad[:5].tolist()} diverged at t_p = {self.time:.2f} s"
         )
+
+
+@numba.njit(cache=True)
+def _terrain_under(qpos, x0, y0, res, ct_map, ct_of, ct):  # pragma: no cover - compiled
+    """C_t of the map cell under each particle (n,) into ``ct``, as :meth:`_cells` finds
+    the cell; whether any differs from ``ct_of``. One pass: it runs every period."""
+    ny, nx = ct_map.shape
+    changed = False
+    for i in range(qpos.shape[0]):
+        ix = min(max(int(np.floor((qpos[i, 0] - x0) / res)), 0), nx - 1)
+        iy = min(max(int(np.floor((qpos[i, 1] - y0) / res)), 0), ny - 1)
+        ct[i] = ct_map[iy, ix]
+        changed |= ct[i] != ct_of[i]  # a NaN (a forced rewrite) differs too
+    return changed
 
 
 def _ground_contact(ct: float) -> mud.GroundContact:

@@ -8,7 +8,7 @@ from sos_mj.experiments import fidelity
 from sos_mj.mapping.truth import grid_spec_for, rasterise
 from sos_mj.scenario.load import load_scenario
 from sos_mj.sim import paths
-from sos_mj.sim.particles import ParticleEngine, ParticleParams
+from sos_mj.sim.particles import ParticleEngine, ParticleParams, _terrain_under
 from sos_mj.sim.world import SimulationDiverged, World
 
 OPEN_FIELD = """
@@ -215,3 +215,21 @@ def test_particles_alike_share_a_model_and_each_keeps_its_drawn_grip_across_terr
         model.geom_priority[floor] != drawn.model.geom_priority[floor] for model in drawn._models
     )  # every particle stands on mud's contact now
     assert len(drawn._shared) == 6  # the floor models no particle uses are dropped
+
+
+def test_the_compiled_terrain_lookup_finds_the_cells_the_numpy_reference_finds(field):
+    """_terrain_under against ParticleEngine._cells on positions on and off the grid."""
+    engine = engine_for(field, n_particles=4)
+    g, rng = engine.grid, np.random.default_rng(7)
+    ct_map = rng.choice([1.0, 0.3, 0.5], size=g.shape)
+    xy = rng.uniform(-9.0, 9.0, size=(200, 2))  # the arena is 16 × 16 m: some fall off it
+    xy[:50] = np.round(xy[:50] / g.res) * g.res + g.origin[0] % g.res  # on cell edges
+    qpos = np.zeros((len(xy), 11))
+    qpos[:, :2] = xy
+    expected = ct_map[engine._cells(xy)]
+    ct, unchanged = np.empty(len(xy)), expected.copy()
+    assert not _terrain_under(qpos, *g.origin, g.res, ct_map, unchanged, ct)
+    assert ct.tobytes() == expected.tobytes()
+    moved = unchanged.copy()
+    moved[17] = np.nan  # a forced rewrite
+    assert _terrain_under(qpos, *g.origin, g.res, ct_map, moved, ct)
