@@ -302,13 +302,27 @@ class ParticleEngine:
         """Raise if a particle's state is not finite or MuJoCo reset it since ``started``."""
         p = self.params
         # a simulation MuJoCo reset (its state blew up) lags the others' clock
-        reset = ~self.stalled & (self._time < started + p.control_period - 0.5 * p.timestep)
-        if not reset.any() and np.isfinite(self._qpos).all():
+        due = p.control_period - 0.5 * p.timestep
+        if _all_healthy(self._qpos, self._time, started, due, self.stalled):
             return
+        reset = ~self.stalled & (self._time < started + due)
         bad = np.flatnonzero(reset | ~np.isfinite(self._qpos).all(axis=1))
         raise SimulationDiverged(
             f"virtual particles {bad[:5].tolist()} diverged at t_p = {self.time:.2f} s"
         )
+
+
+@numba.njit(cache=True)
+def _all_healthy(qpos, time, started, due, stalled):  # pragma: no cover - compiled
+    """Whether every particle's state is finite and every moving one's clock advanced by
+    at least ``due`` s since ``started`` (n,): the check of each period in one pass."""
+    for i in range(qpos.shape[0]):
+        if not stalled[i] and time[i] < started[i] + due:
+            return False
+        for j in range(qpos.shape[1]):
+            if not np.isfinite(qpos[i, j]):
+                return False
+    return True
 
 
 @numba.njit(cache=True)

@@ -8,7 +8,7 @@ from sos_mj.experiments import fidelity
 from sos_mj.mapping.truth import grid_spec_for, rasterise
 from sos_mj.scenario.load import load_scenario
 from sos_mj.sim import paths
-from sos_mj.sim.particles import ParticleEngine, ParticleParams, _terrain_under
+from sos_mj.sim.particles import ParticleEngine, ParticleParams, _all_healthy, _terrain_under
 from sos_mj.sim.world import SimulationDiverged, World
 
 OPEN_FIELD = """
@@ -233,3 +233,15 @@ def test_the_compiled_terrain_lookup_finds_the_cells_the_numpy_reference_finds(f
     moved = unchanged.copy()
     moved[17] = np.nan  # a forced rewrite
     assert _terrain_under(qpos, *g.origin, g.res, ct_map, moved, ct)
+
+
+def test_the_period_check_flags_a_non_finite_state_or_a_lagging_clock_but_a_stalled_one():
+    qpos, started = np.zeros((3, 11)), np.zeros(3)
+    time, stalled = np.full(3, 0.1), np.zeros(3, bool)
+    assert _all_healthy(qpos, time, started, 0.09, stalled)
+    time[1] = 0.0  # MuJoCo reset it: its clock did not advance
+    assert not _all_healthy(qpos, time, started, 0.09, stalled)
+    stalled[1] = True  # a stalled particle is not stepped, so its clock stands
+    assert _all_healthy(qpos, time, started, 0.09, stalled)
+    qpos[2, 5] = np.inf
+    assert not _all_healthy(qpos, time, started, 0.09, stalled)
