@@ -27,10 +27,10 @@ A simulation that MuJoCo resets all the same raises :class:`SimulationDiverged`.
 All particles step together in a :class:`mujoco.batch.Batch` (C++ threads, GIL
 released), each on the model of its terrain and, when model uncertainty is on, its
 drawn friction and mass (``set_models``). Particles alike share one model: the threads
-then read a few copies of it, heightfield included, from cache instead of one each. The closed-loop
-controller is injected (the UAV's copy of the UGV's policy); the engine adds
-the noise w ~ N(0, σ_g²) of eq. 8 to every command and applies the ROSbot's
-limits.
+then read a few copies of it, heightfield included, from cache instead of one each.
+The closed-loop controller is injected (the UAV's copy of the UGV's policy); the
+engine adds the noise w ~ N(0, σ_g²) of eq. 8 to every command and applies the
+ROSbot's limits.
 """
 
 from __future__ import annotations
@@ -135,6 +135,7 @@ class ParticleEngine:
             raise ValueError("the particle timestep must divide the control period")
         self._hfield = self.model.hfield("belief_obstacles")
         self._floor = self.model.geom("floor").id
+        self._base = self.model.body("rosbot/base").id
         self._traction = [self.model.geom(f"rosbot/wheel_{w}_traction").id for w in WHEELS]
         self._grip, self._mass = self._draw_model_uncertainty()
         self._heights = np.zeros(self._hfield_size())
@@ -208,7 +209,7 @@ class ParticleEngine:
         if key not in self._shared:
             model = copy.copy(self.model)
             model.geom_solref[self._traction, 1] *= self._grip[i]  # traction damping b_t
-            model.body_mass[self.model.body("rosbot/base").id] *= self._mass[i]
+            model.body_mass[self._base] *= self._mass[i]
             mud.apply(_ground_contact(ct), model, self._floor)
             model.hfield_data[self._hfield_slice()] = self._heights
             self._shared[key] = model
@@ -227,15 +228,6 @@ class ParticleEngine:
         in_use = {id(model) for model in self._models}
         self._shared = {k: m for k, m in self._shared.items() if id(m) in in_use}
         self.batch.set_models(self._models)
-
-    def _cells(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Rows and columns (n,), (n,) of the map cells under positions (n, 2), clipped."""
-        g = self.grid
-        ix = np.floor((xy[:, 0] - g.origin[0]) / g.res).astype(np.intp)
-        iy = np.floor((xy[:, 1] - g.origin[1]) / g.res).astype(np.intp)
-        # ufuncs rather than np.clip: this runs every control period
-        rows = np.minimum(np.maximum(iy, 0), g.shape[0] - 1)
-        return rows, np.minimum(np.maximum(ix, 0), g.shape[1] - 1)
 
     def _draw_model_uncertainty(self) -> tuple[np.ndarray, np.ndarray]:
         """Each particle's factors (n,) on its tyre grip and on its chassis mass."""
@@ -327,8 +319,9 @@ def _all_healthy(qpos, time, started, due, stalled):  # pragma: no cover - compi
 
 @numba.njit(cache=True)
 def _terrain_under(qpos, x0, y0, res, ct_map, ct_of, ct):  # pragma: no cover - compiled
-    """C_t of the map cell under each particle (n,) into ``ct``, as :meth:`_cells` finds
-    the cell; whether any differs from ``ct_of``. One pass: it runs every period."""
+    """C_t of the map cell under each particle (n,) into ``ct`` (cells floored from the
+    origin x0, y0 at ``res``, clipped to the map); whether any differs from ``ct_of``.
+    One pass: it runs every period."""
     ny, nx = ct_map.shape
     changed = False
     for i in range(qpos.shape[0]):

@@ -217,8 +217,14 @@ def test_particles_alike_share_a_model_and_each_keeps_its_drawn_grip_across_terr
     assert len(drawn._shared) == 6  # the floor models no particle uses are dropped
 
 
+def cells_under(grid, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The reference: rows and columns of the map cells under positions (n, 2), clipped."""
+    cells = np.floor((xy - np.asarray(grid.origin)) / grid.res).astype(int)[:, ::-1]
+    return tuple(np.clip(cells, 0, np.asarray(grid.shape) - 1).T)
+
+
 def test_the_compiled_terrain_lookup_finds_the_cells_the_numpy_reference_finds(field):
-    """_terrain_under against ParticleEngine._cells on positions on and off the grid."""
+    """_terrain_under against the numpy cell lookup on positions on and off the grid."""
     engine = engine_for(field, n_particles=4)
     g, rng = engine.grid, np.random.default_rng(7)
     ct_map = rng.choice([1.0, 0.3, 0.5], size=g.shape)
@@ -226,7 +232,7 @@ def test_the_compiled_terrain_lookup_finds_the_cells_the_numpy_reference_finds(f
     xy[:50] = np.round(xy[:50] / g.res) * g.res + g.origin[0] % g.res  # on cell edges
     qpos = np.zeros((len(xy), 11))
     qpos[:, :2] = xy
-    expected = ct_map[engine._cells(xy)]
+    expected = ct_map[cells_under(g, xy)]
     ct, unchanged = np.empty(len(xy)), expected.copy()
     assert not _terrain_under(qpos, *g.origin, g.res, ct_map, unchanged, ct)
     assert ct.tobytes() == expected.tobytes()
