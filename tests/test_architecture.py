@@ -15,6 +15,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "sos_mj"
 # The scenario package (format, semantics, loading, world composition, the generator) sits
 # under the stateful world: it composes the robot and terrain models of sim (groups, mud,
 # paths, rosbot) and nothing else of sim, while sim's World and particle engine build on it.
+# fmt: off
 LAYERS = [
     "scenario", "sim", "sensing", "mapping", "planning", "agents", "mission", "render",
     "experiments",
@@ -43,6 +44,7 @@ FORBIDDEN = {
     "render": {"interop", "cli"},
     "interop": {"cli"},
 }
+# fmt: on
 for _layer in ("scenario", "sim", "sensing", "mapping", "planning", "agents", "mission"):
     FORBIDDEN[_layer] = FORBIDDEN[_layer] | {"interop"}
 # the pure layers may not touch MuJoCo at all (scenario.semantics is plain data)
@@ -99,10 +101,12 @@ def test_the_scenario_package_init_imports_nothing():
 # The ground truth (the stateful world, the scenario loader and world composition, the
 # rasterised truth map) may reach the runner, the UAV's body (its sensors), the recorder
 # and the experiments' scoring only: never an agent, nor a strategy's wiring.
+# fmt: off
 GROUND_TRUTH = (
     "sim.world", "scenario.load", "scenario.compose", "scenario.generate",
     "mapping.truth.rasterise", "mission.bodies",
 )
+# fmt: on
 SEES_NO_TRUTH = [
     *sorted((PACKAGE / "agents").rglob("*.py")),
     PACKAGE / "mission" / "proposed.py",
@@ -142,7 +146,5 @@ def test_ruff_is_clean():
         pytest.skip("ruff is not installed (it comes with the 'test' extra)")
     root = PACKAGE.parent
     targets = [name for name in ("sos_mj", "tests", "benchmarks") if (root / name).is_dir()]
-    proc = subprocess.run(
-        [ruff, "check", *targets], cwd=root, capture_output=True, text=True
-    )
+    proc = subprocess.run([ruff, "check", *targets], cwd=root, capture_output=True, text=True)
     assert proc.returncode == 0, proc.stdout + proc.stderr

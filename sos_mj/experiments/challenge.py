@@ -88,9 +88,7 @@ class Verdict:
         return f"{alone}, {ideal}{ratio}"
 
 
-def judge(
-    text: str, file_name: str = "challenge.xml", runner: TaskRunner | None = None
-) -> Verdict:
+def judge(text: str, file_name: str = "challenge.xml", runner: TaskRunner | None = None) -> Verdict:
     """Run UGV Alone and Ideal (seed :data:`MISSION_SEED`) on the scenario ``text`` and
     return the :class:`Verdict`. ``runner`` makes one run (None: the bench's
     :func:`~sos_mj.experiments.bench.run_task`, looked up now)."""

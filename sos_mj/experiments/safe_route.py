@@ -21,7 +21,6 @@ from sos_mj.sim import rosbot
 SAFE_RES = 0.1  # m, truth raster resolution of the safe-route check
 
 
-
 def safe_cost_map(info: ScenarioInfo, clearance: float = rosbot.RADIUS, res: float = SAFE_RES):
     """Truth raster of ``info`` and its cost map for a UGV that needs ``clearance`` m of room.
 

@@ -309,13 +309,20 @@ def save_png(estimate: OccupancyMap, truth: OccupancyMap, path: str | Path) -> N
     FigureCanvasAgg(fig)
     axes = fig.subplots(1, 2, sharey=True)
     for ax, grid, title in ((axes[0], estimate, "survey map"), (axes[1], truth, "ground truth")):
-        ax.imshow(grid.terrain(), origin="lower", extent=(x0, x1, y0, y1), cmap=cmap, norm=norm,
-                  interpolation="nearest")
+        ax.imshow(
+            grid.terrain(),
+            origin="lower",
+            extent=(x0, x1, y0, y1),
+            cmap=cmap,
+            norm=norm,
+            interpolation="nearest",
+        )
         ax.set_title(title)
         ax.set_xlabel("x (m)")
     axes[0].set_ylabel("y (m)")
-    swatches = [Patch(facecolor=c, edgecolor="k", lw=0.6, label=n)
-                for c, n in zip(_COLOURS, _NAMES, strict=True)]  # edged: free reads on white
-    fig.legend(handles=swatches,
-               loc="outside lower center", ncols=len(_NAMES))
+    swatches = [
+        Patch(facecolor=c, edgecolor="k", lw=0.6, label=n)
+        for c, n in zip(_COLOURS, _NAMES, strict=True)
+    ]  # edged: free reads on white
+    fig.legend(handles=swatches, loc="outside lower center", ncols=len(_NAMES))
     fig.savefig(path, dpi=100)

@@ -315,9 +315,7 @@ def calibrate(
     rest = _rest_offset(model) + float(model.qpos0[2])  # base height at rest on the start
     start_ground = compose.start_lift(scen.info, scen.ground)  # the surface it rests on
     # (label, the ground's height under the robot, windows): each patch's slab, then the floor
-    grounds = [
-        (name, scen.ground.slabs[name] + 2 * compose.SLAB, found[name]) for name in observed
-    ]
+    grounds = [(name, scen.ground.slabs[name] + 2 * compose.SLAB, found[name]) for name in observed]
     grounds.append(("floor", scen.ground.start, floor))
     pieces, names = [], []
     for label, ground, group in grounds:

@@ -38,8 +38,6 @@ UAV_PERCH = 0.0425 + 0.068 + 0.04 + 0.0105  # m, Crazyflie body resting on the R
 WORLD_CONTYPE, WORLD_CONAFFINITY = 1, 3
 
 
-
-
 @dataclasses.dataclass(frozen=True)
 class WorldOptions:
     """Choices for composing a world from a scenario."""

@@ -211,8 +211,18 @@ class DownCamera:
 
     def _cast(self, data, origin, dirs) -> tuple[np.ndarray, np.ndarray]:
         mujoco.mj_multiRay(
-            self.model, data, origin, dirs.ravel(), self._mask, 1, -1,
-            self._geomid, self._dist, None, dirs.shape[0], np.inf,
+            self.model,
+            data,
+            origin,
+            dirs.ravel(),
+            self._mask,
+            1,
+            -1,
+            self._geomid,
+            self._dist,
+            None,
+            dirs.shape[0],
+            np.inf,
         )
         # Match the renderer, which clips everything nearer than its near plane.
         geom = np.where(self._dist >= self._near, self._geomid, -1)

@@ -150,8 +150,18 @@ class Lidar(_LidarBase):
         angles = _wrap(yaw[0] + self._local)
         vec = _directions(angles)
         mujoco.mj_multiRay(
-            self.model, data, origin[0], vec.ravel(), self._mask, 1, self._mount.body,
-            self._geomid, self._dist, None, self.params.beams, self.params.max_range,
+            self.model,
+            data,
+            origin[0],
+            vec.ravel(),
+            self._mask,
+            1,
+            self._mount.body,
+            self._geomid,
+            self._dist,
+            None,
+            self.params.beams,
+            self.params.max_range,
         )
         ranges, hit = _finish(self._dist, self.params, self.rng)
         return Scan(origin=origin[0], angles=angles, ranges=ranges, hit=hit)

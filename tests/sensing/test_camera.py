@@ -67,8 +67,9 @@ def test_surface_normals_match_mujoco_ray_normals():
         aim /= np.linalg.norm(aim, axis=1, keepdims=True)
         geomid = np.zeros(400, dtype=np.int32)
         dist, normal = np.zeros(400), np.zeros(1200)
-        mujoco.mj_multiRay(model, data, origin, aim.ravel(), None, 1, -1, geomid, dist, normal,
-                           400, np.inf)
+        mujoco.mj_multiRay(
+            model, data, origin, aim.ravel(), None, 1, -1, geomid, dist, normal, 400, np.inf
+        )
         hit = geomid == gid
         assert hit.sum() > 100
         points = origin + dist[hit, None] * aim[hit]
