@@ -93,7 +93,7 @@ def test_validate_warns_of_a_wall_thinner_than_a_map_cell(capsys, make_scenario,
 
 def test_console_script_exits_2_without_traceback(tmp_path):
     proc = subprocess.run(
-        [sys.executable, "-m", "sos_mj.cli", "validate", str(BAD / "malformed.xml")],
+        [sys.executable, "-m", "sos_mj", "validate", str(BAD / "malformed.xml")],
         capture_output=True,
         text=True,
         check=False,
@@ -291,7 +291,7 @@ def _cli(argv, **kwargs):
 
     env = dict(os.environ, PYTHONPATH=str(Path(__file__).resolve().parents[1]))
     return subprocess.run(
-        [sys.executable, "-m", "sos_mj.cli", *argv],
+        [sys.executable, "-m", "sos_mj", *argv],
         capture_output=True,
         text=True,
         check=False,
@@ -339,7 +339,7 @@ def _interrupt(argv, ready, cwd, how=None, on_start=None):
 
     env = dict(os.environ, PYTHONPATH=str(Path(__file__).resolve().parents[1]))
     proc = subprocess.Popen(
-        [sys.executable, "-m", "sos_mj.cli", *argv],
+        [sys.executable, "-m", "sos_mj", *argv],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
