@@ -346,7 +346,27 @@ class ParticlePolicy:
             self._snapshot = snap
             for key in [k for k in self._fields if not isinstance(k, tuple)]:
                 del self._fields[key]  # target fields: the target may be in reach now
+            self._forget_frontier_fields(cells)
         return snap
+
+    def _forget_frontier_fields(self, frontier_cells: np.ndarray) -> None:
+        """Drop the cost-to-go fields of cells that are frontier cells no more and that no
+        particle drives to now.
+
+        Known cells and obstacles only grow, so a cell that is no frontier cell in this
+        snapshot is none in any later one: x_f* is never set to it again and its field
+        would never be read. Kept, one field a cell (ny · nx floats), they grew without
+        bound between meetings: 1719 fields, 0.85 GB, on b30_fork_dead_branch (seed 1)
+        under the paper's frontier UGV, and about 5 GB a mission on 60 × 40 m arenas.
+        """
+        nx = self.spec.shape[1]
+        keep = set((frontier_cells[:, 0] * nx + frontier_cells[:, 1]).tolist())
+        per = self._per
+        if per is not None:
+            exploring = per.xf[per.mode == _EXPLORING]
+            keep.update((self.spec.world_to_cell(exploring) @ np.array([nx, 1])).tolist())
+        for key in [k for k in self._fields if isinstance(k, tuple) and k[1] not in keep]:
+            del self._fields[key]
 
     def _start_cells(
         self, xy: np.ndarray, cost: np.ndarray | None = None, nearest: np.ndarray | None = None

@@ -164,6 +164,45 @@ def test_frontier_particles_reach_the_goal_round_a_wall_on_known_cells_only():
     assert done.all()
 
 
+def test_frontier_fields_of_former_frontier_cells_are_dropped_and_nothing_else_changes(
+    monkeypatch,
+):
+    """A cell that is no frontier cell any more never becomes x_f* again, so its cost-to-go
+    field is dropped at the next snapshot (they piled up to 0.85 GB on a 30 × 20 m
+    mission); the particles steer exactly as a policy that keeps every field."""
+    centres = SPEC.cell_to_world(np.stack(np.indices(SPEC.shape), axis=-1))
+    truth = (np.abs(centres[..., 0]) < 0.15) & (np.abs(centres[..., 1]) < 2.5)
+    goal, params = np.array([3.0, 0.0]), UgvParams(navigation="frontier")
+    angles = np.linspace(-np.pi, np.pi, 90, endpoint=False)
+
+    def drive(policy):
+        poses = np.array([[-3.0, y, 0.0] for y in (-0.4, 0.0, 0.3, 0.6)])
+        commands, fields = [], 0
+        for _ in range(400):
+            hits, seen = sweep(truth, SPEC, poses[:, :2], poses[:, 2:3] + angles, 2.0)
+            policy.sense(hits, poses[:, :2])
+            policy.see(seen)
+            v, omega = policy(poses)
+            commands.append(np.column_stack([v, omega]))
+            fields = max(fields, sum(isinstance(k, tuple) for k in policy._fields))
+            poses = poses + 0.1 * np.column_stack(
+                [v * np.cos(poses[:, 2]), v * np.sin(poses[:, 2]), omega]
+            )
+        return np.array(commands), fields, policy
+
+    dropping = ParticlePolicy(SPEC, np.zeros(SPEC.shape, bool), goal, None, params)
+    steered, most, policy = drive(dropping)
+    frontier = {int(c[0]) * SPEC.shape[1] + int(c[1]) for c in policy._snap().frontier}
+    targeted = SPEC.world_to_cell(policy._per.xf) @ np.array([SPEC.shape[1], 1])
+    held = {k[1] for k in policy._fields if isinstance(k, tuple)}
+    assert held <= frontier | set(targeted.tolist())
+    monkeypatch.setattr(ParticlePolicy, "_forget_frontier_fields", lambda self, cells: None)
+    keeping = ParticlePolicy(SPEC, np.zeros(SPEC.shape, bool), goal, None, params)
+    reference, most_kept, _ = drive(keeping)
+    np.testing.assert_array_equal(steered, reference)
+    assert most < most_kept, (most, most_kept)
+
+
 def test_route_particles_ignore_the_known_layer():
 
     policy = ParticlePolicy(
