@@ -138,29 +138,48 @@ def test_one_particle_selects_the_agents_x_f(pose, goal, w_d, w_theta):
     np.testing.assert_allclose(many[[0, 2]], [expected, expected])
 
 
-def test_frontier_particles_reach_the_goal_round_a_wall_on_known_cells_only():
+WALL_GOAL = np.array([3.0, 0.0])  # beyond a 5 m wall across x = 0 from four starts at x = -3
+
+
+def wall_truth() -> np.ndarray:
+    """The ground truth (ny, nx) bool: a wall |x| < 0.15, |y| < 2.5."""
     centres = SPEC.cell_to_world(np.stack(np.indices(SPEC.shape), axis=-1))
-    truth = (np.abs(centres[..., 0]) < 0.15) & (np.abs(centres[..., 1]) < 2.5)
-    goal = np.array([3.0, 0.0])
-    params = UgvParams(navigation="frontier")
-    policy = ParticlePolicy(SPEC, np.zeros(SPEC.shape, bool), goal, None, params)
+    return (np.abs(centres[..., 0]) < 0.15) & (np.abs(centres[..., 1]) < 2.5)
+
+
+def round_a_wall(policy: ParticlePolicy, cycles: int):
+    """Drive four particles on ``policy`` towards :data:`WALL_GOAL` past :func:`wall_truth`,
+    their beams sweeping it each cycle (unicycle steps of 0.1 s); yields (poses, v, omega)
+    per cycle, the poses the commands were computed at."""
+    truth = wall_truth()
     poses = np.array([[-3.0, y, 0.0] for y in (-0.4, 0.0, 0.3, 0.6)])
     angles = np.linspace(-np.pi, np.pi, 90, endpoint=False)
-    done = np.zeros(len(poses), bool)
-    for _ in range(900):
+    for _ in range(cycles):
         hits, seen = sweep(truth, SPEC, poses[:, :2], poses[:, 2:3] + angles, 2.0)
         policy.sense(hits, poses[:, :2])
         policy.see(seen)
         v, omega = policy(poses)
-        cells = SPEC.world_to_cell(poses[:, :2])
-        assert policy.known[cells[:, 0], cells[:, 1]].all()
-        assert not truth[cells[:, 0], cells[:, 1]].any()
-        done |= np.linalg.norm(poses[:, :2] - goal, axis=1) < params.goal_tolerance
-        if done.all():
-            break
+        yield poses, v, omega
         poses = poses + 0.1 * np.column_stack(
             [v * np.cos(poses[:, 2]), v * np.sin(poses[:, 2]), omega]
         )
+
+
+def frontier_policy() -> ParticlePolicy:
+    params = UgvParams(navigation="frontier")
+    return ParticlePolicy(SPEC, np.zeros(SPEC.shape, bool), WALL_GOAL, None, params)
+
+
+def test_frontier_particles_reach_the_goal_round_a_wall_on_known_cells_only():
+    truth, policy = wall_truth(), frontier_policy()
+    done = np.zeros(4, bool)
+    for poses, _, _ in round_a_wall(policy, 900):
+        cells = SPEC.world_to_cell(poses[:, :2])
+        assert policy.known[cells[:, 0], cells[:, 1]].all()
+        assert not truth[cells[:, 0], cells[:, 1]].any()
+        done |= np.linalg.norm(poses[:, :2] - WALL_GOAL, axis=1) < policy.params.goal_tolerance
+        if done.all():
+            break
     assert done.all()
 
 
@@ -170,35 +189,22 @@ def test_frontier_fields_of_former_frontier_cells_are_dropped_and_nothing_else_c
     """A cell that is no frontier cell any more never becomes x_f* again, so its cost-to-go
     field is dropped at the next snapshot (they piled up to 0.85 GB on a 30 × 20 m
     mission); the particles steer exactly as a policy that keeps every field."""
-    centres = SPEC.cell_to_world(np.stack(np.indices(SPEC.shape), axis=-1))
-    truth = (np.abs(centres[..., 0]) < 0.15) & (np.abs(centres[..., 1]) < 2.5)
-    goal, params = np.array([3.0, 0.0]), UgvParams(navigation="frontier")
-    angles = np.linspace(-np.pi, np.pi, 90, endpoint=False)
 
     def drive(policy):
-        poses = np.array([[-3.0, y, 0.0] for y in (-0.4, 0.0, 0.3, 0.6)])
         commands, fields = [], 0
-        for _ in range(400):
-            hits, seen = sweep(truth, SPEC, poses[:, :2], poses[:, 2:3] + angles, 2.0)
-            policy.sense(hits, poses[:, :2])
-            policy.see(seen)
-            v, omega = policy(poses)
+        for _, v, omega in round_a_wall(policy, 400):
             commands.append(np.column_stack([v, omega]))
             fields = max(fields, sum(isinstance(k, tuple) for k in policy._fields))
-            poses = poses + 0.1 * np.column_stack(
-                [v * np.cos(poses[:, 2]), v * np.sin(poses[:, 2]), omega]
-            )
-        return np.array(commands), fields, policy
+        return np.array(commands), fields
 
-    dropping = ParticlePolicy(SPEC, np.zeros(SPEC.shape, bool), goal, None, params)
-    steered, most, policy = drive(dropping)
+    policy = frontier_policy()
+    steered, most = drive(policy)
     frontier = {int(c[0]) * SPEC.shape[1] + int(c[1]) for c in policy._snap().frontier}
     targeted = SPEC.world_to_cell(policy._per.xf) @ np.array([SPEC.shape[1], 1])
     held = {k[1] for k in policy._fields if isinstance(k, tuple)}
     assert held <= frontier | set(targeted.tolist())
     monkeypatch.setattr(ParticlePolicy, "_forget_frontier_fields", lambda self, cells: None)
-    keeping = ParticlePolicy(SPEC, np.zeros(SPEC.shape, bool), goal, None, params)
-    reference, most_kept, _ = drive(keeping)
+    reference, most_kept = drive(frontier_policy())
     np.testing.assert_array_equal(steered, reference)
     assert most < most_kept, (most, most_kept)
 
