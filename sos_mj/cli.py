@@ -746,10 +746,17 @@ class _Terminated(KeyboardInterrupt):
 
 
 def _on_sigterm(signum, frame) -> None:
+    _check_it_stops(signum)
     raise _Terminated
 
 
 SIGINT_RETRY_S = 0.05  # s: how soon a Ctrl-C held back is pressed again
+# s: how soon a stop raised is checked to have reached main(), and sent again if it was lost
+STOP_CHECK_S = 0.5
+
+# set while no command runs, or once main() has caught its stop: nothing to send again
+_stopped = threading.Event()
+_stopped.set()
 
 
 def _on_sigint(signum, frame) -> None:
@@ -762,11 +769,51 @@ def _on_sigint(signum, frame) -> None:
     import or a JIT compilation the signal is sent again shortly, until it lands outside.
     """
     if _held_back(frame):
-        again = threading.Timer(SIGINT_RETRY_S, os.kill, (os.getpid(), signal.SIGINT))
-        again.daemon = True
-        again.start()
+        _later(SIGINT_RETRY_S, os.kill, os.getpid(), signal.SIGINT)
         return
+    _check_it_stops(signum)
     raise KeyboardInterrupt
+
+
+def _later(delay: float, function, *args) -> None:
+    timer = threading.Timer(delay, function, args)
+    timer.daemon = True
+    timer.start()
+
+
+def _check_it_stops(signum: int) -> None:
+    """Send ``signum`` again unless the stop it raises reaches :func:`main`.
+
+    A KeyboardInterrupt raised inside a finaliser (``__del__``, a weakref callback) or a
+    C callback is reported as "Exception ignored" and dropped, and the command ran on to
+    its end as if no key had been pressed. While the stop is still on its way up (the
+    main thread handles it: ``finally`` blocks, context managers closing) it is left to
+    arrive, so that cleanup is not interrupted twice.
+    """
+    if _stopped.is_set():
+        return
+    main_thread = threading.main_thread().ident
+
+    def check() -> None:
+        if _stopped.is_set():
+            return
+        if _handles_a_stop(sys._current_exceptions().get(main_thread)):
+            _later(STOP_CHECK_S, check)
+        else:
+            os.kill(os.getpid(), signum)
+
+    _later(STOP_CHECK_S, check)
+
+
+def _handles_a_stop(current) -> bool:
+    """Whether the exception a thread handles (``sys._current_exceptions``: an exc_info
+    tuple up to Python 3.11, the exception after) is a stop or was raised by one."""
+    error = current[1] if isinstance(current, tuple) else current
+    while error is not None:
+        if isinstance(error, KeyboardInterrupt):
+            return True
+        error = error.__context__
+    return False
 
 
 # modules where a KeyboardInterrupt is lost or turned into another error
@@ -788,13 +835,16 @@ def _held_back(frame) -> bool:
 def main(argv: Sequence[str] | None = None) -> int:
     _kept[0] = "nothing was written"
     previous = _install(signal.SIGTERM, _on_sigterm), _install(signal.SIGINT, _on_sigint)
+    _stopped.clear()
     try:
         return _main(argv)
     except KeyboardInterrupt as stop:
+        _stopped.set()
         terminated = isinstance(stop, _Terminated)
         print(f"{'terminated' if terminated else 'interrupted'}: {_kept[0]}", file=sys.stderr)
         return 128 + signal.SIGTERM if terminated else 130
     finally:
+        _stopped.set()
         for signum, handler in zip((signal.SIGTERM, signal.SIGINT), previous, strict=True):
             if handler is not None:
                 signal.signal(signum, handler)

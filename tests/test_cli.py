@@ -1,9 +1,11 @@
 """`sos-mj validate`: one summary line, or one `error:` line and exit 2."""
 
 import contextlib
+import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -417,6 +419,49 @@ def test_a_ctrl_c_during_an_import_is_pressed_again_after_it(tmp_path, monkeypat
         signal.signal(signal.SIGINT, previous)
         sys.modules.pop("interrupted_extension", None)
     assert imported, "the Ctrl-C broke the import instead of waiting for its end"
+
+
+class _DropsCtrlC:
+    """Ctrl-C pressed inside a finaliser: Python reports the KeyboardInterrupt raised
+    there as "Exception ignored" and drops it."""
+
+    def __del__(self):
+        os.kill(os.getpid(), signal.SIGINT)
+        time.sleep(0.3)
+
+
+@contextlib.contextmanager
+def _a_command_runs(monkeypatch):
+    """The CLI's Ctrl-C handler installed as main() has it, until main() catches the stop."""
+    monkeypatch.setattr(cli, "_stopped", threading.Event())
+    previous = signal.signal(signal.SIGINT, cli._on_sigint)
+    try:
+        yield
+    finally:
+        cli._stopped.set()
+        signal.signal(signal.SIGINT, previous)
+
+
+def test_a_ctrl_c_dropped_in_a_finaliser_is_pressed_again(monkeypatch):
+    dropped = []
+    monkeypatch.setattr(sys, "unraisablehook", dropped.append)
+    ran_on = []
+    with _a_command_runs(monkeypatch), pytest.raises(KeyboardInterrupt):
+        _DropsCtrlC()  # collected at once
+        ran_on.append(True)
+        time.sleep(10 * cli.STOP_CHECK_S)  # the Ctrl-C pressed again lands here
+    assert ran_on, "the Ctrl-C was not dropped: this test shows nothing"
+    assert [type(d.exc_value) for d in dropped] == [KeyboardInterrupt]
+
+
+def test_a_ctrl_c_on_its_way_up_is_not_pressed_again(monkeypatch):
+    with _a_command_runs(monkeypatch), pytest.raises(KeyboardInterrupt) as caught:
+        try:
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(1.0)
+        finally:
+            time.sleep(3 * cli.STOP_CHECK_S)  # a slow cleanup, which a second stop would cut
+    assert caught.value.__context__ is None, "a second Ctrl-C was raised during the cleanup"
 
 
 @pytest.mark.parametrize(("module", "held"), [("numba.core.compiler", True), ("numbat", False)])
