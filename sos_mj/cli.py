@@ -778,7 +778,21 @@ def _on_sigint(signum, frame) -> None:
 def _later(delay: float, function, *args) -> None:
     timer = threading.Timer(delay, function, args)
     timer.daemon = True
+    _timers.append(timer)
     timer.start()
+
+
+# the signals still to be sent again; cancelled when main() returns, so that no thread
+# of ours is left to wake while the interpreter shuts down
+_timers: list[threading.Timer] = []
+
+
+def _cancel_timers() -> None:
+    while _timers:
+        timer = _timers.pop()
+        timer.cancel()
+        if timer is not threading.current_thread():
+            timer.join()
 
 
 def _check_it_stops(signum: int) -> None:
@@ -845,6 +859,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 128 + signal.SIGTERM if terminated else 130
     finally:
         _stopped.set()
+        _cancel_timers()
         for signum, handler in zip((signal.SIGTERM, signal.SIGINT), previous, strict=True):
             if handler is not None:
                 signal.signal(signum, handler)

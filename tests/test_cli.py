@@ -439,6 +439,7 @@ def _a_command_runs(monkeypatch):
         yield
     finally:
         cli._stopped.set()
+        cli._cancel_timers()
         signal.signal(signal.SIGINT, previous)
 
 
