@@ -359,12 +359,11 @@ class ParticlePolicy:
         bound between meetings: 1719 fields, 0.85 GB, on b30_fork_dead_branch (seed 1)
         under the paper's frontier UGV, and about 5 GB a mission on 60 × 40 m arenas.
         """
-        nx = self.spec.shape[1]
-        keep = set((frontier_cells[:, 0] * nx + frontier_cells[:, 1]).tolist())
+        keep = set(self.spec.flat_index(frontier_cells).tolist())
         per = self._per
         if per is not None:
             exploring = per.xf[per.mode == _EXPLORING]
-            keep.update((self.spec.world_to_cell(exploring) @ np.array([nx, 1])).tolist())
+            keep.update(self.spec.flat_index(self.spec.world_to_cell(exploring)).tolist())
         for key in [k for k in self._fields if isinstance(k, tuple) and k[1] not in keep]:
             del self._fields[key]
 
@@ -407,8 +406,7 @@ class ParticlePolicy:
         mine = np.where(has, snap.labels[start[:, 0], start[:, 1]], 0)
         ok = (snap.labels[cells[:, 0], cells[:, 1]][None, :] == mine[:, None]) & (mine[:, None] > 0)
         if visited is not None:
-            flat = cells[:, 0] * self.spec.shape[1] + cells[:, 1]
-            ok &= ~visited[:, flat]
+            ok &= ~visited[:, self.spec.flat_index(cells)]
         points = self.spec.cell_to_world(cells)  # (m, 2)
         dist = np.linalg.norm(points[None] - np.asarray(targets_xy, float)[:, None], axis=-1)
         theta = frontier.heading_angles(points[None], poses[:, None, :2], poses[:, 2:3])
@@ -432,7 +430,7 @@ class ParticlePolicy:
         reached = exploring & (np.linalg.norm(xy - per.xf, axis=1) <= p.frontier_tolerance)
         if reached.any():
             cells = spec.world_to_cell(per.xf[reached])
-            per.visited[np.flatnonzero(reached), cells[:, 0] * spec.shape[1] + cells[:, 1]] = True
+            per.visited[np.flatnonzero(reached), spec.flat_index(cells)] = True
         occ = self.occupancy() if exploring.any() else None
         explored = np.zeros(n, dtype=bool)
         for i in np.flatnonzero(exploring & ~reached):
@@ -452,12 +450,12 @@ class ParticlePolicy:
         for key in np.unique(keys[per.mode == _DRIVING]):
             mine = (per.mode == _DRIVING) & (keys == key)
             carrots[mine] = self._carrots(int(key), xy[mine], start=start[mine])
-        flat = spec.world_to_cell(per.xf) @ np.array([spec.shape[1], 1])
+        flat = spec.flat_index(spec.world_to_cell(per.xf))
         for cell in np.unique(flat[per.mode == _EXPLORING]):
             mine = (per.mode == _EXPLORING) & (flat == cell)
             field = self._fields.get(("f", int(cell)))
             if field is None:
-                yx = (int(cell) // spec.shape[1], int(cell) % spec.shape[1])
+                yx = divmod(int(cell), spec.shape[1])
                 field = cost_to_go(self._cost(), yx, spec.res, self._edges())
                 self._fields[("f", int(cell))] = field
             carrots[mine] = self._carrots(None, xy[mine], field, per.xf[mine][0], start=start[mine])

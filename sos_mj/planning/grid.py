@@ -51,6 +51,11 @@ class GridSpec:
         ixy = cells[..., ::-1].astype(float)
         return np.asarray(self.origin) + (ixy + 0.5) * self.res
 
+    def flat_index(self, cells: np.ndarray) -> np.ndarray:
+        """Row-major flat indices (...) int of the cells (..., 2) ``[iy, ix]`` on the grid."""
+        cells = np.asarray(cells)
+        return cells[..., 0] * self.shape[1] + cells[..., 1]
+
     def in_bounds(self, cells: np.ndarray) -> np.ndarray:
         """Boolean mask (...) of the cells (..., 2) ``[iy, ix]`` that lie on the grid."""
         cells = np.asarray(cells)

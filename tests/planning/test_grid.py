@@ -22,3 +22,13 @@ def test_in_bounds_and_bounds():
     np.testing.assert_array_equal(spec.in_bounds(cells), [True, True, False, False, False])
     outside = spec.world_to_cell(np.array([0.9, 2.1]))
     assert not spec.in_bounds(outside)
+
+
+def test_flat_index_is_numpys_row_major_order():
+    spec = GridSpec(origin=(0.0, 0.0), res=0.5, shape=(3, 5))
+    cells = np.argwhere(np.ones(spec.shape, dtype=bool))  # every cell, (15, 2)
+    flat = spec.flat_index(cells)
+    assert np.array_equal(flat, np.ravel_multi_index(cells.T, spec.shape))
+    values = np.random.default_rng(0).random(spec.shape)
+    assert np.array_equal(values.ravel()[flat], values[cells[:, 0], cells[:, 1]])
+    assert spec.flat_index(np.array([2, 4])) == 14  # one cell, (2,) → scalar
