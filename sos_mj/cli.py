@@ -868,9 +868,10 @@ def main(argv: Sequence[str] | None = None) -> int:
 def _install(signum: int, handler):
     """Install ``handler`` for ``signum``; the one it replaces, or None where it is left
     alone: off the main thread (Python allows no handler there: an embedding program keeps
-    its own) and for a Ctrl-C that is ignored (a background job's)."""
+    its own) and for a signal that is ignored (a background job's Ctrl-C; the caller's
+    choice), as the console script's entry does while the CLI loads."""
     try:
-        if signum == signal.SIGINT and signal.getsignal(signum) is signal.SIG_IGN:
+        if signal.getsignal(signum) is signal.SIG_IGN:
             return None
         return signal.signal(signum, handler)
     except ValueError:

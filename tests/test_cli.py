@@ -465,6 +465,17 @@ def test_a_ctrl_c_on_its_way_up_is_not_pressed_again(monkeypatch):
     assert caught.value.__context__ is None, "a second Ctrl-C was raised during the cleanup"
 
 
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
+def test_an_ignored_signal_stays_ignored(signum):
+    # a background job's Ctrl-C, or a caller that chose to ignore SIGTERM
+    previous = signal.signal(signum, signal.SIG_IGN)
+    try:
+        assert cli._install(signum, cli._on_sigint) is None
+        assert signal.getsignal(signum) is signal.SIG_IGN
+    finally:
+        signal.signal(signum, previous)
+
+
 @pytest.mark.parametrize(("module", "held"), [("numba.core.compiler", True), ("numbat", False)])
 def test_a_ctrl_c_is_held_back_inside_the_jit_compiler_only(module, held):
     # numba's compiler calls back into Python through ctypes, which drops an exception
