@@ -1,5 +1,7 @@
 """``sos-mj calibrate``: C_t recovered from a recorded mission, with C_t unknown to the fit."""
 
+import contextlib
+import io
 import json
 import re
 
@@ -55,14 +57,23 @@ def recorded(tmp_path_factory):
     return folder, bag, {f"mud_{k}": v for k, v in truth.items()}
 
 
-def test_cli_recovers_each_ct_within_5_percent(recorded, capsys):
-    folder, bag, truth = recorded
+@pytest.fixture(scope="module")
+def calibrated(recorded):
+    """``sos-mj calibrate`` of the recorded bag: (its output folder, calibration.json, stdout)."""
+    folder, bag, _ = recorded
     unknown = _bands(folder, "unknown", **UNKNOWN)
     out = folder / "out"
-    assert cli.main(["calibrate", str(bag), "--scenario", str(unknown), "--out", str(out)]) == 0
-    printed = capsys.readouterr().out
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        code = cli.main(["calibrate", str(bag), "--scenario", str(unknown), "--out", str(out)])
+    assert code == 0
+    return out, json.loads((out / "calibration.json").read_text()), printed.getvalue()
+
+
+def test_cli_recovers_each_ct_within_5_percent(recorded, calibrated):
+    _, _, truth = recorded
+    out, report, printed = calibrated
     assert "not crossed in the log (kept as in the scenario): mud_off" in printed
-    report = json.loads((out / "calibration.json").read_text())
     assert set(report["ct"]) == set(truth) and report["unobserved"] == ["mud_off"]
     for name, ct in truth.items():
         fit = report["ct"][name]
@@ -78,10 +89,11 @@ def test_cli_recovers_each_ct_within_5_percent(recorded, capsys):
     assert (out / "sysid" / "calibration_bands" / "params_x_hat.yaml").is_file()
 
 
-def test_a_real_robots_odom_frame_log_calibrates_the_same(recorded, tmp_path):
+def test_a_real_robots_odom_frame_log_calibrates_the_same(recorded, calibrated, tmp_path):
     """A ROSbot 2R's bag (Husarion's names): /odometry/filtered in its ``odom`` frame (origin
     at the start), /cmd_vel, /scan."""
     folder, bag, truth = recorded
+    _, report, _ = calibrated
     unknown = load_scenario(_bands(tmp_path, "unknown", **UNKNOWN))
     sx, sy, syaw = unknown.info.start
     real = tmp_path / "rosbot.mcap"
@@ -112,7 +124,7 @@ def test_a_real_robots_odom_frame_log_calibrates_the_same(recorded, tmp_path):
     writer.close()
     cal = calibrate(real, unknown)
     assert {p.name: round(p.value, 3) for p in cal.patches} == pytest.approx(
-        {p.name: round(p.value, 3) for p in calibrate(bag, unknown).patches}, abs=2e-3
+        {name: round(fit["value"], 3) for name, fit in report["ct"].items()}, abs=2e-3
     )
     for p in cal.patches:
         assert p.value == pytest.approx(truth[p.name], rel=0.05)
