@@ -279,7 +279,6 @@ def test_video_rates_and_sizes_are_bounded(argv, pattern, tmp_path, capsys):
 def _limited_file_size(limit: int):
     """A child with writes capped at ``limit`` bytes: a disk that fills up mid-write."""
     import resource
-    import signal
 
     def apply():
         signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # the write fails (EFBIG) instead
@@ -289,7 +288,6 @@ def _limited_file_size(limit: int):
 
 
 def _cli(argv, **kwargs):
-    import os
 
     env = dict(os.environ, PYTHONPATH=str(Path(__file__).resolve().parents[1]))
     return subprocess.run(
@@ -335,11 +333,11 @@ def _interrupt(argv, ready, cwd, how=None, on_start=None):
     how(proc): another way to stop it (default: SIGINT to the whole group, as a terminal);
     on_start(proc): called once the process is started.
     """
-    import os
-    import signal
-    import time
 
-    env = dict(os.environ, PYTHONPATH=str(Path(__file__).resolve().parents[1]))
+    # a crash (SIGSEGV) on the way out prints every thread's Python stack to the error
+    env = dict(
+        os.environ, PYTHONPATH=str(Path(__file__).resolve().parents[1]), PYTHONFAULTHANDLER="1"
+    )
     proc = subprocess.Popen(
         [sys.executable, "-m", "sos_mj", *argv],
         stdout=subprocess.PIPE,
@@ -368,7 +366,6 @@ def _interrupt(argv, ready, cwd, how=None, on_start=None):
 
 def _cpu_seconds(pid: int) -> float:
     """User + system CPU time of a live process (Linux /proc), s."""
-    import os
 
     fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
@@ -509,9 +506,6 @@ def test_ctrl_c_during_a_campaign_keeps_the_finished_rows(tmp_path):
 
 def test_sigterm_to_a_campaign_stops_its_workers_and_keeps_the_finished_rows(tmp_path):
     """A scheduler's SIGTERM reaches the parent only: it must stop the workers itself."""
-    import os
-    import signal
-    import time
 
     suite = tmp_path / "suite"
     suite.mkdir()
