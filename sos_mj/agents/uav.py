@@ -394,6 +394,7 @@ class UavAgent:
         self._lag = 0.0  # m the UAV has searched back along V_g for a UGV not where predicted
         self._handover: _Handover | None = None  # the check before a meeting (CHECK_HANDOVER)
         self._refined: np.ndarray | None = None  # waypoints to send again (RESEND)
+        self._refined_on: np.ndarray | None = None  # the water map they were refined on
         self._reseed(first_report, None)
 
     @property
@@ -771,11 +772,15 @@ class UavAgent:
 
     def _meet(self, report: StateReport) -> None:
         """Within r_c: plan from the pose the UGV believes, refine, send, restart the particles."""
+        if self.phase is Phase.RESEND and self._wet_since_refined(report):
+            self._log("event_trigger", "water mapped by the waypoints to send again: planned again")
+            self._refined, self.phase = None, Phase.RENDEZVOUS
         if self.phase is Phase.RENDEZVOUS:
             planned = self.world_map.route(report.xy, self.goal)
             if planned is not None:
                 self._enter(Phase.REFINE, "met the UGV")
                 self._refined = self._refine(report, planned[0])[1:]
+                self._refined_on = self.map.water.copy()
         delivered = None
         if self._refined is not None:
             waypoints = cap_waypoints(self._refined, MAX_WAYPOINTS)
@@ -790,6 +795,24 @@ class UavAgent:
         self.trigger.reset()
         self.fork = Fork.NONE
         self._enter(Phase.FOLLOW, "waypoints delivered")
+
+    def _wet_since_refined(self, report: StateReport) -> bool:
+        """Whether water mapped since the waypoints to send again were refined lies within
+        the margin of the route they make from the UGV's reported position.
+
+        The water check on the route the UGV holds (:meth:`_check_route_for_water`) waits
+        during a meeting, and marks what was mapped then as weighed; a route planned at
+        this meeting avoids it, but waypoints lost on the radio and sent again were
+        planned on the map of an earlier cycle.
+        """
+        if self._refined is None or self._refined_on is None:
+            return False
+        new = self.map.water & ~self._refined_on
+        if not new.any():
+            return False
+        route = np.vstack([np.asarray(report.xy, float)[None], self._refined])
+        reach = self.brief.ugv.inflate + 0.5 * self.spec.res
+        return len(water_near_route(self.spec.cell_to_world(np.argwhere(new)), route, reach)) > 0
 
     def _refine(self, report: StateReport, route: np.ndarray) -> np.ndarray:
         """MPPI (eq. 16–21) from the UGV's reported state."""

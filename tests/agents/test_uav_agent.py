@@ -4,7 +4,7 @@ import numpy as np
 
 from sos_mj.agents.messages import StateReport
 from sos_mj.agents.uav import Fork, MissionBrief, Phase, UavAgent, UavMap, UavParams
-from sos_mj.agents.uav_decisions import particles_in_hazard
+from sos_mj.agents.uav_decisions import particles_in_hazard, water_near_route
 from sos_mj.agents.ugv import UgvParams
 from sos_mj.mapping.grid import OCCUPIED, Terrain
 from sos_mj.planning.clusters import cluster_particles
@@ -307,3 +307,37 @@ def test_a_wall_mapped_into_the_unknown_is_planned_round_as_if_it_went_on():
 
     assert 0.0 < crossing(floor) < 1.0 <= crossing(on)
     assert on_cost > floor_cost
+
+
+def resent_after_water_at(y: float) -> tuple[np.ndarray, list]:
+    """Waypoints lost on the radio, a detour north through (0, 0.6), are sent again after a
+    cell of water is mapped at (0, y): what goes out, and what the UAV logged."""
+    uav = agent()
+    sent, logged = [], []
+    uav._send = lambda message: sent.append(message.waypoints) or True
+    uav._log = lambda kind, detail: logged.append(kind)
+    uav._refine = lambda report, route: route  # MPPI stands aside: the plan is sent as it is
+    uav.phase = Phase.RESEND
+    uav._refined = np.array([[0.0, 0.6], [1.5, 0.0]])
+    uav._refined_on = uav.map.water.copy()
+    uav.map.water[SPEC.world_to_cell(np.array([0.0, y]))[0], 20] = True
+    qpos = np.r_[-1.5, 0.0, 0.0, 1.0, np.zeros(7)]  # at the start, facing east
+    no_map = np.zeros(SPEC.shape, dtype=bool)
+    report = StateReport("ugv", 1.0, qpos, np.zeros(10), np.zeros(2), np.zeros((0, 2)), no_map)
+    uav._meet(report)
+    assert len(sent) == 1 and uav.phase is Phase.FOLLOW
+    return sent[0], logged
+
+
+def test_waypoints_sent_again_are_planned_again_when_water_was_mapped_by_them():
+    """The water check on the UGV's route waits while a meeting is under way, so waypoints
+    planned before a pool was mapped are checked against it before they go out again."""
+    kept, logged = resent_after_water_at(-0.6)  # far from the detour: sent as they were
+    np.testing.assert_array_equal(kept, [[0.0, 0.6], [1.5, 0.0]])
+    assert "event_trigger" not in logged
+    planned, logged = resent_after_water_at(0.55)  # by the detour's corner: planned again
+    assert "event_trigger" in logged
+    np.testing.assert_allclose(planned[-1], (1.5, 0.0))
+    wet = SPEC.cell_to_world(np.array([[SPEC.world_to_cell(np.array([0.0, 0.55]))[0], 20]]))
+    route = np.vstack([[-1.5, 0.0], planned])
+    assert len(water_near_route(wet, route, UgvParams().inflate + 0.05)) == 0
