@@ -36,6 +36,17 @@ import pytest  # noqa: E402
 
 from sos_mj.scenario.load import load_scenario  # noqa: E402
 
+# s: a test of the default run (not marked slow) that takes longer has hung; the slowest
+# takes about 100 s with its module's fixture. It then fails with its stack (pytest-timeout)
+# instead of running CI out of time.
+HUNG_AFTER_S = 400
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        if item.get_closest_marker("slow") is None and item.get_closest_marker("timeout") is None:
+            item.add_marker(pytest.mark.timeout(HUNG_AFTER_S))
+
 
 @pytest.fixture(scope="session", autouse=True)
 def _sandbox():
