@@ -791,8 +791,7 @@ def _cancel_timers() -> None:
     while _timers:
         timer = _timers.pop()
         timer.cancel()
-        if timer is not threading.current_thread():
-            timer.join()
+        timer.join()
 
 
 def _check_it_stops(signum: int) -> None:
@@ -853,6 +852,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return _main(argv)
     except KeyboardInterrupt as stop:
+        # set here, not only in finally: the stop is no longer handled once this returns
         _stopped.set()
         terminated = isinstance(stop, _Terminated)
         print(f"{'terminated' if terminated else 'interrupted'}: {_kept[0]}", file=sys.stderr)

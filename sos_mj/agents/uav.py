@@ -811,8 +811,18 @@ class UavAgent:
         if not new.any():
             return False
         route = np.vstack([np.asarray(report.xy, float)[None], self._refined])
-        reach = self.brief.ugv.inflate + 0.5 * self.spec.res
-        return len(water_near_route(self.spec.cell_to_world(np.argwhere(new)), route, reach)) > 0
+        return len(self._water_by(new, route)) > 0
+
+    def _water_margin(self) -> float:
+        """m: the margin a route keeps from water cells' centres (the UGV's inflation and
+        half a cell for the cells' size)."""
+        return self.brief.ugv.inflate + 0.5 * self.spec.res
+
+    def _water_by(self, water: np.ndarray, route: np.ndarray) -> np.ndarray:
+        """Centres (m, 2) m of the ``water`` cells (ny, nx) within the margin of ``route``."""
+        return water_near_route(
+            self.spec.cell_to_world(np.argwhere(water)), route, self._water_margin()
+        )
 
     def _refine(self, report: StateReport, route: np.ndarray) -> np.ndarray:
         """MPPI (eq. 16–21) from the UGV's reported state."""
@@ -858,11 +868,9 @@ class UavAgent:
         ):
             return
         held = np.vstack([self.predictor.history[0].mean(axis=0)[None], waypoints])
-        reach = self.brief.ugv.inflate + 0.5 * self.spec.res
-        ahead = route_ahead(held, self._predicted_now())
-        near = water_near_route(self.spec.cell_to_world(np.argwhere(new)), ahead, reach)
+        near = self._water_by(new, route_ahead(held, self._predicted_now()))
         if len(near):
-            where = _fmt(near[0])
+            where, reach = _fmt(near[0]), self._water_margin()
             self._log("event_trigger", f"water mapped within {reach:.2f} m of the route at {where}")
             self._prepare("event trigger (water by the route)", check=False)
 

@@ -309,6 +309,11 @@ def test_a_wall_mapped_into_the_unknown_is_planned_round_as_if_it_went_on():
     assert on_cost > floor_cost
 
 
+def water_cell_at(y: float) -> tuple[int, int]:
+    """The cell [iy, ix] holding (0.05, y) m."""
+    return int(SPEC.world_to_cell(np.array([0.0, y]))[0]), 20
+
+
 def resent_after_water_at(y: float) -> tuple[np.ndarray, list]:
     """Waypoints lost on the radio, a detour north through (0, 0.6), are sent again after a
     cell of water is mapped at (0, y): what goes out, and what the UAV logged."""
@@ -320,7 +325,7 @@ def resent_after_water_at(y: float) -> tuple[np.ndarray, list]:
     uav.phase = Phase.RESEND
     uav._refined = np.array([[0.0, 0.6], [1.5, 0.0]])
     uav._refined_on = uav.map.water.copy()
-    uav.map.water[SPEC.world_to_cell(np.array([0.0, y]))[0], 20] = True
+    uav.map.water[water_cell_at(y)] = True
     qpos = np.r_[-1.5, 0.0, 0.0, 1.0, np.zeros(7)]  # at the start, facing east
     no_map = np.zeros(SPEC.shape, dtype=bool)
     report = StateReport("ugv", 1.0, qpos, np.zeros(10), np.zeros(2), np.zeros((0, 2)), no_map)
@@ -338,6 +343,6 @@ def test_waypoints_sent_again_are_planned_again_when_water_was_mapped_by_them():
     planned, logged = resent_after_water_at(0.55)  # by the detour's corner: planned again
     assert "event_trigger" in logged
     np.testing.assert_allclose(planned[-1], (1.5, 0.0))
-    wet = SPEC.cell_to_world(np.array([[SPEC.world_to_cell(np.array([0.0, 0.55]))[0], 20]]))
+    wet = SPEC.cell_to_world(np.array([water_cell_at(0.55)]))
     route = np.vstack([[-1.5, 0.0], planned])
     assert len(water_near_route(wet, route, UgvParams().inflate + 0.05)) == 0
