@@ -22,6 +22,10 @@ its chassis *stalls*: it keeps its pose and is no longer stepped until the next
 reseed. (Within 2 cells of a raised cell's centre: at 1 cell particles were
 still thrown at 9.6 m/s there, at 2 the fastest moved 0.7 m/s; a wider reach
 stalled particles beside walls in the default profile and froze its prediction.)
+The map's cells can also overstate a wall under the UGV itself as it drives along
+one, and particles reseeded there stood inside the block (all 64 thrown 4 m up):
+the mapped cells whose block would overlap the UGV's footprint at the reseed pose
+are left down until the next reseed, since where the UGV stands there is no obstacle.
 A simulation that MuJoCo resets all the same raises :class:`SimulationDiverged`.
 
 All particles step together in a :class:`mujoco.batch.Batch` (C++ threads, GIL
@@ -154,6 +158,8 @@ class ParticleEngine:
         self._ctrl, self._time = self.batch.bind("ctrl"), self.batch.bind("time")
         self._command = np.zeros((params.n_particles, 2))
         self._occupied = np.zeros(grid.shape, dtype=bool)
+        self._stood_on = np.zeros(grid.shape, dtype=bool)  # cells under the UGV at reseed
+        self._lowered = False  # whether mapped cells are left down for standing on them
         self.stalled = np.zeros(params.n_particles, dtype=bool)  # inside a mapped obstacle
         self.time = 0.0  # s, t_p of eq. 9, since the last reseed
         self.steps_taken = 0  # MuJoCo steps stepped, summed over particles, since built
@@ -167,16 +173,22 @@ class ParticleEngine:
     def set_belief(self, occupied: np.ndarray, ct: np.ndarray) -> None:
         """Mapped obstacles (ny, nx) bool and terrain C_t (ny, nx) of the UAV's map."""
         occupied = np.asarray(occupied, dtype=bool)
-        self._stall_inside(occupied & ~self._occupied)
+        self._stall_inside(occupied & ~self._occupied & ~self._stood_on)
         self._occupied = occupied.copy()
-        heights = _vertex_heights(occupied).ravel()
+        self._raise_obstacles()
+        self._ct_map = np.asarray(ct, dtype=float).copy()
+        self._ct_of[:] = np.nan  # force the terrain contact to be written again
+        self._apply_terrain()
+
+    def _raise_obstacles(self) -> None:
+        """Raise the mapped obstacles but those on the ground the UGV stood on at reseed."""
+        lowered = self._occupied & self._stood_on
+        self._lowered = bool(lowered.any())
+        heights = _vertex_heights(self._occupied & ~lowered).ravel()
         if not np.array_equal(heights, self._heights):
             self._heights = heights
             for model in self._shared.values():
                 model.hfield_data[self._hfield_slice()] = heights
-        self._ct_map = np.asarray(ct, dtype=float).copy()
-        self._ct_of[:] = np.nan  # force the terrain contact to be written again
-        self._apply_terrain()
 
     def _stall_inside(self, raised: np.ndarray) -> None:
         """Stall the particles standing on the newly raised cells (ny, nx).
@@ -245,6 +257,13 @@ class ParticleEngine:
     def reseed(self, qpos: np.ndarray, qvel: np.ndarray, command: np.ndarray) -> None:
         """Put every particle at the UGV's state (its 11 qpos, 10 qvel, (v, ω) command)."""
         p = self.params
+        # the map's cells overstate a wall by up to a cell, and a UGV driving along it can
+        # stand inside the raised block: the contact then flings every particle metres up
+        # (b60_maze, seed 2, with unknown_wall_reach 0.5 m: one came down 3.6 s later and
+        # MuJoCo reset it). Where the UGV stands there is no obstacle.
+        self._stood_on = _under_footprint(self.grid, qpos)
+        if (self._occupied & self._stood_on).any() or self._lowered:
+            self._raise_obstacles()  # a whole-map filter: only when cells are lowered
         self.batch.reset(stage=mujoco.mjtStage.mjSTAGE_NONE)
         self._qpos[:] = qpos
         self._qvel[:] = qvel
@@ -334,6 +353,35 @@ def _terrain_under(qpos, x0, y0, res, ct_map, ct_of, ct):  # pragma: no cover - 
 
 def _ground_contact(ct: float) -> mud.GroundContact:
     return mud.FLOOR if ct >= 1.0 else mud.contact_for(max(ct, mud.CT_MIN))
+
+
+def _under_footprint(grid: Grid, qpos: np.ndarray) -> np.ndarray:
+    """Cells (ny, nx) bool whose raised block would overlap the ROSbot at ``qpos``.
+
+    A raised cell's block and its slope fill the square of half side one cell about the
+    cell's centre (:func:`_vertex_heights`); it overlaps the robot's footprint rectangle
+    unless one of the four axes of the two separates them.
+    """
+    half_u, half_v = rosbot.FOOTPRINT_HALF
+    yaw = float(rosbot.yaw_of(qpos[3:7]))
+    c, s = abs(np.cos(yaw)), abs(np.sin(yaw))
+    r = grid.res
+    out = np.zeros(grid.shape, dtype=bool)
+    reach = int(np.ceil(rosbot.RADIUS / r)) + 2  # cells about the robot's own that can touch
+    centre = np.floor((qpos[:2] - np.asarray(grid.origin)) / r).astype(int)
+    lo = np.clip(centre[::-1] - reach, 0, grid.shape)
+    hi = np.clip(centre[::-1] + reach + 1, 0, grid.shape)
+    iy, ix = np.mgrid[lo[0] : hi[0], lo[1] : hi[1]]
+    dx = grid.origin[0] + (ix + 0.5) * r - qpos[0]
+    dy = grid.origin[1] + (iy + 0.5) * r - qpos[1]
+    u, v = dx * np.cos(yaw) + dy * np.sin(yaw), -dx * np.sin(yaw) + dy * np.cos(yaw)
+    out[lo[0] : hi[0], lo[1] : hi[1]] = (
+        (np.abs(dx) <= r + half_u * c + half_v * s)
+        & (np.abs(dy) <= r + half_u * s + half_v * c)
+        & (np.abs(u) <= half_u + r * (c + s))
+        & (np.abs(v) <= half_v + r * (c + s))
+    )
+    return out
 
 
 def _vertex_heights(occupied: np.ndarray) -> np.ndarray:

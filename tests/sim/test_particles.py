@@ -7,8 +7,15 @@ import pytest
 from sos_mj.experiments import fidelity
 from sos_mj.mapping.truth import grid_spec_for, rasterise
 from sos_mj.scenario.load import load_scenario
-from sos_mj.sim import paths
-from sos_mj.sim.particles import ParticleEngine, ParticleParams, _all_healthy, _terrain_under
+from sos_mj.sim import paths, rosbot
+from sos_mj.sim.particles import (
+    Grid,
+    ParticleEngine,
+    ParticleParams,
+    _all_healthy,
+    _terrain_under,
+    _under_footprint,
+)
 from sos_mj.sim.world import SimulationDiverged, World
 
 OPEN_FIELD = """
@@ -124,6 +131,54 @@ def test_an_obstacle_mapped_away_from_the_particles_stalls_none(field):
     assert np.all(engine.positions()[:, 0] > before[:, 0])  # they drive on
     engine.reseed(*world.ugv_state(), world.command)
     assert not engine.stalled.any()
+
+
+def test_a_ugv_reseeded_inside_a_mapped_block_is_not_flung_and_the_block_beyond_holds(field):
+    """The map's cells can overstate a wall under a UGV driving along it: the particles
+    start on the ground the UGV stands on, and the rest of the block still stops them."""
+    engine = engine_for(field, n_particles=8)
+    world = World(field, with_uav=False)
+    spec = grid_spec_for(field.info)
+    x = world.ugv_state()[0][0]
+    centres = spec.cell_to_world(np.argwhere(np.ones(spec.shape, dtype=bool)))
+    # from 5 cm behind the robot's centre: the block's top lies under its front half
+    block = (centres[:, 0] > x) & (centres[:, 0] < x + 2.0) & (np.abs(centres[:, 1]) < 1)
+    engine.set_belief(block.reshape(spec.shape), np.ones(spec.shape))
+    engine.reseed(*world.ugv_state(), world.command)
+    for _ in range(10):  # 1 s at the block, turning
+        engine.advance(lambda p: (np.full(len(p), 0.5), np.full(len(p), 0.5)))
+    assert np.all(engine._qpos[:, 2] < 0.1)  # on the ground (0.042 m at rest), not 4 m up
+    _drive(engine, 30)  # into the block: its cells clear of the footprint stop them
+    assert np.all(engine.positions()[:, 0] < x + 0.1)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_the_footprint_cells_are_those_a_fine_sampling_of_the_rosbot_overlaps(seed):
+    """Each cell's raised block, slope included, is the square of half side one cell about
+    its centre; the exact overlap test agrees with points sampled over the footprint."""
+    rng = np.random.default_rng(seed)
+    grid = Grid(origin=(-2.0, -1.0), res=0.1, shape=(20, 40))
+    qpos = np.zeros(7)
+    qpos[:2] = rng.uniform([-1.0, -0.5], [1.0, 0.5])
+    yaw = rng.uniform(-np.pi, np.pi)
+    qpos[3:7] = [np.cos(yaw / 2), 0, 0, np.sin(yaw / 2)]
+    exact = _under_footprint(grid, qpos)
+
+    def sampled(grow):
+        hu, hv = rosbot.FOOTPRINT_HALF[0] + grow, rosbot.FOOTPRINT_HALF[1] + grow
+        u, v = np.meshgrid(np.linspace(-hu, hu, 120), np.linspace(-hv, hv, 120))
+        xy = qpos[:2] + np.stack(
+            [u * np.cos(yaw) - v * np.sin(yaw), u * np.sin(yaw) + v * np.cos(yaw)], -1
+        ).reshape(-1, 2)
+        out = np.zeros(grid.shape, dtype=bool)
+        for iy, ix in np.argwhere(out | True):
+            centre = grid.cell_to_world(np.array([iy, ix]))
+            out[iy, ix] = np.any(np.max(np.abs(xy - centre), axis=1) <= grid.res)
+        return out
+
+    assert exact.any()
+    assert not np.any(sampled(0.0) & ~exact)  # every overlapped cell is found
+    assert not np.any(exact & ~sampled(0.005))  # and none 5 mm clear of the footprint
 
 
 def test_steps_taken_counts_each_particles_mujoco_steps_and_none_of_a_stalled_one(field):
