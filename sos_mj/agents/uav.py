@@ -181,9 +181,10 @@ class UavParams:
     # ("floor"); on b60_maze each meeting then moved the route a few metres on along the
     # wall. "continues": the unknown within the planning inflation of a wall's line
     # carried on for unknown_wall_reach m past where it was mapped into the unknown costs
-    # at least unknown_wall_cost (OccupancyMap.wall_continuations); opt-in: its gain on
-    # b60_maze's ten seeds stays within their spread, and it costs b30_dead_end some 20 s
-    # (README, the method's item 3)
+    # at least unknown_wall_cost (OccupancyMap.wall_continuations); opt-in: at 4 m its gain
+    # on b60_maze's ten seeds stays within their spread and it costs b30_dead_end some 20 s;
+    # at 0.5 m it mends b30_dead_end's slow seed but leaves b60_maze and the mean gap
+    # closure as they are (README, the method's item 3)
     unknown_wall: str = "floor"
     unknown_wall_reach: float = 4.0  # m
     unknown_wall_cost: float = 10.0  # m of floor per m
