@@ -142,9 +142,17 @@ def _cmd_run(args: argparse.Namespace) -> int:
                 video_options=options,
                 plot_dir=args.plot,
                 profile=profile,
+                uav_settings=args.uav_param,
             )
         else:
-            result = run_mission(args.path, args.strategy, args.seed, config, profile=profile)
+            result = run_mission(
+                args.path,
+                args.strategy,
+                args.seed,
+                config,
+                profile=profile,
+                uav_settings=args.uav_param,
+            )
         return _report_run(args, result, written)
     except RunError as err:
         raise UsageError(str(err)) from None
@@ -185,6 +193,7 @@ def _run_with_topics(args: argparse.Namespace, config) -> int:
             video_options=VideoOptions(view=args.view, fps=args.fps, size=args.size),
             plot_dir=args.plot,
             profile=args.profile,
+            uav_settings=args.uav_param,
         )
         return _report_run(args, result, written)
     except RunError as err:
@@ -253,6 +262,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
             ray=args.ray is not None,
             ray_address=None if args.ray in (None, "local") else args.ray,
             config=MissionConfig(radio_loss=args.radio_loss) if args.radio_loss else None,
+            uav_settings=tuple(args.uav_param),
         )
         _kept[0] = f"{out / 'results.csv'} keeps the finished runs; run again to resume"
         if args.ablate:
@@ -477,6 +487,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--plot", metavar="DIR", help="write the mission figures (PNG) into this folder")
     _add_profile(p)
+    _add_uav_param(p)
     _add_radio_loss(p)
     p.add_argument(
         "--uav-fail-at",
@@ -528,6 +539,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--out", default="bench", help="output folder (default ./bench)")
     _add_profile(p)
+    _add_uav_param(p)
     p.add_argument(
         "--ablate",
         action="store_true",
@@ -714,6 +726,25 @@ def _add_profile(p: argparse.ArgumentParser) -> None:
         help="parameter set: default (our method), paper (the paper's definitions) or lab "
         "(the paper's method with its lab experiments' sensor ranges and speeds)",
     )
+
+
+def _add_uav_param(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--uav-param",
+        type=_setting,
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="set one of the UAV's parameters (sos_mj.agents.uav.UavParams) by name, after "
+        "the profile; repeatable, e.g. --uav-param unknown_wall=continues",
+    )
+
+
+def _setting(text: str) -> tuple[str, str]:
+    name, equals, value = text.partition("=")
+    if not (equals and name.strip() and value.strip()):
+        raise argparse.ArgumentTypeError(f"must be NAME=VALUE: {text!r}")
+    return name.strip(), value.strip()
 
 
 def _add_radio_loss(p: argparse.ArgumentParser) -> None:

@@ -156,6 +156,8 @@ def test_run_writes_the_mission_json(tmp_path, capsys):
         (["--strategy", "ideal", "--seed", "-4"], "seed must be a non-negative integer"),
         (["--strategy", "ideal", "--seed", "1.5"], "seed must be a non-negative integer"),
         (["--strategy", "ideal", "--profile", "nope"], "unknown profile 'nope'"),
+        (["--strategy", "ideal", "--uav-param", "nope=1"], "unknown UAV parameter 'nope'"),
+        (["--strategy", "ideal", "--uav-param", "speed=-1"], "speed must be positive"),
     ],
 )
 def test_run_rejects_bad_requests_with_one_error_line(argv, message, capsys, tmp_path):
@@ -173,6 +175,32 @@ def test_bench_and_demo_reject_an_unknown_profile_with_one_error_line(command, c
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "unknown profile 'nope'" in err[0]
     assert not (tmp_path / "o.mp4").exists()
+
+
+@pytest.mark.parametrize("setting", ["speed", "=1", "speed="])
+def test_a_uav_setting_must_name_its_parameter_and_value(setting, capsys, tmp_path):
+    out = tmp_path / "r.json"
+    path = str(paths.SCENARIOS / "fig1_blocked.xml")
+    with pytest.raises(SystemExit) as stop:
+        cli.main(["run", path, "--strategy", "ideal", "--uav-param", setting, "--json", str(out)])
+    assert stop.value.code == 2
+    _one_error_line(capsys, f"--uav-param: must be NAME=VALUE: '{setting}'")
+    assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--uav-param", "unknown_wall=sideways"], "unknown_wall must be one of continues, floor"),
+        (["--ablate", "--uav-param", "replay=false"], "drop --uav-param"),
+    ],
+)
+def test_bench_rejects_bad_uav_settings_with_one_error_line(argv, message, capsys, tmp_path):
+    out = tmp_path / "bench"
+    assert cli.main(["bench", *argv, "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("error: ") and message in err[0]
+    assert not (out / "results.csv").exists()
 
 
 def test_run_under_the_paper_profile_records_it(tmp_path):

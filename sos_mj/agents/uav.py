@@ -59,7 +59,7 @@ from sos_mj.planning.grid import GridSpec
 from sos_mj.planning.rendezvous import Rendezvous, rendezvous_point
 from sos_mj.planning.triggers import SelfTrigger, TriggerParams, event_trigger
 from sos_mj.scenario.semantics import ScenarioInfo
-from sos_mj.sensing.camera import CameraParams, GroundView
+from sos_mj.sensing.camera import BACKENDS, CameraParams, GroundView
 
 
 class UavState(enum.Enum):
@@ -190,6 +190,7 @@ class UavParams:
     unknown_wall_cost: float = 10.0  # m of floor per m
 
     def __post_init__(self) -> None:
+        _choose("camera_backend", self.camera_backend, BACKENDS)
         _choose("delta_x_to", self.delta_x_to, ("goal", "front"))
         _choose("path_check", self.path_check, ("near", "route"))
         _choose("fork_trigger", self.fork_trigger, ("weighed", "always"))
@@ -202,6 +203,21 @@ class UavParams:
         _choose("water_on_route", self.water_on_route, ("meet", "particles"))
         _choose("unknown_terrain", self.unknown_terrain, ("nearby", "floor"))
         _choose("unknown_wall", self.unknown_wall, ("continues", "floor"))
+        # a value set by name (--uav-param) must fail here, in one line, not mid-mission
+        _numbers(self, lambda v: v > 0, "positive", "speed", "delta_c", "horizon", "replay_every")
+        _numbers(self, lambda v: v >= 1, "at least 1", "periods_per_cycle", "compare_every")
+        _numbers(
+            self,
+            lambda v: v >= 0,
+            "at least 0",
+            "clearance",
+            "path_check_reach",
+            "path_check_s",
+            "meet_margin_s",
+            "unknown_terrain_reach",
+            "unknown_wall_reach",
+            "unknown_wall_cost",
+        )
 
     @property
     def path_check_limits(self) -> tuple[float, float]:
@@ -224,6 +240,13 @@ class UavParams:
 def _choose(name: str, value: str, allowed: tuple[str, ...]) -> None:
     if value not in allowed:
         raise ValueError(f"{name} must be one of {', '.join(allowed)}, got {value!r}")
+
+
+def _numbers(params, holds: Callable[[float], bool], what: str, *names: str) -> None:
+    for name in names:
+        value = getattr(params, name)
+        if not (np.isfinite(value) and holds(value)):
+            raise ValueError(f"{name} must be {what}, got {value!r}")
 
 
 class Body(Protocol):

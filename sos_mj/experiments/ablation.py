@@ -85,6 +85,8 @@ def run_ablation(
         raise BenchError(
             "--ablate flips the default's switches one at a time: use --profile default"
         )
+    if options.uav_settings:
+        raise BenchError("--ablate flips the default's switches one at a time: drop --uav-param")
     out_dir = Path(out_dir)
     base = dataclasses.replace(options, strategies=("proposed", *BASELINES))
     ran = skipped = 0

@@ -110,9 +110,12 @@ class CampaignOptions:
     progress: bool = True
     profile: str = DEFAULT_PROFILE  # the parameter set (sos_mj.mission.profiles)
     paper_switches: tuple[str, ...] = ()  # switches flipped to the paper's choice beyond it
+    # UAV parameters set by name, (name, value as text): sos_mj.mission.profiles.resolve
+    uav_settings: tuple[tuple[str, str], ...] = ()
 
     def __post_init__(self) -> None:
-        resolve_method(self.profile, self.paper_switches)  # a bad name is a one-line error
+        # a bad name or value is a one-line error
+        resolve_method(self.profile, self.paper_switches, None, self.uav_settings)
         if not 1 <= self.seeds <= MAX_SEEDS:
             raise BenchError(f"seeds must lie between 1 and {MAX_SEEDS}, got {self.seeds}")
         if not 1 <= self.workers <= MAX_WORKERS:
@@ -134,6 +137,7 @@ class Task:
     profile: str = DEFAULT_PROFILE
     paper_switches: tuple[str, ...] = ()
     arena_area: float = 0.0  # m², for scheduling (longest_first)
+    uav_settings: tuple[tuple[str, str], ...] = ()
 
     @property
     def key(self) -> tuple[str, str, int]:
@@ -226,6 +230,7 @@ def plan_tasks(
     config=None,
     profile: str = DEFAULT_PROFILE,
     paper_switches: tuple[str, ...] = (),
+    uav_settings: tuple[tuple[str, str], ...] = (),
 ) -> tuple[list[Task], list[dict]]:
     """Every file × strategy × seed as a :class:`Task`, and the error rows of the files that
     do not load (named by their file stem); two files of one name are a BenchError."""
@@ -261,6 +266,7 @@ def plan_tasks(
                         profile,
                         tuple(paper_switches),
                         math.prod(scen.info.size),
+                        tuple(uav_settings),
                     )
                 )
     keys = {t.key for t in tasks}
@@ -311,7 +317,7 @@ def _run_task(task: Task) -> dict:
     scen = load_scenario_text(
         task.xml, task.file_name, include=dict(task.include), assets=dict(task.assets)
     )
-    method = resolve_method(task.profile, task.paper_switches, task.config)
+    method = resolve_method(task.profile, task.paper_switches, task.config, task.uav_settings)
     result = run(
         scen,
         method.method.strategy(task.strategy),
@@ -506,10 +512,18 @@ def run_campaign(
     strategies = resolve_strategies(options.strategies)
     files = suite_files(suite)
     tasks, failed = plan_tasks(
-        files, strategies, options.seeds, options.config, options.profile, options.paper_switches
+        files,
+        strategies,
+        options.seeds,
+        options.config,
+        options.profile,
+        options.paper_switches,
+        options.uav_settings,
     )
     version = suite_version(files, tasks)
-    label = resolve_method(options.profile, options.paper_switches).label
+    label = resolve_method(
+        options.profile, options.paper_switches, None, options.uav_settings
+    ).label
     for row in failed:
         row["suite_version"], row["profile"] = version, label
     out_dir = Path(out_dir)

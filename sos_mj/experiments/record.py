@@ -11,6 +11,7 @@ without either: the recorder only reads the simulation.
 from __future__ import annotations
 
 import logging
+from collections.abc import Sequence
 from pathlib import Path
 
 from sos_mj.experiments import plots
@@ -33,11 +34,14 @@ def run_recorded(
     progress=None,
     observer: MissionObserver | None = None,
     profile: str = "default",
+    uav_settings: Sequence[tuple[str, str]] = (),
 ) -> tuple[MissionResult, list[Path]]:
     """Run the mission; return its result and the files written (video first, then plots).
 
     ``progress(t)`` hears the simulated time of every video frame taken; ``observer``
     (e.g. a ROS bag's :class:`~sos_mj.interop.tap.MissionTap`) watches beside the video.
+    ``profile`` and ``uav_settings``: the parameters, as for
+    :func:`~sos_mj.experiments.run.run_mission`.
     """
     for target in (video, plot_dir):
         if target is not None and not Path(target).parent.is_dir():
@@ -55,6 +59,7 @@ def run_recorded(
             config,
             observer=_Both(*watchers) if watchers else None,
             profile=profile,
+            uav_settings=uav_settings,
         )
     except BaseException:
         if recorder is not None:

@@ -36,20 +36,21 @@ def run_mission(
     observer: MissionObserver | None = None,
     profile: str = DEFAULT_PROFILE,
     paper_switches: Sequence[str] = (),
+    uav_settings: Sequence[tuple[str, str]] = (),
 ) -> MissionResult:
     """Run ``strategy`` on the scenario at ``path`` with ``seed``; raise RunError on bad input.
 
     ``strategy``: a name of :data:`STRATEGIES`, or one made from it with
     :func:`make_strategy` (an observer that reads the strategy, such as a ROS bag's
-    radio topic, needs the instance). ``profile`` and ``paper_switches`` choose the
-    parameter set (:mod:`sos_mj.mission.profiles`), applied on ``config`` (faults,
-    timeouts). ``observer`` (a video recorder, :mod:`sos_mj.experiments.record`)
+    radio topic, needs the instance). ``profile``, ``paper_switches`` and
+    ``uav_settings`` choose the parameter set (:mod:`sos_mj.mission.profiles`), applied on
+    ``config`` (faults, timeouts). ``observer`` (a video recorder, :mod:`sos_mj.experiments.record`)
     watches the mission.
     """
     name = strategy if isinstance(strategy, str) else strategy.name
     check_strategy(name)
     seed = _check_seed(seed)
-    method = resolve_method(profile, paper_switches, config)
+    method = resolve_method(profile, paper_switches, config, uav_settings)
     try:
         scen = load_scenario(path)
     except ScenarioError as err:
@@ -72,17 +73,22 @@ def resolve_method(
     profile: str = DEFAULT_PROFILE,
     paper_switches: Sequence[str] = (),
     config: MissionConfig | None = None,
+    uav_settings: Sequence[tuple[str, str]] = (),
 ) -> Resolved:
-    """:func:`sos_mj.mission.profiles.resolve`, with RunError (one line) for a bad name."""
+    """:func:`sos_mj.mission.profiles.resolve`, with RunError (one line) for a bad name or
+    a UAV parameter's bad value."""
     try:
-        return resolve(profile, tuple(paper_switches), config)
+        return resolve(profile, tuple(paper_switches), config, tuple(uav_settings))
     except ValueError as err:
         raise RunError(str(err)) from None
 
 
-def make_strategy(name: str, profile: str = DEFAULT_PROFILE, paper_switches=()) -> Strategy:
+def make_strategy(
+    name: str, profile: str = DEFAULT_PROFILE, paper_switches=(), uav_settings=()
+) -> Strategy:
     """The strategy ``name`` with the parameters of ``profile``; RunError for bad names."""
-    return resolve_method(profile, paper_switches).method.strategy(check_strategy(name))
+    method = resolve_method(profile, paper_switches, None, uav_settings).method
+    return method.strategy(check_strategy(name))
 
 
 def check_strategy(name: str) -> str:

@@ -11,7 +11,7 @@ The result is the same as without them: the tap only reads.
 from __future__ import annotations
 
 import logging
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from sos_mj.experiments.record import run_recorded
@@ -39,12 +39,13 @@ def run_with_topics(
     rates: TapRates = TapRates(),
     pace: float | None = 1.0,
     profile: str = "default",
+    uav_settings: Sequence[tuple[str, str]] = (),
 ) -> tuple[MissionResult, list[Path], dict[str, int]]:
     """Run the mission; return its result, the files written (video, plots, bag) and the
     messages per topic. ``live_port`` (0: any free port) serves the topics on Foxglove,
     held to ``pace`` × real time; ``on_live(server)`` hears where, before the mission.
-    ``profile``: the parameter set (:mod:`sos_mj.mission.profiles`)."""
-    instance = make_strategy(strategy, profile)
+    ``profile`` and ``uav_settings``: the parameter set (:mod:`sos_mj.mission.profiles`)."""
+    instance = make_strategy(strategy, profile, (), uav_settings)
     sinks = []
     writer = server = None
     try:
@@ -67,6 +68,7 @@ def run_with_topics(
             plot_dir=plot_dir,
             observer=tap,
             profile=profile,
+            uav_settings=uav_settings,
         )
         counts = tap.finish(result.mission_time_s)
         if writer is not None:

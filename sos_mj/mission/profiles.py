@@ -21,14 +21,17 @@ a time (:mod:`sos_mj.experiments.ablation`).
              LiDAR range 1 m, UAV sensor range 1.6 m, the UAV 4 × the UGV's speed;
              for the lab-scale arenas of ``scenarios/lab``.
 
-:func:`resolve` gives a profile's method, with further switches flipped;
-:func:`rebuild` the method a mission JSON's ``config`` records, so that any
-row of a campaign can be run again exactly.
+:func:`resolve` gives a profile's method, with further switches flipped and any
+UAV parameter set by name (``--uav-param NAME=VALUE``: an opt-in such as
+``unknown_wall=continues``, or a value to sweep); :func:`rebuild` the method a
+mission JSON's ``config`` records, so that any row of a campaign can be run again
+exactly.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import math
 import types
 import typing
 from collections.abc import Callable, Sequence
@@ -282,13 +285,18 @@ class Resolved:
     profile: str
     paper_switches: tuple[str, ...]
     method: Method
+    uav_settings: tuple[tuple[str, str], ...] = ()  # (name, value as given), in given order
 
     @property
     def label(self) -> str:
-        """The profile's name, with the switches flipped beyond it: ``default+paper:replay``."""
-        if not self.paper_switches:
-            return self.profile
-        return f"{self.profile}+paper:{','.join(self.paper_switches)}"
+        """The profile's name, with the switches flipped and the UAV parameters set beyond
+        it: ``default+paper:replay``, ``default+uav:unknown_wall=continues``."""
+        label = self.profile
+        if self.paper_switches:
+            label += f"+paper:{','.join(self.paper_switches)}"
+        if self.uav_settings:
+            label += "+uav:" + ",".join(f"{name}={text}" for name, text in self.uav_settings)
+        return label
 
     def switches(self) -> dict[str, str]:
         """Each switch's setting, "ours" or "paper"."""
@@ -302,12 +310,15 @@ def resolve(
     profile: str = DEFAULT_PROFILE,
     paper_switches: Sequence[str] = (),
     mission: MissionConfig | None = None,
+    uav_settings: Sequence[tuple[str, str]] = (),
 ) -> Resolved:
     """The method of ``profile`` with ``paper_switches`` flipped to the paper's choice.
 
     ``mission``: a MissionConfig to start from instead of the default one (faults,
-    timeouts); the profile's changes are made on it. ValueError (one line) for an
-    unknown profile or switch.
+    timeouts); the profile's changes are made on it. ``uav_settings``: (name, value)
+    pairs of :class:`~sos_mj.agents.uav.UavParams` fields, each value as text, set last
+    (on Proposed's and UAV Explore's UAV). ValueError (one line) for an unknown profile,
+    switch or UAV parameter, or a value the parameter does not take.
     """
     if profile not in PROFILES:
         raise ValueError(f"unknown profile {profile!r} (choose from {', '.join(PROFILES)})")
@@ -319,7 +330,54 @@ def resolve(
     for switch in SWITCHES:
         if switch.name in paper_switches:
             method = switch.to_paper(method)
-    return Resolved(profile, tuple(s for s in SWITCH_NAMES if s in paper_switches), method)
+    settings = tuple((str(name), str(text)) for name, text in uav_settings)
+    if settings:
+        method = method.with_uav(**uav_changes(method.proposed.uav, settings))
+    flipped = tuple(s for s in SWITCH_NAMES if s in paper_switches)
+    return Resolved(profile, flipped, method, settings)
+
+
+def uav_changes(params, settings: Sequence[tuple[str, str]]) -> dict:
+    """``settings`` ((name, text) pairs) as changes to the UAV parameters ``params``, each
+    text read as its field's type; ValueError (one line) for a name ``params`` lacks, a
+    field that is not a scalar (the camera, the trigger), or a text that is not its type.
+    The field's own checks (a switch's two settings) run when the changes are made."""
+    hints = typing.get_type_hints(type(params))
+    fields = [f.name for f in dataclasses.fields(params) if f.init]
+    changes = {}
+    for name, text in settings:
+        if name not in fields:
+            raise ValueError(f"unknown UAV parameter {name!r} (choose from {', '.join(fields)})")
+        changes[name] = _scalar(hints[name], name, text)
+    return changes
+
+
+def _scalar(hint, name: str, text: str):
+    """``text`` as a value of the type ``hint`` (bool, int, float or str, or one of them or
+    None); ValueError (one line) otherwise."""
+    kinds = (
+        typing.get_args(hint)
+        if typing.get_origin(hint) in (typing.Union, types.UnionType)
+        else (hint,)
+    )
+    if type(None) in kinds and text.lower() == "none":
+        return None
+    kind = next((k for k in kinds if k is not type(None)), None)
+    if kind is bool:
+        if text.lower() not in ("true", "false"):
+            raise ValueError(f"UAV parameter {name!r} is true or false, got {text!r}")
+        return text.lower() == "true"
+    if kind in (int, float):
+        try:
+            value = kind(text)
+        except ValueError:
+            raise ValueError(f"UAV parameter {name!r} is a number, got {text!r}") from None
+        if not math.isfinite(value):
+            raise ValueError(f"UAV parameter {name!r} must be finite, got {text!r}")
+        return value
+    if kind is str:
+        return text
+    raise ValueError(f"UAV parameter {name!r} is not a number, a flag or a word: it cannot be set")
 
 
 def _apply_profile(profile: str, base: Method) -> Method:

@@ -1,6 +1,7 @@
 """The UAV agent's state bookkeeping, with stand-ins for its body and its particles."""
 
 import numpy as np
+import pytest
 
 from sos_mj.agents.messages import StateReport
 from sos_mj.agents.uav import Fork, MissionBrief, Phase, UavAgent, UavMap, UavParams
@@ -346,3 +347,19 @@ def test_waypoints_sent_again_are_planned_again_when_water_was_mapped_by_them():
     wet = SPEC.cell_to_world(np.array([water_cell_at(0.55)]))
     route = np.vstack([[-1.5, 0.0], planned])
     assert len(water_near_route(wet, route, UgvParams().inflate + 0.05)) == 0
+
+
+@pytest.mark.parametrize(
+    ("field", "value", "match"),
+    [
+        ("speed", 0.0, "speed must be positive"),
+        ("horizon", float("inf"), "horizon must be positive"),
+        ("compare_every", 0, "compare_every must be at least 1"),
+        ("unknown_wall_reach", -0.1, "unknown_wall_reach must be at least 0"),
+        ("clearance", float("nan"), "clearance must be at least 0"),
+        ("camera_backend", "film", "camera_backend must be one of render, ray"),
+    ],
+)
+def test_uav_params_refuse_values_that_would_fail_mid_mission(field, value, match):
+    with pytest.raises(ValueError, match=match):
+        UavParams(**{field: value})

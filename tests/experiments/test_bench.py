@@ -1,6 +1,7 @@
 """The campaign: outputs, backends that agree, resuming, strategy names, the summary numbers."""
 
 import csv
+import re
 import shutil
 from pathlib import Path
 
@@ -378,3 +379,26 @@ def test_a_stopped_worker_ends_at_once_instead_of_taking_the_next_queued_run(tmp
     start = time.monotonic()
     pool.shutdown(wait=True, cancel_futures=True)
     assert time.monotonic() - start < 20
+
+
+def test_uav_settings_travel_with_each_task_and_label_its_rows(pool_campaign, suite, monkeypatch):
+    settings = (("unknown_wall", "continues"), ("unknown_wall_reach", "0.5"))
+    tasks, _ = bench.plan_tasks(bench.suite_files(suite), ("proposed",), 1, uav_settings=settings)
+    flown = []
+
+    def fake_run(scen, strategy, seed, config, **kwargs):
+        flown.append(strategy.params.uav)
+        raise RuntimeError("stop here")  # the task's error row; the settings are what count
+
+    monkeypatch.setattr(bench, "run", fake_run)
+    rows = [bench.run_task(t) for t in tasks]
+    assert {r["outcome"] for r in rows} == {bench.ERROR}
+    assert {(u.unknown_wall, u.unknown_wall_reach) for u in flown} == {("continues", 0.5)}
+    options = bench.CampaignOptions(
+        strategies=STRATS, seeds=1, workers=1, progress=False, uav_settings=settings
+    )
+    copy = pool_campaign.results.parent.parent / "uav_into_default"
+    shutil.copytree(pool_campaign.results.parent, copy)
+    label = "default+uav:unknown_wall=continues,unknown_wall_reach=0.5"
+    with pytest.raises(bench.BenchError, match=re.escape(f"profile default, not {label}:")):
+        bench.run_campaign(suite, copy, options)

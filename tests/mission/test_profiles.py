@@ -156,3 +156,54 @@ def test_per_cell_terrain_cost_charges_a_cell_beside_mud_as_floor():
         costs[setting] = m.cost()[10, 11]  # one cell east of the mud's edge
     assert costs["cell"] == pytest.approx(1.0)
     assert costs["reach"] == pytest.approx(2.0)
+
+
+def test_a_uav_parameter_set_by_name_is_read_as_its_fields_type_and_named_in_the_label():
+    settings = (("unknown_wall", "continues"), ("unknown_wall_reach", "0.5"), ("replay", "false"))
+    resolved = profiles.resolve("default", (), None, settings)
+    expected = profiles.Method().with_uav(
+        unknown_wall="continues", unknown_wall_reach=0.5, replay=False
+    )
+    assert resolved.method == expected
+    assert (
+        resolved.label == "default+uav:unknown_wall=continues,unknown_wall_reach=0.5,replay=false"
+    )
+    both = profiles.resolve("paper", ("replay",), None, (("compare_every", "3"),))
+    assert both.method.proposed.uav.compare_every == 3
+    assert not both.method.proposed.uav.replay  # set after the profile, not undone by it
+
+
+@pytest.mark.parametrize(
+    ("setting", "match"),
+    [
+        (("nope", "1"), "unknown UAV parameter 'nope'"),
+        (("camera", "3"), "'camera' is not a number, a flag or a word"),
+        (("unknown_wall_reach", "far"), "'unknown_wall_reach' is a number, got 'far'"),
+        (("unknown_wall_reach", "inf"), "'unknown_wall_reach' must be finite"),
+        (("unknown_wall_reach", "-0.5"), "unknown_wall_reach must be at least 0"),
+        (("compare_every", "0.5"), "'compare_every' is a number, got '0.5'"),
+        (("replay", "yes"), "'replay' is true or false"),
+        (("unknown_wall", "sideways"), "unknown_wall must be one of continues, floor"),
+    ],
+)
+def test_bad_uav_settings_are_one_line_errors(setting, match):
+    with pytest.raises(ValueError, match=match) as err:
+        profiles.resolve("default", (), None, (setting,))
+    assert "\n" not in str(err.value)
+    with pytest.raises(RunError, match=match):
+        run_mission(paths.SCENARIOS / "fig1_blocked.xml", "ideal", 0, uav_settings=(setting,))
+
+
+def test_a_uav_setting_by_name_flies_the_mission_that_changing_it_in_code_does(inline):
+    path = inline("wall_gap", WALL)
+    settings = (("replay", "false"), ("compare_every", "3"))
+    named = run_mission(path, "proposed", 1, uav_settings=settings).to_json_dict()
+    method = profiles.Method().with_uav(replay=False, compare_every=3)
+    switches = profiles.resolve("default").switches()
+    coded = run(
+        load_scenario(path), method.strategy("proposed"), 1, method.mission, switches=switches
+    ).to_json_dict()
+    for key in ("wall_time_s", "realtime_factor"):
+        named.pop(key), coded.pop(key)
+    assert named == coded
+    assert named["config"]["strategy_params"]["uav"]["compare_every"] == 3
