@@ -120,6 +120,12 @@ class Grid:
         ixy = np.asarray(cells)[..., ::-1].astype(float)
         return np.asarray(self.origin) + (ixy + 0.5) * self.res
 
+    def world_to_cell(self, xy: np.ndarray) -> np.ndarray:
+        """Cells (..., 2) int ``[iy, ix]`` holding the world points (..., 2) ``[x, y]`` m
+        (not clipped)."""
+        ixy = np.floor((np.asarray(xy, dtype=float) - np.asarray(self.origin)) / self.res)
+        return ixy.astype(np.intp)[..., ::-1]
+
 
 class ParticleEngine:
     """n_p UGV simulations in a belief world, advanced one control period at a time."""
@@ -368,12 +374,11 @@ def _under_footprint(grid: Grid, qpos: np.ndarray) -> np.ndarray:
     r = grid.res
     out = np.zeros(grid.shape, dtype=bool)
     reach = int(np.ceil(rosbot.RADIUS / r)) + 2  # cells about the robot's own that can touch
-    centre = np.floor((qpos[:2] - np.asarray(grid.origin)) / r).astype(int)
-    lo = np.clip(centre[::-1] - reach, 0, grid.shape)
-    hi = np.clip(centre[::-1] + reach + 1, 0, grid.shape)
-    iy, ix = np.mgrid[lo[0] : hi[0], lo[1] : hi[1]]
-    dx = grid.origin[0] + (ix + 0.5) * r - qpos[0]
-    dy = grid.origin[1] + (iy + 0.5) * r - qpos[1]
+    centre = grid.world_to_cell(qpos[:2])
+    lo = np.clip(centre - reach, 0, grid.shape)
+    hi = np.clip(centre + reach + 1, 0, grid.shape)
+    cells = np.stack(np.mgrid[lo[0] : hi[0], lo[1] : hi[1]], axis=-1)
+    dx, dy = np.moveaxis(grid.cell_to_world(cells) - qpos[:2], -1, 0)
     u, v = dx * np.cos(yaw) + dy * np.sin(yaw), -dx * np.sin(yaw) + dy * np.cos(yaw)
     out[lo[0] : hi[0], lo[1] : hi[1]] = (
         (np.abs(dx) <= r + half_u * c + half_v * s)
