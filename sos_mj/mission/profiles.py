@@ -352,17 +352,9 @@ def uav_changes(params, settings: Sequence[tuple[str, str]]) -> dict:
     return changes
 
 
-def _scalar(hint, name: str, text: str):
-    """``text`` as a value of the type ``hint`` (bool, int, float or str, or one of them or
-    None); ValueError (one line) otherwise."""
-    kinds = (
-        typing.get_args(hint)
-        if typing.get_origin(hint) in (typing.Union, types.UnionType)
-        else (hint,)
-    )
-    if type(None) in kinds and text.lower() == "none":
-        return None
-    kind = next((k for k in kinds if k is not type(None)), None)
+def _scalar(kind, name: str, text: str):
+    """``text`` as a value of the type ``kind`` (bool, int, float or str); ValueError (one
+    line) otherwise."""
     if kind is bool:
         if text.lower() not in ("true", "false"):
             raise ValueError(f"UAV parameter {name!r} is true or false, got {text!r}")
