@@ -158,6 +158,10 @@ def test_run_writes_the_mission_json(tmp_path, capsys):
         (["--strategy", "ideal", "--profile", "nope"], "unknown profile 'nope'"),
         (["--strategy", "ideal", "--uav-param", "nope=1"], "unknown UAV parameter 'nope'"),
         (["--strategy", "ideal", "--uav-param", "speed=-1"], "speed must be positive"),
+        (
+            ["--strategy", "ideal", "--uav-param", "trigger.delta_t=-1"],
+            "'trigger.delta_t': delta_m and delta_t must be non-negative",
+        ),
     ],
 )
 def test_run_rejects_bad_requests_with_one_error_line(argv, message, capsys, tmp_path):

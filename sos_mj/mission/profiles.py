@@ -339,17 +339,41 @@ def resolve(
 
 def uav_changes(params, settings: Sequence[tuple[str, str]]) -> dict:
     """``settings`` ((name, text) pairs) as changes to the UAV parameters ``params``, each
-    text read as its field's type; ValueError (one line) for a name ``params`` lacks, a
-    field that is not a scalar (the camera, the trigger), or a text that is not its type.
-    The field's own checks (a switch's two settings) run when the changes are made."""
-    hints = typing.get_type_hints(type(params))
-    fields = [f.name for f in dataclasses.fields(params) if f.init]
-    changes = {}
+    text read as its field's type; a dotted name sets a field of a nested parameter set
+    (``trigger.delta_x``: δ_X, ``camera.radius``: R_a), and settings of one set add up.
+    ValueError (one line) for a name ``params`` lacks, a nested set named without a field,
+    or a text that is not its type. The fields' own checks (a switch's two settings, a
+    positive speed) run when the changes are made."""
+    changed = params
+    names = []
     for name, text in settings:
-        if name not in fields:
-            raise ValueError(f"unknown UAV parameter {name!r} (choose from {', '.join(fields)})")
-        changes[name] = _scalar(hints[name], name, text)
-    return changes
+        changed = _with_setting(changed, name.split("."), name, text)
+        names.append(name.split(".")[0])
+    return {name: getattr(changed, name) for name in dict.fromkeys(names)}
+
+
+def _with_setting(params, path: list[str], name: str, text: str):
+    """``params`` (a frozen dataclass) with the field at ``path`` set from ``text``."""
+    fields = [f.name for f in dataclasses.fields(params) if f.init]
+    head = path[0]
+    if head not in fields:
+        within = name[: -len(".".join(path))]
+        choices = ", ".join(within + f for f in fields)
+        raise ValueError(f"unknown UAV parameter {name!r} (choose from {choices})")
+    current = getattr(params, head)
+    if len(path) > 1:
+        if not dataclasses.is_dataclass(current):
+            raise ValueError(f"UAV parameter {name!r}: {head!r} has no fields")
+        value = _with_setting(current, path[1:], name, text)
+    elif dataclasses.is_dataclass(current):
+        first = f"{name}.{dataclasses.fields(current)[0].name}"
+        raise ValueError(f"UAV parameter {name!r} is a set: name one of its fields ({first})")
+    else:
+        value = _scalar(typing.get_type_hints(type(params))[head], name, text)
+    try:
+        return dataclasses.replace(params, **{head: value})
+    except ValueError as err:  # the set's own check of the new value
+        raise ValueError(f"UAV parameter {name!r}: {err}") from None
 
 
 def _scalar(kind, name: str, text: str):

@@ -1,5 +1,6 @@
 """Profiles and switches: what each parameter set holds, and that a JSON config reruns a row."""
 
+import dataclasses
 import json
 
 import numpy as np
@@ -173,11 +174,27 @@ def test_a_uav_parameter_set_by_name_is_read_as_its_fields_type_and_named_in_the
     assert not both.method.proposed.uav.replay  # set after the profile, not undone by it
 
 
+def test_a_dotted_name_sets_a_field_of_a_nested_set_and_settings_of_one_set_add_up():
+    settings = (("trigger.delta_x", "3"), ("camera.radius", "4.5"), ("trigger.delta_t", "1.5"))
+    resolved = profiles.resolve("lab", (), None, settings)
+    lab = profiles.resolve("lab").method.proposed.uav
+    uav = resolved.method.proposed.uav
+    assert uav.trigger == dataclasses.replace(lab.trigger, delta_x=3.0, delta_t=1.5)
+    assert uav.camera == dataclasses.replace(lab.camera, radius=4.5)
+    assert uav.sensor_range == 4.5  # R_a is the camera's footprint
+    assert resolved.label == "lab+uav:trigger.delta_x=3,camera.radius=4.5,trigger.delta_t=1.5"
+    assert uav.speed == lab.speed and uav.delta_c == lab.delta_c  # nothing else moved
+
+
 @pytest.mark.parametrize(
     ("setting", "match"),
     [
         (("nope", "1"), "unknown UAV parameter 'nope'"),
-        (("camera", "3"), "'camera' is not a number, a flag or a word"),
+        (("camera", "3"), r"'camera' is a set: name one of its fields \(camera.radius\)"),
+        (("trigger.delta", "3"), r"'trigger.delta' \(choose from trigger.delta_x, trigger.delta_m"),
+        (("speed.max", "3"), "'speed.max': 'speed' has no fields"),
+        (("trigger.delta_t", "-1"), "'trigger.delta_t': delta_m and delta_t must be non-negative"),
+        (("camera.radius", "0"), "'camera.radius': need radius > 0"),
         (("unknown_wall_reach", "far"), "'unknown_wall_reach' is a number, got 'far'"),
         (("unknown_wall_reach", "inf"), "'unknown_wall_reach' must be finite"),
         (("unknown_wall_reach", "-0.5"), "unknown_wall_reach must be at least 0"),
