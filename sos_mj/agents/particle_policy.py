@@ -38,6 +38,7 @@ cells only).
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 
 import numpy as np
 from scipy import ndimage
@@ -57,7 +58,13 @@ from sos_mj.mapping.grid import FREE, OCCUPIED, UNKNOWN, OccupancyMap
 from sos_mj.planning import frontier
 from sos_mj.planning.astar import edge_costs, update_edge_costs
 from sos_mj.planning.grid import GridSpec
-from sos_mj.planning.navfield import Field, cost_to_go, descent_paths
+from sos_mj.planning.navfield import (
+    Field,
+    cost_to_go,
+    cost_to_go_until,
+    descent_paths,
+    unsettled_around,
+)
 from sos_mj.planning.smoothing import segments_clear
 
 SIGHT = 2.0  # m of each descent path searched for the farthest point in straight sight
@@ -95,7 +102,8 @@ class ParticlePolicy:
         self.waypoints = None if waypoints is None else np.asarray(waypoints, dtype=float)
         self._next = None  # (n,) index of each particle's next waypoint
         # cost-to-go fields: per target key (int), and per x_f* cell ("f", flat index)
-        self._fields: dict[int | tuple[str, int], np.ndarray] = {}
+        # target fields by key, frontier fields (_FrontierField) by ("f", cell)
+        self._fields: dict[int | tuple[str, int], np.ndarray | _FrontierField] = {}
         # with A* navigation, per target key: fields kept, and those the map changed under
         self._trees: dict[int, Field] = {}
         self._stale: set[int] = set()
@@ -227,21 +235,26 @@ class ParticlePolicy:
 
         The UGV smooths its A* route by line of sight (planning.smoothing) and
         steers at a point ``lookahead`` along it; this is the same, per particle.
-        field, toward: the cost-to-go field and the point it leads to, when not the
-        target ``key``'s; start: (n, 2) m where the descents start, when not ``xy``.
+        field, toward: the cost-to-go field (or a :class:`_FrontierField`) and the point
+        it leads to, when not the target ``key``'s; start: (n, 2) m where the descents
+        start, when not ``xy``.
         """
         steps = int(round(SIGHT / self.spec.res))
         if field is None:
             field, toward = self._field(key), (self.goal if key < 0 else self.waypoints[key])
-        paths = descent_paths(
-            field,
-            self._cost(),
-            self.spec,
-            xy if start is None else start,
-            steps,
-            toward,
-            self._edges(),
-        )  # (n, K, 2)
+        partial = field if isinstance(field, _FrontierField) else None
+        while True:
+            paths = descent_paths(
+                field if partial is None else partial.values,
+                self._cost(),
+                self.spec,
+                xy if start is None else start,
+                steps,
+                toward,
+                self._edges(),
+            )  # (n, K, 2)
+            if partial is None or partial.settled_round(self.spec.world_to_cell(paths)):
+                break
         n, k, _ = paths.shape
         starts = np.repeat(xy, k, axis=0)
         clear = segments_clear(self._cost(), self.spec, starts, paths.reshape(-1, 2)).reshape(n, k)
@@ -331,15 +344,11 @@ class ParticlePolicy:
             belief.occupancy[:] = self.occupancy()
             cost = belief.cost_map(inflate=self.params.inflate, unknown_cost=np.inf)
             cost[self._edge] = np.inf
-            passable = np.isfinite(cost)
-            labels, _ = ndimage.label(passable)  # 4-connected, as UgvAgent.select_frontier
             cells = frontier.frontier_cells(belief.occupancy)
             snap = _Snapshot(
                 self._known_version,
                 cost,
                 edge_costs(cost, self.spec.res),
-                labels,
-                _nearest_passable(cost),
                 cells,
                 belief.occupancy != UNKNOWN,
             )
@@ -373,14 +382,19 @@ class ParticlePolicy:
         """Each point's cell (n, 2), or the nearest passable one within ``snap_radius``;
         -1 where none is. On ``cost`` with its :func:`_nearest_passable` (the known-free
         snapshot's by default)."""
+        snap = None
         if cost is None:
             snap = self._snap()
-            cost, nearest = snap.cost, snap.near
+            cost = snap.cost
         spec = self.spec
         cells = np.clip(spec.world_to_cell(xy), 0, np.array(spec.shape) - 1)
+        own = np.isfinite(cost[cells[:, 0], cells[:, 1]])
+        if own.all():
+            return cells
+        if snap is not None:
+            nearest = snap.near  # made on first need: most snapshots see no particle in it
         near = nearest[cells[:, 0], cells[:, 1]]
         far = np.linalg.norm(spec.cell_to_world(near) - xy, axis=1) > self.params.snap_radius
-        own = np.isfinite(cost[cells[:, 0], cells[:, 1]])
         out = np.where(own[:, None], cells, near)
         out[~own & far] = -1  # nothing passable near: no start
         return out
@@ -453,15 +467,35 @@ class ParticlePolicy:
         flat = spec.flat_index(spec.world_to_cell(per.xf))
         for cell in np.unique(flat[per.mode == _EXPLORING]):
             mine = (per.mode == _EXPLORING) & (flat == cell)
-            field = self._fields.get(("f", int(cell)))
-            if field is None:
-                yx = divmod(int(cell), spec.shape[1])
-                field = cost_to_go(self._cost(), yx, spec.res, self._edges())
-                self._fields[("f", int(cell))] = field
+            field = self._frontier_field(int(cell), start[mine])  # settled at the starts
             carrots[mine] = self._carrots(None, xy[mine], field, per.xf[mine][0], start=start[mine])
         v, omega = steer(poses, carrots, p)
         stopped = per.mode == _STOPPED
         return np.where(stopped, 0.0, v), np.where(stopped, 0.0, omega)
+
+    def _frontier_field(self, cell: int, starts: np.ndarray) -> _FrontierField:
+        """The cost-to-go field to the frontier cell ``cell`` (flat index), settled at the
+        cells of ``starts`` (m, 2) m.
+
+        Made on the map of when it was first asked for and kept while ``cell`` is a
+        frontier cell, as the whole sweep was; swept only as far as the descents need
+        (:func:`cost_to_go_until`), and again on that map when they need more.
+        """
+        spec = self.spec
+        kept = self._fields.get(("f", cell))
+        if kept is None:
+            kept = _FrontierField(divmod(cell, spec.shape[1]), self._cost(), self._edges_for)
+            self._fields[("f", cell)] = kept
+        kept.settle(np.clip(spec.world_to_cell(starts), 0, np.array(spec.shape) - 1))
+        return kept
+
+    def _edges_for(self, field: _FrontierField) -> np.ndarray:
+        """The edge costs (8, ny, nx) of the map ``field`` was made on: the snapshot's
+        while it is that map, else made again (a field keeps its map's cost alone)."""
+        snap = self._snapshot
+        if snap is not None and snap.cost is field.cost:
+            return snap.edges
+        return edge_costs(field.cost, self.spec.res)
 
     def _replan(self, rows: np.ndarray, poses, keys, goals) -> None:
         """The agent's _plan for the particles ``rows``: the target if in reach, else x_f*."""
@@ -541,10 +575,63 @@ class _Snapshot:
     version: int  # ParticlePolicy._known_version it was built at
     cost: np.ndarray  # (ny, nx) UgvAgent.cost in frontier mode: unknown impassable
     edges: np.ndarray  # (8, ny, nx) edge_costs(cost)
-    labels: np.ndarray  # (ny, nx) 4-connected components of the passable cells
-    near: np.ndarray  # (ny, nx, 2) the nearest passable cell of each cell
     frontier: np.ndarray  # (m, 2) frontier cells F
     known: np.ndarray  # (ny, nx) bool
+    # made on first use (a snapshot lasts a replan: most never need them)
+    _labels: np.ndarray | None = None
+    _near: np.ndarray | None = None
+
+    @property
+    def labels(self) -> np.ndarray:
+        """(ny, nx) 4-connected components of the passable cells (as UgvAgent.select_frontier)."""
+        if self._labels is None:
+            self._labels, _ = ndimage.label(np.isfinite(self.cost))
+        return self._labels
+
+    @property
+    def near(self) -> np.ndarray:
+        """(ny, nx, 2) the nearest passable cell of each cell."""
+        if self._near is None:
+            self._near = _nearest_passable(self.cost)
+        return self._near
+
+
+class _FrontierField:
+    """A frontier cell's cost-to-go field on the map it was made on, swept only as far
+    as the descents asked of it so far need (:func:`cost_to_go_until`).
+
+    ``values`` (ny, nx) equals the whole sweep's wherever a descent reads it: at every
+    cell it settled, and at cells impassable on its map (inf either way). A descent
+    moves by its cells' neighbours, and after a field is made the map moves on (cells
+    become known, obstacles appear), so a step can lead towards a neighbour the sweep
+    had not reached: :meth:`settled_round` checks every neighbour of a descent's cells
+    and sweeps on until they are settled, so that each move is the whole field's.
+    """
+
+    def __init__(self, target: tuple[int, int], cost: np.ndarray, edges: Callable):
+        """target: cell [iy, ix]; cost (ny, nx): the map's; edges: gives its edge costs
+        (8, ny, nx) when a sweep needs them (kept by the policy while the map is its
+        current one, made again from ``cost`` after)."""
+        self.target, self.cost, self._edges = target, cost, edges
+        self.values = np.full(cost.shape, np.inf)
+        # a target in an obstacle's inflation reaches nothing (cost_to_go): all settled
+        self._bound = -np.inf if np.isfinite(cost[target]) else np.inf
+        self._wait = np.zeros((0, 2), dtype=np.int64)
+
+    def settle(self, cells: np.ndarray) -> bool:
+        """Sweep on (from the target, on its map) until ``cells`` (m, 2) and their
+        neighbours are settled; whether it had to."""
+        missing = unsettled_around(self.values, self.cost, self._bound, cells)
+        if len(missing) == 0:
+            return False
+        self._wait = np.unique(np.vstack([self._wait, missing]), axis=0)
+        self.values, self._bound = cost_to_go_until(self._edges(self), self.target, self._wait)
+        return True
+
+    def settled_round(self, paths: np.ndarray) -> bool:
+        """Whether every neighbour of the descents' cells ``paths`` (n, K, 2) was
+        settled already; if not, sweeps on to them and returns False (descend again)."""
+        return not self.settle(paths.reshape(-1, 2))
 
 
 @dataclasses.dataclass

@@ -66,6 +66,40 @@ class Field:
             _repair(np.ascontiguousarray(edges), self.values, self._parent, changed, STEPS)
 
 
+def cost_to_go_until(
+    edges: np.ndarray, target: tuple[int, int], starts: np.ndarray
+) -> tuple[np.ndarray, float]:
+    """:func:`cost_to_go` swept only until every cell of ``starts`` (m, 2) is settled.
+
+    edges: ``edge_costs`` (8, ny, nx) of the map; target: cell [iy, ix]. Returns the
+    field (ny, nx) and its bound: a cell whose value is at most the bound holds the very
+    float the whole sweep gives it (the sweep is that one's first pops), any other holds
+    more than the bound (an upper estimate, or inf). A descent (:func:`descent_paths`)
+    from a settled cell only ever moves to lower, settled cells, each move the one the
+    whole field gives, since a step costs more than any tie-break: a particle's route to
+    a frontier cell a few metres off needs the cells round it, not the whole map's.
+    """
+    ny, nx = edges.shape[1], edges.shape[2]
+    wait = np.zeros((ny, nx), dtype=np.bool_)
+    wait[starts[:, 0], starts[:, 1]] = True
+    return _dijkstra_until(np.ascontiguousarray(edges), int(target[0]), int(target[1]), STEPS, wait)
+
+
+def unsettled_around(
+    field: np.ndarray, cost: np.ndarray, bound: float, cells: np.ndarray
+) -> np.ndarray:
+    """The cells (m, 2) among ``cells`` (k, 2) and their 8 neighbours (inside the grid)
+    that a :func:`cost_to_go_until` field (ny, nx) with ``bound`` has not settled: value
+    above the bound on a cell passable on its map ``cost`` (ny, nx)."""
+    return _unsettled_around(
+        np.ascontiguousarray(field),
+        np.ascontiguousarray(cost),
+        float(bound),
+        np.ascontiguousarray(cells, dtype=np.int64).reshape(-1, 2),
+        STEPS,
+    )
+
+
 def cost_to_go_reference(cost: np.ndarray, target: tuple[int, int], res: float) -> np.ndarray:
     """:func:`cost_to_go` through ``scipy.sparse.csgraph.dijkstra`` (the reference)."""
     ny, nx = cost.shape
@@ -127,6 +161,68 @@ def _sweep(edges, dist, parent, done, keys, cells, size, steps):  # pragma: no c
                 parent[v_y * nx + v_x] = node
                 _push(keys, cells, size, new, v_y * nx + v_x)
                 size += 1
+
+
+@numba.njit(cache=True)
+def _dijkstra_until(edges, ty, tx, steps, wait):  # pragma: no cover - compiled
+    """:func:`_dijkstra`'s pops until every ``wait`` (ny, nx) cell is done; (dist, bound)."""
+    ny, nx = edges.shape[1], edges.shape[2]
+    dist = np.full((ny, nx), np.inf)
+    done = np.zeros((ny, nx), dtype=np.bool_)
+    keys = np.empty(8 * ny * nx + 1)
+    cells = np.empty(8 * ny * nx + 1, dtype=np.int64)
+    remaining = 0
+    for y in range(ny):
+        for x in range(nx):
+            if wait[y, x]:
+                remaining += 1
+    dist[ty, tx] = 0.0
+    keys[0], cells[0] = 0.0, ty * nx + tx
+    size = 1
+    while size > 0:
+        d, node = keys[0], cells[0]
+        size -= 1
+        _sift_down(keys, cells, size)
+        y, x = node // nx, node % nx
+        if done[y, x]:
+            continue
+        done[y, x] = True
+        if wait[y, x]:
+            remaining -= 1
+            if remaining == 0:
+                return dist, d
+        for k in range(8):
+            w = edges[k, y, x]
+            if w == np.inf:
+                continue
+            v_y, v_x = y + steps[k, 0], x + steps[k, 1]
+            new = d + w
+            if new < dist[v_y, v_x]:
+                dist[v_y, v_x] = new
+                _push(keys, cells, size, new, v_y * nx + v_x)
+                size += 1
+    return dist, np.inf
+
+
+@numba.njit(cache=True)
+def _unsettled_around(field, cost, bound, cells, steps):  # pragma: no cover - compiled
+    """:func:`unsettled_around`, each cell once."""
+    ny, nx = field.shape
+    seen = np.zeros((ny, nx), dtype=np.bool_)
+    out = np.empty((9 * cells.shape[0], 2), dtype=np.int64)
+    m = 0
+    for i in range(cells.shape[0]):
+        for k in range(9):
+            y, x = cells[i, 0], cells[i, 1]
+            if k < 8:
+                y, x = y + steps[k, 0], x + steps[k, 1]
+            if y < 0 or y >= ny or x < 0 or x >= nx or seen[y, x]:
+                continue
+            seen[y, x] = True
+            if field[y, x] > bound and cost[y, x] < np.inf:
+                out[m, 0], out[m, 1] = y, x
+                m += 1
+    return out[:m]
 
 
 @numba.njit(cache=True)

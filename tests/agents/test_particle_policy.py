@@ -242,3 +242,40 @@ def test_the_particles_left_out_of_the_drop_test_are_never_blocked(drop_rule):
             assert not blocks_waypoints(centres, xy[i], ahead, GOAL, reach, params)
             left_out += 1
     assert left_out > 1000
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_a_frontier_field_swept_part_way_descends_as_the_whole_field_after_the_map_moves_on(
+    seed,
+):
+    """A frontier cell's field is kept from the map it was made on while the particles'
+    map grows (cells found passable, obstacles found): the partial sweep, carried on
+    wherever a descent's cells or their neighbours lie beyond it, gives the very moves of
+    the whole field on the map they are made on."""
+    from sos_mj.agents.particle_policy import _FrontierField
+    from sos_mj.planning.astar import edge_costs
+    from sos_mj.planning.navfield import cost_to_go, descent_paths
+
+    rng = np.random.default_rng(seed)
+    spec = GridSpec(origin=(0.0, 0.0), res=0.1, shape=(80, 120))
+    made_on = np.where(rng.random(spec.shape) < 0.12, np.inf, 1.0)
+    made_on[rng.random(spec.shape) < 0.1] = 2.5  # mud
+    free = np.argwhere(np.isfinite(made_on))
+    target = tuple(int(v) for v in free[rng.integers(len(free))])
+    whole = cost_to_go(made_on, target, spec.res)
+    field = _FrontierField(target, made_on, lambda f: edge_costs(f.cost, spec.res))
+    now = made_on.copy()
+    for _ in range(4):  # the map moves on: cells found passable, and obstacles
+        now[rng.random(spec.shape) < 0.05] = 1.0
+        now[rng.random(spec.shape) < 0.03] = np.inf
+        edges = edge_costs(now, spec.res)
+        near = free[np.linalg.norm(free - np.array(target), axis=1) < 10]
+        xy = spec.cell_to_world(near[rng.choice(len(near), 6)]) + rng.uniform(-0.04, 0.04, (6, 2))
+        toward = spec.cell_to_world(np.array(target))
+        field.settle(np.clip(spec.world_to_cell(xy), 0, np.array(spec.shape) - 1))
+        while True:
+            paths = descent_paths(field.values, now, spec, xy, 30, toward, edges)
+            if field.settled_round(spec.world_to_cell(paths)):
+                break
+        np.testing.assert_array_equal(paths, descent_paths(whole, now, spec, xy, 30, toward, edges))
+    assert np.isfinite(field.values).sum() < np.isfinite(whole).sum()  # it did stop short

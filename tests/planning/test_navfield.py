@@ -138,3 +138,29 @@ def test_a_field_repaired_as_obstacles_appear_is_the_fresh_sweep_float_for_float
             cost[disc] = np.inf
         field.update(cost.copy(), astar.edge_costs(cost, res))
         np.testing.assert_array_equal(field.values, cost_to_go(cost, target, res))
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_a_sweep_until_its_cells_are_settled_is_the_whole_sweep_up_to_its_bound(seed):
+    from sos_mj.planning.navfield import cost_to_go_until, unsettled_around
+
+    rng = np.random.default_rng(seed)
+    cost = random_cost(rng, shape=(40, 60))
+    free = np.argwhere(np.isfinite(cost))
+    target = tuple(free[rng.integers(len(free))])
+    edges = astar.edge_costs(cost, 0.1)
+    whole = cost_to_go(cost, target, 0.1, edges)
+    starts = free[rng.choice(len(free), 3, replace=False)]
+    field, bound = cost_to_go_until(edges, target, starts)
+    settled = field <= bound
+    np.testing.assert_array_equal(field[settled], whole[settled])  # the very floats
+    assert settled[starts[:, 0], starts[:, 1]].all() or not np.isfinite(bound)
+    assert (field[~settled] > bound).all() and (whole[~settled] > bound).all()
+    if np.isfinite(whole[starts[:, 0], starts[:, 1]]).all():  # all reachable: stops early
+        assert np.isfinite(bound) and bound == whole[starts[:, 0], starts[:, 1]].max()
+    # what is left unsettled round the cells: a value above the bound on a passable cell
+    missing = unsettled_around(field, cost, bound, starts)
+    around = {(y + dy, x + dx) for y, x in starts for dy in (-1, 0, 1) for dx in (-1, 0, 1)}
+    inside = {(y, x) for y, x in around if 0 <= y < 40 and 0 <= x < 60}
+    expected = {c for c in inside if field[c] > bound and np.isfinite(cost[c])}
+    assert {tuple(c) for c in missing} == expected
