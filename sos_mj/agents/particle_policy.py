@@ -340,18 +340,17 @@ class ParticlePolicy:
         planned on, so the per-cycle cost stays that of the carrot search."""
         snap = self._snapshot
         if snap is None or (refresh and snap.version != self._known_version):
-            belief = OccupancyMap(self.spec)
+            belief = self._belief  # kept: the inflated obstacles grow by new cells alone
             belief.occupancy[:] = self.occupancy()
             cost = belief.cost_map(inflate=self.params.inflate, unknown_cost=np.inf)
             cost[self._edge] = np.inf
             cells = frontier.frontier_cells(belief.occupancy)
-            snap = _Snapshot(
-                self._known_version,
-                cost,
-                edge_costs(cost, self.spec.res),
-                cells,
-                belief.occupancy != UNKNOWN,
-            )
+            if snap is None:
+                edges = edge_costs(cost, self.spec.res)
+            else:  # the steps round the cells that changed since the last snapshot
+                edges = snap.edges.copy()
+                update_edge_costs(edges, snap.cost, cost, self.spec.res)
+            snap = _Snapshot(self._known_version, cost, edges, cells, belief.occupancy != UNKNOWN)
             self._snapshot = snap
             for key in [k for k in self._fields if not isinstance(k, tuple)]:
                 del self._fields[key]  # target fields: the target may be in reach now
