@@ -623,7 +623,7 @@ class _FrontierField:
         missing = unsettled_around(self.values, self.cost, self._bound, cells)
         if len(missing) == 0:
             return False
-        self._wait = np.unique(np.vstack([self._wait, missing]), axis=0)
+        self._wait = np.vstack([self._wait, missing])  # repeats are harmless
         self.values, self._bound = cost_to_go_until(self._edges(self), self.target, self._wait)
         return True
 
