@@ -19,6 +19,7 @@ from scipy.sparse.csgraph import dijkstra
 from sos_mj.planning.astar import STEPS, edge_costs
 from sos_mj.planning.grid import GridSpec
 
+_NO_WAIT = np.zeros((1, 1), dtype=np.bool_)  # a sweep that waits for no cell: to the end
 TIE_BREAK = 1e-7  # cost units; far below any real cost difference (0.1 m × 4e-6)
 
 
@@ -37,7 +38,7 @@ def cost_to_go(
     if not np.isfinite(cost[target]):
         return np.full((ny, nx), np.inf)
     edges = np.ascontiguousarray(edge_costs(cost, res) if edges is None else edges)  # (8, ny, nx)
-    return _dijkstra(edges, int(target[0]), int(target[1]), STEPS)[0]
+    return _dijkstra(edges, int(target[0]), int(target[1]), STEPS, _NO_WAIT, -1)[0]
 
 
 class Field:
@@ -55,7 +56,9 @@ class Field:
     def __init__(self, cost: np.ndarray, edges: np.ndarray, target: tuple[int, int]):
         self.target = (int(target[0]), int(target[1]))
         self._cost = cost
-        self.values, self._parent = _dijkstra(np.ascontiguousarray(edges), *self.target, STEPS)
+        self.values, self._parent, _ = _dijkstra(
+            np.ascontiguousarray(edges), *self.target, STEPS, _NO_WAIT, -1
+        )
 
     def update(self, cost: np.ndarray, edges: np.ndarray) -> None:
         """Take the map's new cost (ny, nx), no cell cheaper than before, and its edge
@@ -82,7 +85,10 @@ def cost_to_go_until(
     ny, nx = edges.shape[1], edges.shape[2]
     wait = np.zeros((ny, nx), dtype=np.bool_)
     wait[starts[:, 0], starts[:, 1]] = True
-    return _dijkstra_until(np.ascontiguousarray(edges), int(target[0]), int(target[1]), STEPS, wait)
+    dist, _, bound = _dijkstra(
+        np.ascontiguousarray(edges), int(target[0]), int(target[1]), STEPS, wait, int(wait.sum())
+    )
+    return dist, bound
 
 
 def unsettled_around(
@@ -119,8 +125,10 @@ def cost_to_go_reference(cost: np.ndarray, target: tuple[int, int], res: float) 
 
 
 @numba.njit(cache=True)
-def _dijkstra(edges, ty, tx, steps):  # pragma: no cover - compiled
-    """Least cost (ny, nx) from (ty, tx) along the finite ``edges`` (8, ny, nx) out of cells.
+def _dijkstra(edges, ty, tx, steps, wait, remaining):  # pragma: no cover - compiled
+    """Least cost (ny, nx) from (ty, tx) along the finite ``edges`` (8, ny, nx) out of
+    cells, its parents (ny·nx) and the sweep's bound (:func:`_sweep`: ``wait``, with
+    ``remaining`` cells, stops it early; -1 sweeps all).
 
     A binary heap of (cost, cell) in two flat arrays, with stale entries skipped
     when popped. The order in which equal costs pop cannot change a cost: a cell's
@@ -134,13 +142,17 @@ def _dijkstra(edges, ty, tx, steps):  # pragma: no cover - compiled
     cells = np.empty(8 * ny * nx + 1, dtype=np.int64)
     dist[ty, tx] = 0.0
     keys[0], cells[0] = 0.0, ty * nx + tx
-    _sweep(edges, dist, parent, done, keys, cells, 1, steps)
-    return dist, parent
+    bound = _sweep(edges, dist, parent, done, keys, cells, 1, steps, wait, remaining)
+    return dist, parent, bound
 
 
 @numba.njit(cache=True)
-def _sweep(edges, dist, parent, done, keys, cells, size, steps):  # pragma: no cover - compiled
-    """Dijkstra's pops from a heap of ``size`` entries over the cells not ``done``."""
+def _sweep(
+    edges, dist, parent, done, keys, cells, size, steps, wait, remaining
+):  # pragma: no cover - compiled
+    """Dijkstra's pops from a heap of ``size`` entries over the cells not ``done``; with
+    ``wait`` (ny, nx) bool holding ``remaining`` cells, only until all are done. Returns
+    the last cost popped then (inf when the heap ran out)."""
     nx = edges.shape[2]
     while size > 0:
         d, node = keys[0], cells[0]
@@ -150,6 +162,10 @@ def _sweep(edges, dist, parent, done, keys, cells, size, steps):  # pragma: no c
         if done[y, x]:
             continue
         done[y, x] = True
+        if remaining > 0 and wait[y, x]:
+            remaining -= 1
+            if remaining == 0:
+                return d
         for k in range(8):
             w = edges[k, y, x]
             if w == np.inf:
@@ -161,47 +177,7 @@ def _sweep(edges, dist, parent, done, keys, cells, size, steps):  # pragma: no c
                 parent[v_y * nx + v_x] = node
                 _push(keys, cells, size, new, v_y * nx + v_x)
                 size += 1
-
-
-@numba.njit(cache=True)
-def _dijkstra_until(edges, ty, tx, steps, wait):  # pragma: no cover - compiled
-    """:func:`_dijkstra`'s pops until every ``wait`` (ny, nx) cell is done; (dist, bound)."""
-    ny, nx = edges.shape[1], edges.shape[2]
-    dist = np.full((ny, nx), np.inf)
-    done = np.zeros((ny, nx), dtype=np.bool_)
-    keys = np.empty(8 * ny * nx + 1)
-    cells = np.empty(8 * ny * nx + 1, dtype=np.int64)
-    remaining = 0
-    for y in range(ny):
-        for x in range(nx):
-            if wait[y, x]:
-                remaining += 1
-    dist[ty, tx] = 0.0
-    keys[0], cells[0] = 0.0, ty * nx + tx
-    size = 1
-    while size > 0:
-        d, node = keys[0], cells[0]
-        size -= 1
-        _sift_down(keys, cells, size)
-        y, x = node // nx, node % nx
-        if done[y, x]:
-            continue
-        done[y, x] = True
-        if wait[y, x]:
-            remaining -= 1
-            if remaining == 0:
-                return dist, d
-        for k in range(8):
-            w = edges[k, y, x]
-            if w == np.inf:
-                continue
-            v_y, v_x = y + steps[k, 0], x + steps[k, 1]
-            new = d + w
-            if new < dist[v_y, v_x]:
-                dist[v_y, v_x] = new
-                _push(keys, cells, size, new, v_y * nx + v_x)
-                size += 1
-    return dist, np.inf
+    return np.inf
 
 
 @numba.njit(cache=True)
@@ -293,7 +269,7 @@ def _repair(edges, dist, parent, changed, steps):  # pragma: no cover - compiled
                 parent[v] = uy * nx + ux
                 _push(keys, cells, size, new, v)
                 size += 1
-    _sweep(edges, dist, parent, done, keys, cells, size, steps)
+    _sweep(edges, dist, parent, done, keys, cells, size, steps, _NO_WAIT, -1)
 
 
 @numba.njit(cache=True)
