@@ -52,7 +52,10 @@ class Footprint:
             return outside <= pad
         if self.kind == "ellipse":
             # Exact for circles; for a padded ellipse, growing both axes is a close bound.
-            return (p[..., 0] / (hx + pad)) ** 2 + (p[..., 1] / (hy + pad)) ** 2 <= 1.0
+            # A sub-atomic axis (a hostile file's 1e-260 m) squares past the float range:
+            # inf is outside, as it should be, without a warning.
+            with np.errstate(over="ignore"):
+                return (p[..., 0] / (hx + pad)) ** 2 + (p[..., 1] / (hy + pad)) ** 2 <= 1.0
         if self.kind == "capsule":
             x = np.clip(p[..., 0], -hx, hx)
             return np.hypot(p[..., 0] - x, p[..., 1]) <= hy + pad

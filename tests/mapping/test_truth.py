@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import warnings
 
 import numpy as np
 import pytest
@@ -117,3 +118,16 @@ def test_a_feature_thinner_than_a_cell_is_named_because_no_map_holds_it():
     assert not (truth.occupancy[column[:, 0], column[:, 1]] == OCCUPIED).any()
     assert missed_features(info, spec) == ["thin_wall", "puddle"]
     assert missed_features(_info(), spec) == []
+
+
+def test_a_vanishing_pool_is_named_missed_without_a_float_overflow():
+    """A cylinder 1e-260 m across (a mutated file, found by the slow fuzz test) holds no
+    cell centre; testing the centres must not overflow into a warning."""
+    speck = Footprint("speck", "ellipse", (1.0, 1.0), 0.0, (2.3e-260, 2.3e-260))
+    info = dataclasses.replace(_info(), water=(speck,))
+    spec = grid_spec_for(info, res=0.1)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert missed_features(info, spec) == ["speck"]
+        # its centre is inside, a point a millimetre off is not
+        assert speck.contains(np.array([[1.0, 1.0], [1.001, 1.0]])).tolist() == [True, False]
