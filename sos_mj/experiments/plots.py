@@ -147,7 +147,8 @@ def delta_x_figure(result, threshold: float | None = None):
             fontsize=8,
             color="#1f77b4",
         )
-    ax.set_xlim(0.0, end * 1.01)
+    # a mission that ends where it starts (goal within tolerance) still gets a time axis
+    ax.set_xlim(0.0, max(end, 1.0) * 1.01)
     ax.set_xlabel("mission time (s)")
     ax.set_ylabel(r"$\Delta_X$ (s)")
     ax.set_title(f"difference metric, {result.strategy} on {result.scenario} (seed {result.seed})")

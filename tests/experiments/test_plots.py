@@ -2,6 +2,7 @@
 not bars; every figure is written as PNG and PDF."""
 
 import logging
+import warnings
 from types import SimpleNamespace
 
 import numpy as np
@@ -142,6 +143,19 @@ def test_delta_x_plot_spans_the_mission_with_units_and_the_legend_outside():
     legend = ax.get_legend().get_window_extent()
     assert legend.x0 >= ax.get_window_extent().x1  # beside the data, never on it
     assert "a" in [t.get_text() for t in ax.get_legend().get_texts()]  # the state, not its reason
+
+
+def test_a_mission_over_at_its_start_plots_its_delta_x_on_a_real_time_axis():
+    """A goal within tolerance of the start ends the mission at 0 s with one ΔX sample
+    (the slow CLI fuzz test's ``run --plot`` case): no singular axis, no warning."""
+    result = fake_result(delta_x=np.array([[0.0, 0.0]]))
+    result.mission_time_s = 0.0
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        fig = plots.delta_x_figure(result)
+        fig.canvas.draw()
+    low, high = fig.axes[0].get_xlim()
+    assert low == 0.0 and high >= 1.0
 
 
 def test_path_plot_legend_names_the_terrain(info):
