@@ -41,8 +41,29 @@ def segment_costs(
     """Integral of ``cost`` (ny, nx, per metre) along each segment, (n,).
 
     starts, ends: (n, 2) or broadcastable to it, world m. A segment that
-    touches an impassable or off-grid cell costs ``inf``.
+    touches an impassable or off-grid cell costs ``inf``. Compiled: the same
+    figures, bit for bit, as :func:`segment_costs_reference` (tested equal), at a
+    fraction of its time on long segments (the UGV's and UAV's path smoothing asks
+    for hundreds of shortcuts across a 60 × 40 m map at each plan).
     """
+    starts, ends = np.broadcast_arrays(np.atleast_2d(starts), np.atleast_2d(ends))
+    ox, oy = (float(v) for v in spec.origin)
+    charges, blocked = _segment_charges(
+        np.ascontiguousarray(cost, dtype=float),
+        ox,
+        oy,
+        float(spec.res),
+        np.ascontiguousarray(starts, dtype=float),
+        np.ascontiguousarray(ends, dtype=float),
+    )
+    # numpy sums the padded rows as the reference does, so the totals round alike
+    return np.where(blocked, np.inf, charges.sum(axis=1))
+
+
+def segment_costs_reference(
+    cost: np.ndarray, spec: GridSpec, starts: np.ndarray, ends: np.ndarray
+) -> np.ndarray:
+    """:func:`segment_costs` in numpy, all segments at once over a padded traversal."""
     starts, ends = np.broadcast_arrays(np.atleast_2d(starts), np.atleast_2d(ends))
     trav = _Traversal(spec, starts.astype(float), ends.astype(float))
     padded = _padded_cost(cost)
@@ -63,15 +84,14 @@ def segments_clear(
 ) -> np.ndarray:
     """Whether each segment touches only passable cells, (n,) bool.
 
-    The same as ``np.isfinite(segment_costs(...))`` (the reference; tested
-    equal), compiled: the particles' policy asks it of thousands of segments
-    every control period and needs no cost integral.
+    The same as ``np.isfinite(segment_costs_reference(...))`` (tested equal),
+    compiled: the particles' policy asks it of thousands of segments every control
+    period and needs no cost integral.
     """
     starts, ends = np.broadcast_arrays(np.atleast_2d(starts), np.atleast_2d(ends))
-    passable = np.ascontiguousarray(np.isfinite(np.asarray(cost, dtype=float)))
     ox, oy = (float(v) for v in spec.origin)
     return ~_segments_blocked(
-        passable,
+        np.ascontiguousarray(cost, dtype=float),
         ox,
         oy,
         float(spec.res),
@@ -216,7 +236,7 @@ def _breakpoints(ua: np.ndarray, d: np.ndarray) -> np.ndarray:
 
 
 @numba.njit(cache=True)
-def _segments_blocked(passable, ox, oy, res, starts, ends):  # pragma: no cover - compiled
+def _segments_blocked(cost, ox, oy, res, starts, ends):  # pragma: no cover - compiled
     """Per segment, whether a piece or a breakpoint neighbourhood meets an impassable cell.
 
     Mirrors :class:`_Traversal` and :func:`_breakpoints` operation for operation
@@ -225,55 +245,108 @@ def _segments_blocked(passable, ox, oy, res, starts, ends):  # pragma: no cover 
     n = starts.shape[0]
     blocked = np.zeros(n, dtype=np.bool_)
     for i in range(n):
-        uax, uay = (starts[i, 0] - ox) / res, (starts[i, 1] - oy) / res
-        dx, dy = (ends[i, 0] - ox) / res - uax, (ends[i, 1] - oy) / res - uay
-        fx = np.floor(min(uax, uax + dx)) + 1.0
-        fy = np.floor(min(uay, uay + dy)) + 1.0
-        cx = max(np.int64(np.ceil(max(uax, uax + dx)) - fx), 0)
-        cy = max(np.int64(np.ceil(max(uay, uay + dy)) - fy), 0)
-        ts = np.empty(2 + cx + cy)
-        ts[0], ts[1] = 0.0, 1.0
-        for k in range(cx):
-            ts[2 + k] = (fx + k - uax) / dx
-        for k in range(cy):
-            ts[2 + cx + k] = (fy + k - uay) / dy
-        ts.sort()
-        previous = ts[0]
-        kept = 1
-        for j in range(1, len(ts)):
-            # a breakpoint within T_MERGE of the one before it (sorted order) is dropped
-            if ts[j] - previous > T_MERGE:
-                ts[kept] = ts[j]
-                kept += 1
-            previous = ts[j]
-        blocked[i] = _any_impassable(passable, uax, uay, dx, dy, ts[:kept])
+        uax, uay, dx, dy = _grid_segment(ox, oy, res, starts[i], ends[i])
+        ts = _merged_breakpoints(uax, uay, dx, dy)
+        blocked[i] = _any_impassable(cost, uax, uay, dx, dy, ts)
     return blocked
 
 
 @numba.njit(cache=True)
-def _any_impassable(passable, uax, uay, dx, dy, ts):  # pragma: no cover - compiled
+def _segment_charges(cost, ox, oy, res, starts, ends):  # pragma: no cover - compiled
+    """Per segment, its pieces' length × cost (n, P − 1) and whether it is blocked (n,).
+
+    A blocked segment's row stays zero.
+
+    The rows are padded with zeros to the reference's width (P from the most grid
+    lines any segment crosses along x plus along y), and each charge is computed as
+    the reference does, ``(t₁ − t₀) · length · cost``, so their numpy sums are its
+    totals bit for bit.
+    """
+    n = starts.shape[0]
+    most_x, most_y = 0, 0
+    for i in range(n):
+        uax, uay, dx, dy = _grid_segment(ox, oy, res, starts[i], ends[i])
+        cx, cy = _line_counts(uax, uay, dx, dy)
+        most_x, most_y = max(most_x, cx), max(most_y, cy)
+    charges = np.zeros((n, most_x + most_y + 1))
+    blocked = np.zeros(n, dtype=np.bool_)
+    for i in range(n):
+        uax, uay, dx, dy = _grid_segment(ox, oy, res, starts[i], ends[i])
+        ts = _merged_breakpoints(uax, uay, dx, dy)
+        blocked[i] = _any_impassable(cost, uax, uay, dx, dy, ts)
+        if blocked[i]:
+            continue
+        length = res * np.hypot(dx, dy)
+        for j in range(len(ts) - 1):
+            mid = 0.5 * (ts[j] + ts[j + 1])
+            ix, iy = int(np.floor(uax + dx * mid)), int(np.floor(uay + dy * mid))
+            charges[i, j] = (ts[j + 1] - ts[j]) * length * cost[iy, ix]
+    return charges, blocked
+
+
+@numba.njit(cache=True)
+def _grid_segment(ox, oy, res, start, end):  # pragma: no cover - compiled
+    """A segment's start and extent in grid units, as :class:`_Traversal` computes them."""
+    uax, uay = (start[0] - ox) / res, (start[1] - oy) / res
+    return uax, uay, (end[0] - ox) / res - uax, (end[1] - oy) / res - uay
+
+
+@numba.njit(cache=True)
+def _line_counts(uax, uay, dx, dy):  # pragma: no cover - compiled
+    """How many grid lines the segment crosses along x and along y (:func:`_breakpoints`)."""
+    cx = max(np.int64(np.ceil(max(uax, uax + dx)) - (np.floor(min(uax, uax + dx)) + 1.0)), 0)
+    cy = max(np.int64(np.ceil(max(uay, uay + dy)) - (np.floor(min(uay, uay + dy)) + 1.0)), 0)
+    return cx, cy
+
+
+@numba.njit(cache=True)
+def _merged_breakpoints(uax, uay, dx, dy):  # pragma: no cover - compiled
+    """:func:`_breakpoints` of one segment, without its padding."""
+    fx = np.floor(min(uax, uax + dx)) + 1.0
+    fy = np.floor(min(uay, uay + dy)) + 1.0
+    cx, cy = _line_counts(uax, uay, dx, dy)
+    ts = np.empty(2 + cx + cy)
+    ts[0], ts[1] = 0.0, 1.0
+    for k in range(cx):
+        ts[2 + k] = (fx + k - uax) / dx
+    for k in range(cy):
+        ts[2 + cx + k] = (fy + k - uay) / dy
+    ts.sort()
+    previous = ts[0]
+    kept = 1
+    for j in range(1, len(ts)):
+        # a breakpoint within T_MERGE of the one before it (sorted order) is dropped
+        if ts[j] - previous > T_MERGE:
+            ts[kept] = ts[j]
+            kept += 1
+        previous = ts[j]
+    return ts[:kept]
+
+
+@numba.njit(cache=True)
+def _any_impassable(cost, uax, uay, dx, dy, ts):  # pragma: no cover - compiled
     """Pieces between breakpoints ``ts`` and the cells round each breakpoint, checked."""
     for j in range(len(ts)):
         if j + 1 < len(ts):
             mid = 0.5 * (ts[j] + ts[j + 1])
-            if not _passable_at(passable, uax + dx * mid, uay + dy * mid):
+            if not _passable_at(cost, uax + dx * mid, uay + dy * mid):
                 return True
         px, py = uax + dx * ts[j], uay + dy * ts[j]
         for sx in (-TOUCH_EPS, TOUCH_EPS):
             for sy in (-TOUCH_EPS, TOUCH_EPS):
-                if not _passable_at(passable, px + sx, py + sy):
+                if not _passable_at(cost, px + sx, py + sy):
                     return True
     return False
 
 
 @numba.njit(cache=True)
-def _passable_at(passable, gx, gy):  # pragma: no cover - compiled
-    """Whether the cell under grid point (gx, gy) is on the grid and passable."""
+def _passable_at(cost, gx, gy):  # pragma: no cover - compiled
+    """Whether the cell under grid point (gx, gy) is on the grid and of finite cost."""
     ix, iy = np.floor(gx), np.floor(gy)
-    ny, nx = passable.shape
+    ny, nx = cost.shape
     if ix < 0 or iy < 0 or ix >= nx or iy >= ny:
         return False
-    return passable[int(iy), int(ix)]
+    return np.isfinite(cost[int(iy), int(ix)])
 
 
 def _cells_at(grid_xy: np.ndarray) -> np.ndarray:

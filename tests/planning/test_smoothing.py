@@ -11,6 +11,7 @@ from sos_mj.planning.smoothing import (
     path_cost_world,
     segment_cost,
     segment_costs,
+    segment_costs_reference,
     segment_pieces,
     segments_clear,
     smooth_path,
@@ -153,5 +154,36 @@ def test_compiled_segments_clear_is_the_reference_exactly(blocked, ends):
     cost = np.where(blocked, np.inf, 1.0)
     seg = np.array(ends, dtype=float)
     a, b = seg[:, :2], seg[:, 2:]
-    expected = np.isfinite(segment_costs(cost, FAST_SPEC, a, b))
+    expected = np.isfinite(segment_costs_reference(cost, FAST_SPEC, a, b))
     np.testing.assert_array_equal(segments_clear(cost, FAST_SPEC, a, b), expected)
+
+
+@settings(max_examples=150, deadline=None, database=None)
+@given(
+    cells=hnp.arrays(
+        float, FAST_SPEC.shape, elements=st.sampled_from([1.0] * 6 + [1 / 0.45, 2.5, np.inf])
+    ),
+    ends=st.lists(st.tuples(*[coordinate] * 4), min_size=1, max_size=30),
+)
+def test_compiled_segment_costs_are_the_reference_bit_for_bit(cells, ends):
+    # Bit for bit, not close: a last-digit difference can flip a shortcut's cost against
+    # the path it replaces, and with it a mission (the same seed must give the same run).
+    seg = np.array(ends, dtype=float)
+    a, b = seg[:, :2], seg[:, 2:]
+    fast = segment_costs(cells, FAST_SPEC, a, b)
+    np.testing.assert_array_equal(fast, segment_costs_reference(cells, FAST_SPEC, a, b))
+    assert fast.tobytes() == segment_costs_reference(cells, FAST_SPEC, a, b).tobytes()
+
+
+def test_compiled_segment_costs_are_the_reference_bit_for_bit_on_a_large_map():
+    # Segments up to 100 m over a 60 x 40 m map at 0.1 m, in one batch of very different
+    # lengths: hundreds of pieces per row, so numpy's pairwise sums run over many blocks.
+    rng = np.random.default_rng(4)
+    spec = GridSpec(origin=(-30.0, -20.0), res=0.1, shape=(400, 600))
+    cost = np.where(rng.random(spec.shape) < 0.3, 1 / 0.45, 1.0)
+    cost[rng.random(spec.shape) < 1e-5] = np.inf
+    starts = rng.uniform([-31.0, -21.0], [31.0, 21.0], size=(128, 2))
+    ends = rng.uniform([-31.0, -21.0], [31.0, 21.0], size=(128, 2)) * rng.random((128, 1))
+    fast = segment_costs(cost, spec, starts, ends)
+    assert fast.tobytes() == segment_costs_reference(cost, spec, starts, ends).tobytes()
+    assert np.isinf(fast).any() and np.isfinite(fast).sum() > 32
