@@ -236,23 +236,30 @@ class OccupancyMap:
     def _inflated(self, key: tuple[str, float], layer: np.ndarray, radius: float) -> np.ndarray:
         """``_inflate(layer, radius)``, remembered; when ``layer`` only gained cells since
         the last call, the last mask grown by the new cells' discs alone (the same cells:
-        a cell is in the mask when some layer cell's centre lies within ``radius``)."""
+        a cell is in the mask when some layer cell's centre lies within ``radius``); when
+        it lost some (the UGV's LiDAR clears a noisy hit), the last mask worked out again
+        round the changed cells alone (:func:`_inflate_mended`)."""
         res = self.spec.res
         return self._remembered(
             key,
             layer,
             lambda mask: _inflate(mask, radius, res),
             grow=lambda added: _inflate_added(added, radius, res),
+            mend=lambda before, out: _inflate_mended(before, out, layer, radius, res),
         )
 
-    def _remembered(self, key: tuple, layer: np.ndarray, make, grow=None) -> np.ndarray:
+    def _remembered(self, key: tuple, layer: np.ndarray, make, grow=None, mend=None):
         """``make(layer)``, made again only when ``layer`` differs from the last one's; with
-        ``grow``, when ``layer`` only gained cells, the last result or ``grow(added)``."""
+        ``grow``, when ``layer`` only gained cells, the last result or ``grow(added)``; with
+        ``mend``, when it lost some, ``mend(last layer, last result)``."""
         kept = self._derived.get(key)
         if kept is not None and np.array_equal(kept[0], layer):
             return kept[1]
-        if kept is not None and grow is not None and not (kept[0] & ~layer).any():
+        lost = kept is not None and grow is not None and (kept[0] & ~layer).any()
+        if kept is not None and grow is not None and not lost:
             out = kept[1] | grow(layer & ~kept[0])
+        elif lost and mend is not None:
+            out = mend(*kept)
         else:
             out = make(layer)
         out.flags.writeable = False
@@ -455,6 +462,26 @@ def _inflate_added(added: np.ndarray, radius: float, res: float) -> np.ndarray:
     window = padded_window(added, int(np.ceil(radius / res)) + 1)
     out = np.zeros_like(added)
     out[window] = _inflate(added[window], radius, res)
+    return out
+
+
+def _inflate_mended(
+    before: np.ndarray, inflated: np.ndarray, mask: np.ndarray, radius: float, res: float
+) -> np.ndarray:
+    """:func:`_inflate` of ``mask`` (ny, nx) bool from ``inflated``, that of ``before``:
+    only cells within ``radius`` of a changed cell can change, and whether one is within
+    ``radius`` of ``mask`` is decided by the cells within ``radius`` of it, so the
+    transform runs over the changed cells' bounding box grown twice (the same cells)."""
+    changed = before ^ mask
+    reach = int(np.ceil(radius / res)) + 1
+    rows, cols = padded_window(changed, reach)
+    src_rows, src_cols = padded_window(changed, 2 * reach)
+    local = _inflate(mask[src_rows, src_cols], radius, res)
+    out = inflated.copy()
+    out[rows, cols] = local[
+        rows.start - src_rows.start : rows.stop - src_rows.start,
+        cols.start - src_cols.start : cols.stop - src_cols.start,
+    ]
     return out
 
 

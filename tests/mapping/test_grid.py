@@ -195,6 +195,31 @@ def test_a_mask_grown_cell_by_cell_is_the_mask_made_afresh(radius):
         np.testing.assert_array_equal(grown.hazard_mask(radius), fresh.hazard_mask(radius))
 
 
+@pytest.mark.parametrize("radius", [0.0, 0.1, 0.25, 0.37])
+def test_a_mask_mended_round_cleared_cells_is_the_mask_made_afresh(radius):
+    """Cells cleared as well as added at each step (the UGV's LiDAR clears a noisy hit
+    as it maps others), near each other, scattered, and on the grid's edge: the mask
+    worked out again round the changed cells equals the whole-grid transform."""
+    spec = GridSpec(origin=(0.0, 0.0), res=RES, shape=(40, 60))
+    rng = np.random.default_rng(5)
+    mended = OccupancyMap(spec)
+    mended.occupancy[rng.random(spec.shape) < 0.05] = OCCUPIED
+    mended.obstacle_mask(radius)
+    for step in range(40):
+        occupied = np.argwhere(mended.occupancy == OCCUPIED)
+        if step % 3 == 0:  # scattered: a cleared cell anywhere, another added anywhere
+            gone = occupied[rng.choice(len(occupied), 2, replace=False)]
+        else:  # local: cells round one spot (a scan's reach), some on the edge
+            centre = occupied[rng.integers(len(occupied))]
+            gone = occupied[np.abs(occupied - centre).max(axis=1) <= 4]
+        mended.occupancy[tuple(gone.T)] = FREE
+        fresh_cells = np.clip(gone[:1] + rng.integers(-3, 4, size=(3, 2)), 0, [39, 59])
+        mended.occupancy[tuple(fresh_cells.T)] = OCCUPIED
+        fresh = OccupancyMap(spec)
+        fresh.occupancy[:] = mended.occupancy
+        np.testing.assert_array_equal(mended.obstacle_mask(radius), fresh.obstacle_mask(radius))
+
+
 def test_cost_map_is_inverse_ct_on_mud_and_inf_on_water_and_obstacles():
     spec = GridSpec(origin=(0.0, 0.0), res=RES, shape=(5, 9))
     m = OccupancyMap(spec)
