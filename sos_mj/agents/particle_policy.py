@@ -347,8 +347,11 @@ class ParticlePolicy:
             cells = frontier.frontier_cells(belief.occupancy)
             if snap is None:
                 edges = edge_costs(cost, self.spec.res)
-            else:  # the steps round the cells that changed since the last snapshot
-                edges = snap.edges.copy()
+            else:  # the steps round the cells that changed since the last snapshot, in
+                # place: no one keeps the old map's edges (a field made on it makes them
+                # again from its cost, _edges_for), and a copy of the 8 × ny × nx floats
+                # took a twentieth of a paper-profile mission on 60 × 40 m
+                edges = snap.edges
                 update_edge_costs(edges, snap.cost, cost, self.spec.res)
             snap = _Snapshot(self._known_version, cost, edges, cells, belief.occupancy != UNKNOWN)
             self._snapshot = snap
