@@ -164,6 +164,7 @@ class UgvAgent:
         self.goal = np.asarray(goal_xy, dtype=float)
         self.params = params
         self.map = OccupancyMap(spec)
+        self._edge = _edge_band(spec, params.inflate)  # fixed: made once, not per plan
         self.state = UgvState.FINAL_GOAL
         self.waypoints = np.zeros((0, 2))
         self.events: list[tuple[str, str]] = []  # (kind, detail), drained by the mission
@@ -322,7 +323,7 @@ class UgvAgent:
         if self._cost is None:
             unknown = np.inf if self.params.navigation == "frontier" else 1.0
             cost = self.map.cost_map(inflate=self.params.inflate, unknown_cost=unknown)
-            cost[_edge_band(self.map.spec, self.params.inflate)] = np.inf
+            cost[self._edge] = np.inf
             self._cost = cost
         return self._cost
 
