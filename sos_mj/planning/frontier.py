@@ -12,7 +12,6 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
-from scipy import ndimage
 
 from sos_mj.planning.grid import GridSpec
 
@@ -39,8 +38,16 @@ def frontier_mask(occupancy: np.ndarray) -> np.ndarray:
     the grid edge count as known, so the border itself is no frontier.
     """
     occupancy = np.asarray(occupancy)
-    four_connected = ndimage.generate_binary_structure(2, 1)
-    near_unknown = ndimage.binary_dilation(occupancy == UNKNOWN, structure=four_connected)
+    unknown = occupancy == UNKNOWN
+    # the 4-connected dilation of the unknown cells, as four shifted ORs: the same cells as
+    # ndimage.binary_dilation with its border known (tested against a brute force), several
+    # times faster on a 60 × 40 m map, where the frontier particles ask for it at every
+    # snapshot of their map
+    near_unknown = unknown.copy()
+    near_unknown[1:] |= unknown[:-1]
+    near_unknown[:-1] |= unknown[1:]
+    near_unknown[:, 1:] |= unknown[:, :-1]
+    near_unknown[:, :-1] |= unknown[:, 1:]
     return near_unknown & (occupancy == FREE)
 
 

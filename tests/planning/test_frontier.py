@@ -46,10 +46,13 @@ def test_frontier_on_a_hand_made_map():
     assert {tuple(c) for c in frontier_cells(occupancy)} == expected
 
 
-@pytest.mark.parametrize("seed", range(4))
-def test_frontier_matches_brute_force_on_random_grids(seed):
+@pytest.mark.parametrize(
+    "seed, shape",
+    [(0, (17, 23)), (1, (17, 23)), (2, (17, 23)), (3, (17, 23)), (4, (1, 9)), (5, (8, 1))],
+)
+def test_frontier_matches_brute_force_on_random_grids(seed, shape):
     rng = np.random.default_rng(seed)
-    occupancy = rng.choice(np.array([U, F, X], dtype=np.int8), size=(17, 23), p=[0.3, 0.6, 0.1])
+    occupancy = rng.choice(np.array([U, F, X], dtype=np.int8), size=shape, p=[0.3, 0.6, 0.1])
     assert {tuple(c) for c in frontier_cells(occupancy)} == brute_force_frontier(occupancy)
 
 
