@@ -505,14 +505,15 @@ class ParticlePolicy:
         per.replan[rows] = False
         per.age[rows] = 0
         start = self._start_cells(poses[rows, :2])
+        goal_cells = spec.world_to_cell(goals[rows])
+        inside = spec.in_bounds(goal_cells)
+        known = np.zeros(len(rows), dtype=bool)  # an unknown target is out of reach (_plan)
+        known[inside] = snap.known[goal_cells[inside, 0], goal_cells[inside, 1]]
+        candidate = (start[:, 0] >= 0) & known
         driving = np.zeros(len(rows), dtype=bool)
-        for j, i in enumerate(rows):
-            if start[j, 0] < 0:
-                continue
-            goal_cell = spec.world_to_cell(goals[i])
-            if not (spec.in_bounds(goal_cell) and snap.known[goal_cell[0], goal_cell[1]]):
-                continue  # an unknown target is out of reach (UgvAgent._plan)
-            driving[j] = np.isfinite(self._field(int(keys[i]))[start[j, 0], start[j, 1]])
+        for key in np.unique(keys[rows][candidate]):
+            mine = candidate & (keys[rows] == key)
+            driving[mine] = np.isfinite(self._field(int(key))[start[mine, 0], start[mine, 1]])
         per.mode[rows[driving]] = _DRIVING
         rest = rows[~driving]
         if len(rest) == 0:
