@@ -46,16 +46,7 @@ def segment_costs(
     fraction of its time on long segments (the UGV's and UAV's path smoothing asks
     for hundreds of shortcuts across a 60 × 40 m map at each plan).
     """
-    starts, ends = np.broadcast_arrays(np.atleast_2d(starts), np.atleast_2d(ends))
-    ox, oy = (float(v) for v in spec.origin)
-    charges, blocked = _segment_charges(
-        np.ascontiguousarray(cost, dtype=float),
-        ox,
-        oy,
-        float(spec.res),
-        np.ascontiguousarray(starts, dtype=float),
-        np.ascontiguousarray(ends, dtype=float),
-    )
+    charges, blocked = _segment_charges(*_compiled_args(cost, spec, starts, ends))
     # numpy sums the padded rows as the reference does, so the totals round alike
     return np.where(blocked, np.inf, charges.sum(axis=1))
 
@@ -88,9 +79,15 @@ def segments_clear(
     compiled: the particles' policy asks it of thousands of segments every control
     period and needs no cost integral.
     """
+    return ~_segments_blocked(*_compiled_args(cost, spec, starts, ends))
+
+
+def _compiled_args(cost, spec: GridSpec, starts, ends) -> tuple:
+    """The compiled kernels' arguments: the cost map, the grid's origin and cell side, and
+    the segments' starts and ends broadcast to (n, 2), all contiguous floats."""
     starts, ends = np.broadcast_arrays(np.atleast_2d(starts), np.atleast_2d(ends))
     ox, oy = (float(v) for v in spec.origin)
-    return ~_segments_blocked(
+    return (
         np.ascontiguousarray(cost, dtype=float),
         ox,
         oy,
