@@ -511,8 +511,9 @@ class ParticlePolicy:
         known[inside] = snap.known[goal_cells[inside, 0], goal_cells[inside, 1]]
         candidate = (start[:, 0] >= 0) & known
         driving = np.zeros(len(rows), dtype=bool)
-        for key in np.unique(keys[rows][candidate]):
-            mine = candidate & (keys[rows] == key)
+        row_keys = keys[rows]
+        for key in np.unique(row_keys[candidate]):
+            mine = candidate & (row_keys == key)
             driving[mine] = np.isfinite(self._field(int(key))[start[mine, 0], start[mine, 1]])
         per.mode[rows[driving]] = _DRIVING
         rest = rows[~driving]

@@ -245,21 +245,22 @@ class OccupancyMap:
             layer,
             lambda mask: _inflate(mask, radius, res),
             grow=lambda added: _inflate_added(added, radius, res),
-            mend=lambda before, out: _inflate_mended(before, out, layer, radius, res),
+            mend=lambda before, out, now: _inflate_mended(before, out, now, radius, res),
         )
 
     def _remembered(self, key: tuple, layer: np.ndarray, make, grow=None, mend=None):
         """``make(layer)``, made again only when ``layer`` differs from the last one's; with
         ``grow``, when ``layer`` only gained cells, the last result or ``grow(added)``; with
-        ``mend``, when it lost some, ``mend(last layer, last result)``."""
+        ``grow`` and ``mend``, when it lost some, ``mend(last layer, last result, layer)``."""
         kept = self._derived.get(key)
         if kept is not None and np.array_equal(kept[0], layer):
             return kept[1]
-        lost = kept is not None and grow is not None and (kept[0] & ~layer).any()
-        if kept is not None and grow is not None and not lost:
+        if kept is None or grow is None:
+            out = make(layer)
+        elif not (kept[0] & ~layer).any():
             out = kept[1] | grow(layer & ~kept[0])
-        elif lost and mend is not None:
-            out = mend(*kept)
+        elif mend is not None:
+            out = mend(kept[0], kept[1], layer)
         else:
             out = make(layer)
         out.flags.writeable = False

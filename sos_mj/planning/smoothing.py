@@ -252,18 +252,16 @@ def _segments_blocked(cost, ox, oy, res, starts, ends):  # pragma: no cover - co
 def _segment_charges(cost, ox, oy, res, starts, ends):  # pragma: no cover - compiled
     """Per segment, its pieces' length × cost (n, P − 1) and whether it is blocked (n,).
 
-    A blocked segment's row stays zero.
-
     The rows are padded with zeros to the reference's width (P from the most grid
-    lines any segment crosses along x plus along y), and each charge is computed as
-    the reference does, ``(t₁ − t₀) · length · cost``, so their numpy sums are its
-    totals bit for bit.
+    lines any segment crosses along x plus along y), a blocked segment's row stays
+    zero, and each charge is computed as the reference does, ``(t₁ − t₀) · length ·
+    cost``, so their numpy sums are its totals bit for bit.
     """
     n = starts.shape[0]
     most_x, most_y = 0, 0
     for i in range(n):
         uax, uay, dx, dy = _grid_segment(ox, oy, res, starts[i], ends[i])
-        cx, cy = _line_counts(uax, uay, dx, dy)
+        _, _, cx, cy = _grid_lines(uax, uay, dx, dy)
         most_x, most_y = max(most_x, cx), max(most_y, cy)
     charges = np.zeros((n, most_x + most_y + 1))
     blocked = np.zeros(n, dtype=np.bool_)
@@ -289,19 +287,20 @@ def _grid_segment(ox, oy, res, start, end):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True)
-def _line_counts(uax, uay, dx, dy):  # pragma: no cover - compiled
-    """How many grid lines the segment crosses along x and along y (:func:`_breakpoints`)."""
-    cx = max(np.int64(np.ceil(max(uax, uax + dx)) - (np.floor(min(uax, uax + dx)) + 1.0)), 0)
-    cy = max(np.int64(np.ceil(max(uay, uay + dy)) - (np.floor(min(uay, uay + dy)) + 1.0)), 0)
-    return cx, cy
+def _grid_lines(uax, uay, dx, dy):  # pragma: no cover - compiled
+    """The first grid line the segment crosses along x and along y, and how many it
+    crosses along each (:func:`_breakpoints`)."""
+    fx = np.floor(min(uax, uax + dx)) + 1.0
+    fy = np.floor(min(uay, uay + dy)) + 1.0
+    cx = max(np.int64(np.ceil(max(uax, uax + dx)) - fx), 0)
+    cy = max(np.int64(np.ceil(max(uay, uay + dy)) - fy), 0)
+    return fx, fy, cx, cy
 
 
 @numba.njit(cache=True)
 def _merged_breakpoints(uax, uay, dx, dy):  # pragma: no cover - compiled
     """:func:`_breakpoints` of one segment, without its padding."""
-    fx = np.floor(min(uax, uax + dx)) + 1.0
-    fy = np.floor(min(uay, uay + dy)) + 1.0
-    cx, cy = _line_counts(uax, uay, dx, dy)
+    fx, fy, cx, cy = _grid_lines(uax, uay, dx, dy)
     ts = np.empty(2 + cx + cy)
     ts[0], ts[1] = 0.0, 1.0
     for k in range(cx):

@@ -170,9 +170,9 @@ def test_compiled_segment_costs_are_the_reference_bit_for_bit(cells, ends):
     # the path it replaces, and with it a mission (the same seed must give the same run).
     seg = np.array(ends, dtype=float)
     a, b = seg[:, :2], seg[:, 2:]
-    fast = segment_costs(cells, FAST_SPEC, a, b)
-    np.testing.assert_array_equal(fast, segment_costs_reference(cells, FAST_SPEC, a, b))
-    assert fast.tobytes() == segment_costs_reference(cells, FAST_SPEC, a, b).tobytes()
+    fast, reference = (f(cells, FAST_SPEC, a, b) for f in (segment_costs, segment_costs_reference))
+    np.testing.assert_array_equal(fast, reference)
+    assert fast.tobytes() == reference.tobytes()
 
 
 def test_compiled_segment_costs_are_the_reference_bit_for_bit_on_a_large_map():
