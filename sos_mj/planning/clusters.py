@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 from scipy.cluster.hierarchy import fcluster, linkage
+from scipy.spatial.distance import pdist
 
 
 def cluster_particles(positions: np.ndarray, delta_c: float) -> np.ndarray:
@@ -29,7 +30,12 @@ def cluster_particles(positions: np.ndarray, delta_c: float) -> np.ndarray:
     n = len(positions)
     if n <= 1:
         return np.zeros(n, dtype=np.int64)
-    tree = linkage(positions, method="complete")
+    distances = pdist(positions)
+    # complete linkage's last merge lies at the largest of these very distances, so a
+    # swarm narrower than δ_c is one cluster: most calls, and a tenth of the cost
+    if distances.max() < delta_c:
+        return np.zeros(n, dtype=np.int64)
+    tree = linkage(distances, method="complete")
     # fcluster keeps merges of height <= t; eq. 11 is strict, so cut at the
     # largest float below δ_c.
     raw = fcluster(tree, t=np.nextafter(delta_c, 0.0), criterion="distance")

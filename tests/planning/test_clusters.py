@@ -1,5 +1,10 @@
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
+from scipy.cluster.hierarchy import fcluster, linkage
+from scipy.spatial.distance import pdist
 
 from sos_mj.planning.clusters import cluster_particles, largest_cluster, n_clusters
 
@@ -55,3 +60,27 @@ def test_labels_numbered_by_first_appearance():
 def test_largest_cluster_breaks_ties_on_lowest_label():
     assert largest_cluster(np.array([2, 1, 2, 1, 0])) == 1
     assert largest_cluster(np.array([3, 3, 0, 3])) == 3
+
+
+def _by_linkage(points: np.ndarray, delta_c: float) -> np.ndarray:
+    """The labels of the full dendrogram cut, without the one-cluster shortcut."""
+    tree = linkage(pdist(points), method="complete")  # what linkage does to observations
+    raw = fcluster(tree, np.nextafter(delta_c, 0.0), "distance")
+    _, first, inverse = np.unique(raw, return_index=True, return_inverse=True)
+    return np.argsort(np.argsort(first))[inverse]
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    points=arrays(np.float64, st.tuples(st.integers(2, 40), st.just(2)), elements=st.floats(-2, 2)),
+    delta_c=st.floats(0.01, 6.0),
+)
+def test_labels_are_those_of_the_full_dendrogram_cut(points, delta_c):
+    # narrow swarms skip the dendrogram; the labels must not tell
+    np.testing.assert_array_equal(cluster_particles(points, delta_c), _by_linkage(points, delta_c))
+
+
+def test_a_swarm_exactly_delta_c_wide_takes_the_dendrogram():
+    points = np.array([[0.0, 0.0], [0.25, 0.0], [0.5, 0.0]])
+    assert n_clusters(cluster_particles(points, 0.5)) == 2
+    assert n_clusters(cluster_particles(points, np.nextafter(0.5, 1.0))) == 1
