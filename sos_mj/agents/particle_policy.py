@@ -97,6 +97,8 @@ class ParticlePolicy:
             self.known |= np.asarray(known, dtype=bool)
         self._known_version = 0  # bumped whenever see() adds cells
         self._snapshot: _Snapshot | None = None  # the known-free map replans read
+        # new obstacles: the snapshot is rebuilt on next use, its edge costs mended in place
+        self._obstacles_moved = False
         self._per: _Particles | None = None  # each particle's frontier bookkeeping
         self.goal = np.asarray(target, dtype=float)
         self.waypoints = None if waypoints is None else np.asarray(waypoints, dtype=float)
@@ -132,7 +134,7 @@ class ParticlePolicy:
         self._fields.clear()
         self._stale = set(self._trees)
         self._cost_now = self._edges_now = self._near_now = None
-        self._snapshot = None
+        self._obstacles_moved = True
         if self._per is not None:
             self._per.replan[:] = True  # a route may be blocked: replan, as the UGV does
         if xy is not None:
@@ -339,7 +341,9 @@ class ParticlePolicy:
         cells did if ``refresh`` (a replan). Driving between replans keeps the one it
         planned on, so the per-cycle cost stays that of the carrot search."""
         snap = self._snapshot
-        if snap is None or (refresh and snap.version != self._known_version):
+        known_grew = refresh and snap is not None and snap.version != self._known_version
+        if snap is None or self._obstacles_moved or known_grew:
+            self._obstacles_moved = False
             belief = self._belief  # kept: the inflated obstacles grow by new cells alone
             belief.occupancy[:] = self.occupancy()
             cost = belief.cost_map(inflate=self.params.inflate, unknown_cost=np.inf)

@@ -209,6 +209,21 @@ def test_frontier_fields_of_former_frontier_cells_are_dropped_and_nothing_else_c
     assert most < most_kept, (most, most_kept)
 
 
+def test_a_snapshot_mended_in_place_holds_the_edge_costs_of_its_own_map():
+    """New obstacles, like newly known cells, mend the last snapshot's edge costs in place
+    instead of making them afresh; they must stay those of the snapshot's map."""
+    from sos_mj.planning.astar import edge_costs
+
+    policy, previous, walls_before, mended_for_walls = frontier_policy(), None, 0, 0
+    for _ in round_a_wall(policy, 150):
+        snap, walls = policy._snap(), int(policy.obstacles.sum())
+        np.testing.assert_array_equal(snap.edges, edge_costs(snap.cost, SPEC.res))
+        if previous is not None and walls > walls_before:
+            mended_for_walls += snap.edges is previous.edges
+        previous, walls_before = snap, walls
+    assert mended_for_walls > 5, mended_for_walls  # the wall came in over many scans
+
+
 def test_route_particles_ignore_the_known_layer():
 
     policy = ParticlePolicy(
