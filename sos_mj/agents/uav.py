@@ -276,6 +276,8 @@ class Predictor(Protocol):
 
     def replay(self, until: float) -> None: ...
 
+    def all_stalled(self) -> bool: ...
+
     def step(self) -> np.ndarray: ...
 
     def poses(self) -> np.ndarray: ...
@@ -442,12 +444,7 @@ class UavAgent:
             if self.p.replay and fresh.any() and self._crosses_prediction_waypoints(fresh):
                 self._replay_at = self._last_replay + self.p.replay_every
             self._check_route_for_water()
-        if self._replay_at is not None and time >= self._replay_at:
-            self._log("replay", "a newly mapped obstacle crosses the UGV's waypoints")
-            self.predictor.replay(time)
-            self._checked = 0
-            self._replay_at, self._last_replay = None, time
-            self._forget_trouble()
+        self._predict_again_if_due()
         if self.phase in MEETING_PHASES:
             self._fly_to_meet(report)
         elif self.phase is Phase.CHECK_HANDOVER:
@@ -458,6 +455,27 @@ class UavAgent:
             self._scout()
         if cycle % 5 == 0:
             self.series.setdefault("uav_trajectory", []).append([time, *self.body.position()])
+
+    def _predict_again_if_due(self) -> None:
+        """Replay the prediction when a new obstacle crossed the waypoints a while ago, or
+        when every particle stands in an obstacle mapped after it drove there.
+
+        The second is a dead prediction: no particle moves again until the next meeting,
+        and the UAV hovered over them while the UGV drove on alone (paper profile,
+        ``b30_challenge`` seed 7: from 4.6 s until the UGV drove into water at 46.4 s).
+        """
+        if self._replay_at is not None and self.time >= self._replay_at:
+            self._replay("a newly mapped obstacle crosses the UGV's waypoints")
+        elif self.predictor.all_stalled():
+            self._replay("every particle stands in a newly mapped obstacle")
+
+    def _replay(self, why: str) -> None:
+        """Predict again from the last meeting, in today's belief, up to now."""
+        self._log("replay", why)
+        self.predictor.replay(self.time)
+        self._checked = 0
+        self._replay_at, self._last_replay = None, self.time
+        self._forget_trouble()
 
     def _forget_trouble(self) -> None:
         """After a replay: the hazard or fork and its x_c belonged to the prediction replaced.

@@ -116,6 +116,11 @@ class ParticlePredictor:
         while self.times[-1] < until - 1e-9:
             self.step()
 
+    def all_stalled(self) -> bool:
+        """Whether every particle stands in an obstacle mapped after it drove there: none
+        moves again until the next reseed or replay (:class:`ParticleEngine`)."""
+        return bool(self.engine.stalled.all())
+
     def step(self) -> np.ndarray:
         """Advance one control period; positions (n, 2)."""
         positions = self.engine.advance(self.policy)

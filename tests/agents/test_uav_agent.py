@@ -32,6 +32,12 @@ class Particles:
 
     def replay(self, until):
         self.replays += 1
+        self.stalled = False
+
+    stalled = False
+
+    def all_stalled(self):
+        return self.stalled
 
 
 def brief() -> MissionBrief:
@@ -53,6 +59,19 @@ def test_a_replay_forgets_the_hazard_and_the_fork_of_the_prediction_it_replaced(
     uav.phase, uav.fork, uav.checkpoint = Phase.CHECK_ROUTE, Fork.SPLIT, np.array([0.5, 0.5])
     uav._forget_trouble()
     assert uav.phase is Phase.FOLLOW and uav.fork is Fork.NONE
+
+
+def test_a_prediction_whose_every_particle_stalled_is_made_again_at_once():
+    """No stalled particle moves again before a reseed: left alone, the UAV would follow a
+    prediction that stands still while the UGV drives on."""
+    uav = agent()
+    uav._predict_again_if_due()
+    assert uav.predictor.replays == 0
+    uav.predictor.stalled = True
+    uav._predict_again_if_due()
+    assert uav.predictor.replays == 1
+    uav._predict_again_if_due()
+    assert uav.predictor.replays == 1  # the replay moved them on
 
 
 def test_a_replay_leaves_a_meeting_under_way_alone():

@@ -126,3 +126,29 @@ def test_the_beams_cast_map_what_every_beam_of_every_particle_would():
         np.testing.assert_array_equal(pred.policy.obstacles, every)
         found += int(every.sum())
     assert found > 0  # the particles came within reach of walls
+
+
+def test_a_prediction_replayed_after_every_particle_stalled_drives_round_the_new_block(tmp_path):
+    """Particles that drove where a block is mapped later stand in it for good; a replay in
+    the new belief drives them round it instead (the UAV's dead-prediction guard)."""
+    path = tmp_path / "open.xml"
+    path.write_text(
+        '<mujoco model="open"><worldbody><geom name="floor" type="plane" size="8 4 0.1"/>'
+        '<site name="start" pos="-6 0 0"/><site name="goal" pos="6 0 0"/>'
+        "</worldbody></mujoco>"
+    )
+    pred = predictor_at_start(path)
+    for _ in range(60):
+        pred.step()
+    front, spec = pred.front.copy(), pred.spec
+    centres = spec.cell_to_world(np.stack(np.indices(spec.shape), axis=-1))
+    block = (np.abs(centres - front) < 0.6).all(axis=-1)  # 1.2 m square on the front
+    pred.set_belief(block, np.ones(spec.shape))
+    assert pred.all_stalled()
+    until = pred.times[-1]
+    pred.replay(until)
+    assert not pred.all_stalled()
+    assert pred.times[-1] >= until - 1e-9
+    inside = np.stack(pred.history).reshape(-1, 2)
+    cells = spec.world_to_cell(inside)
+    assert not block[cells[:, 0], cells[:, 1]].any()
