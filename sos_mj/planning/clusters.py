@@ -32,7 +32,7 @@ def cluster_particles(positions: np.ndarray, delta_c: float) -> np.ndarray:
         return np.zeros(n, dtype=np.int64)
     distances = pdist(positions)
     # complete linkage's last merge lies at the largest of these very distances, so a
-    # swarm narrower than δ_c is one cluster: most calls, and a tenth of the cost
+    # swarm narrower than δ_c is one cluster: most calls, at a fifteenth of the cost
     if distances.max() < delta_c:
         return np.zeros(n, dtype=np.int64)
     tree = linkage(distances, method="complete")

@@ -23,6 +23,7 @@ class Particles:
 
     def __init__(self):
         self.history, self.times, self.replays = [np.zeros((4, 2))], [0.0], 0
+        self.stalled = False  # every particle stands in a newly mapped obstacle
 
     def set_belief(self, occupied, ct):
         return np.zeros(occupied.shape, dtype=bool)
@@ -33,8 +34,6 @@ class Particles:
     def replay(self, until):
         self.replays += 1
         self.stalled = False
-
-    stalled = False
 
     def all_stalled(self):
         return self.stalled
