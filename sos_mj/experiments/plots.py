@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import io
 import logging
+import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
@@ -44,6 +45,8 @@ _TERRAIN_RGB = np.array(
 _TERRAIN_NAMES = ("free", "obstacle", "mud", "water")
 FAILURE_MARKS = {"hazard": "H", "timeout": "T", "unreachable": "U"}
 FAILURE_NAMES = {"H": "hazard", "T": "timeout", "U": "unreachable"}
+FAILURE_LABEL_STEP = 0.07  # of the tallest time, between the heights of failure labels
+FAILURE_LABEL_IN = 0.3  # in, a "10H" failure label's width with its box at 7 pt (0.25) and a gap
 VECTOR_SUFFIX = ".pdf"  # every figure is written as PNG and as this vector format
 
 
@@ -265,6 +268,7 @@ def fig8_figure(rows: Sequence[Mapping], strategies: Sequence[str]):
     width = 0.8 / n
     failed_letters: set[str] = set()
     top = max([float(r["mission_time_s"]) for r in rows] + [1.0])
+    levels = _label_levels(fig, ax, len(envs) * n)
     for j, strategy in enumerate(strategies):
         for i, env in enumerate(envs):
             runs = [r for r in rows if r["scenario"] == env and r["strategy"] == strategy]
@@ -291,8 +295,9 @@ def fig8_figure(rows: Sequence[Mapping], strategies: Sequence[str]):
                     x, 0.0, marker="X", s=70, color="#d62728", edgecolor="k", lw=0.6,
                     zorder=6, clip_on=False,
                 )  # fmt: skip
+                level = 0.04 + FAILURE_LABEL_STEP * ((i * n + j) % levels)
                 ax.text(
-                    x, 0.04 * top, _count_marks(marks), ha="center", va="bottom", fontsize=7,
+                    x, level * top, _count_marks(marks), ha="center", va="bottom", fontsize=7,
                     color="#d62728", fontweight="bold", zorder=7,
                     bbox={"facecolor": "white", "edgecolor": "#d62728", "lw": 0.5, "pad": 1.0},
                 )  # fmt: skip
@@ -325,6 +330,14 @@ def fig8_figure(rows: Sequence[Mapping], strategies: Sequence[str]):
         frameon=False,
     )
     return fig
+
+
+def _label_levels(fig, ax, slots: int) -> int:
+    """Heights the failure labels take in turn, slot by slot, so that two at one height lie
+    at least a label's width apart: at 20 environments × 4 strategies a slot is narrower
+    than its "10H" label (three heights), with a few environments one height does."""
+    slot_in = ax.get_position().width * fig.get_figwidth() / max(slots, 1)
+    return max(1, min(3, math.ceil(FAILURE_LABEL_IN / slot_in)))
 
 
 def _count_marks(marks: str) -> str:

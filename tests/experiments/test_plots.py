@@ -116,6 +116,27 @@ def test_fig8_marks_failures_as_crosses_not_bars(tmp_path):
     assert any(t.get_text() == "failed (H hazard)" for t in labels)
 
 
+def test_fig8_failure_labels_of_neighbouring_slots_do_not_overlap():
+    # 20 environments × 4 strategies, every run in water on ten seeds: each slot is about
+    # 14 px wide at 150 dpi, narrower than its "10H" label (the paper suite's figure)
+    strategies = ("proposed", "ugv_alone", "ideal", "uav_explore")
+    rows = [
+        {"scenario": f"env{i:02d}_x", "strategy": s, "seed": k, "mission_time_s": 30.0,
+         "outcome": "hazard"}
+        for i in range(1, 21) for s in strategies for k in range(10)
+    ]  # fmt: skip
+    fig = plots.fig8_figure(rows, strategies)
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    ax = fig.axes[0]
+    boxes = [t.get_bbox_patch().get_window_extent(renderer) for t in ax.texts]
+    assert len(boxes) == 80
+    overlaps = [(a, b) for a in range(80) for b in range(a + 1, 80) if boxes[a].overlaps(boxes[b])]
+    assert overlaps == []
+    top = ax.transData.transform((0.0, ax.get_ylim()[1]))[1]
+    assert all(box.y1 < top for box in boxes)  # inside the axes
+
+
 def test_fig8_has_error_bars_once_seeds_exist():
     from matplotlib.container import ErrorbarContainer
 
