@@ -11,7 +11,8 @@
    model, same threads; target ≤ 0.15); each the best of five runs, interleaved.
 3. Real-time factor of a ``proposed`` mission on fig1_blocked, headless, against UGV Alone
    in the same world (target ≥ 0.5), and the same on a 30 × 20 m arena drawn by the
-   generator (seed 1: 24 obstacles, 5 mud patches, 4 pools).
+   generator (seed 1: 24 obstacles, 5 mud patches, 4 pools). Each mission runs twice,
+   interleaved with the other strategy's, and each strategy's faster run counts.
 4. The ceiling of that ratio: the real-time factor Proposed would reach if the UAV's
    flight, camera and thinking cost nothing but its particles' MuJoCo steps (prediction
    and MPPI, counted in the mission), stepped at the raw rollout's rate of item 1, on top
@@ -57,6 +58,7 @@ from sos_mj.sim.world import World  # noqa: E402
 FIG1 = paths.SCENARIOS / "fig1_blocked.xml"
 N, THREADS, PERIODS = 64, 2, 50
 REPEATS = 5  # timings of the engine and MPPI ratios, each side's best
+MISSION_REPEATS = 2  # runs of each mission, each strategy's fastest (realtime_factors)
 
 
 def engine_and_state():
@@ -284,7 +286,32 @@ def large_arena_text() -> str:
 def realtime_factors(path, label: str) -> tuple[float, float, int, float]:
     """Real-time factors of proposed and of ugv_alone (the world without the UAV's brain:
     a ceiling for any UAV strategy) on the scenario at ``path``, seed 0, the MuJoCo steps
-    proposed's particle engines took and its mission time, s."""
+    proposed's particle engines took and its mission time, s.
+
+    Each strategy's mission runs MISSION_REPEATS times, interleaved, and its fastest run
+    counts: the first run in a process pays numba's one-time loads of compiled functions
+    from its cache, and whichever strategy ran first would pay them for the planners both
+    share. The repeats are the same mission, bit for bit (checked)."""
+    rtf, alone, first = 0.0, 0.0, None
+    for _ in range(MISSION_REPEATS):
+        proposed, steps = _proposed_mission(path)
+        if first is None:
+            first = (proposed.mission_time_s, steps)
+        elif (proposed.mission_time_s, steps) != first:
+            raise RuntimeError(f"{label}: a repeated proposed mission differs from the first")
+        rtf = max(rtf, proposed.realtime_factor)
+        alone = max(alone, run_mission(path, "ugv_alone", seed=0).realtime_factor)
+    print(f"proposed on {label:6s} RTF   {rtf:10.2f} x    particle steps {steps}")
+    print(
+        f"  ugv_alone on {label:6s} RTF {alone:8.2f} x    proposed / ugv_alone: {rtf / alone:.2f}"
+        f"    target >= 0.5: {_verdict(rtf / alone >= 0.5)}"
+    )
+    return rtf, alone, steps, proposed.mission_time_s
+
+
+def _proposed_mission(path):
+    """A proposed mission on ``path``, seed 0, and the MuJoCo steps its particle engines
+    (prediction and MPPI) took."""
     engines = []
     build = ParticleEngine.__init__
 
@@ -293,16 +320,8 @@ def realtime_factors(path, label: str) -> tuple[float, float, int, float]:
         engines.append(self)
 
     with mock.patch.object(ParticleEngine, "__init__", recording_build):
-        proposed = run_mission(path, "proposed", seed=0)
-    rtf = proposed.realtime_factor
-    steps = sum(engine.steps_taken for engine in engines)
-    alone = run_mission(path, "ugv_alone", seed=0).realtime_factor
-    print(f"proposed on {label:6s} RTF   {rtf:10.2f} x    particle steps {steps}")
-    print(
-        f"  ugv_alone on {label:6s} RTF {alone:8.2f} x    proposed / ugv_alone: {rtf / alone:.2f}"
-        f"    target >= 0.5: {_verdict(rtf / alone >= 0.5)}"
-    )
-    return rtf, alone, steps, proposed.mission_time_s
+        result = run_mission(path, "proposed", seed=0)
+    return result, sum(engine.steps_taken for engine in engines)
 
 
 def ceiling_ratio(run: tuple[float, float, int, float], raw_steps_per_s: float) -> float:
