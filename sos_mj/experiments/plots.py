@@ -260,7 +260,8 @@ def fig8_figure(rows: Sequence[Mapping], strategies: Sequence[str]):
     is the mean time of the runs that reached the goal, with the half width of its
     95 % t interval over the seeds as an error bar where there are two or more. A failed
     run is no bar: a red cross on the axis in its strategy's slot, labelled H
-    (hazard), T (timeout) or U (unreachable), one letter per failed seed.
+    (hazard), T (timeout) or U (unreachable) with the count of failed seeds; labels of
+    neighbouring slots take turns at up to three heights where the slots are narrow.
     """
     envs = sorted({r["scenario"] for r in rows})
     fig, ax = _figure(10.0, 5.0)
