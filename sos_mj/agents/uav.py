@@ -184,10 +184,16 @@ class UavParams:
     # at least unknown_wall_cost (OccupancyMap.wall_continuations); opt-in: at 4 m its gain
     # on b60_maze's ten seeds stays within their spread and it costs b30_dead_end some 20 s;
     # at 0.5 m it mends b30_dead_end's slow seed but leaves b60_maze and the mean gap
-    # closure as they are (README, the method's item 3)
+    # closure as they are; 1 m with search_exhausted "suppose" is the candidate default
+    # (README, the method's item 3)
     unknown_wall: str = "floor"
     unknown_wall_reach: float = 4.0  # m
     unknown_wall_cost: float = 10.0  # m of floor per m
+    # the UAV has searched V_g back to the last meeting and not seen the UGV: hover there
+    # ("hover"), or predict again from the meeting as if the UGV had dropped the handed
+    # waypoints (or kept them, if that was the supposition searched) and search along that
+    # ("suppose"); opt-in until measured everywhere (README, the method's item 5)
+    search_exhausted: str = "hover"
 
     def __post_init__(self) -> None:
         _choose("camera_backend", self.camera_backend, BACKENDS)
@@ -203,6 +209,7 @@ class UavParams:
         _choose("water_on_route", self.water_on_route, ("meet", "particles"))
         _choose("unknown_terrain", self.unknown_terrain, ("nearby", "floor"))
         _choose("unknown_wall", self.unknown_wall, ("continues", "floor"))
+        _choose("search_exhausted", self.search_exhausted, ("hover", "suppose"))
         # a value set by name (--uav-param) must fail here, in one line, not mid-mission
         _numbers(self, lambda v: v > 0, "positive", "speed", "delta_c", "horizon", "replay_every")
         _numbers(self, lambda v: v >= 1, "at least 1", "periods_per_cycle", "compare_every")
@@ -267,6 +274,7 @@ class Predictor(Protocol):
     history: list[np.ndarray]
     times: list[float]
     waypoints: np.ndarray | None
+    supposes_dropped: bool
 
     def set_belief(self, occupied: np.ndarray, ct: np.ndarray) -> np.ndarray: ...
 
@@ -275,6 +283,8 @@ class Predictor(Protocol):
     ) -> None: ...
 
     def replay(self, until: float) -> None: ...
+
+    def suppose_dropped(self, dropped: bool) -> None: ...
 
     def all_stalled(self) -> bool: ...
 
@@ -794,11 +804,35 @@ class UavAgent:
             return
         target = self._predicted_now(behind=self._lag)
         if np.linalg.norm(target - self._xy()) < SEARCH_STEP:
-            # arrived and the UGV is not in sight: it is behind its prediction (slower in
-            # mud than the particles were); search back along V_g towards the last meeting
-            self._lag += SEARCH_STEP
+            searched = self._lag > 0.0 and np.array_equal(target, self.predictor.trajectory()[0][0])
+            if searched and self.p.search_exhausted == "suppose":
+                self._search_elsewhere()
+            else:
+                # arrived and the UGV is not in sight: it is behind its prediction (slower
+                # in mud than the particles were); search back along V_g towards the last
+                # meeting
+                self._lag += SEARCH_STEP
             target = self._predicted_now(behind=self._lag)
         self.body.fly(target)
+
+    def _search_elsewhere(self) -> None:
+        """Searched back along V_g to the last meeting and the UGV was nowhere on it.
+
+        The UGV did not do what the particles did with the waypoints it was handed: it
+        dropped them where they kept them, or the other way round. Predict again from
+        the meeting with the other supposition and search along that from its front.
+        With ``search_exhausted`` "hover" the UAV stays over the meeting to the mission's
+        end (``b60_fork_clutter`` seed 0 with walls carried on 1 m: from 66 s, while the
+        UGV drove the northern corridor alone, 258.8 s against 119–126 s on other seeds).
+        Without handed waypoints there is nothing else to suppose: V_g is searched again.
+        """
+        self._lag = 0.0
+        if self.predictor.waypoints is None and not self.predictor.supposes_dropped:
+            return
+        dropped = not self.predictor.supposes_dropped
+        self.predictor.suppose_dropped(dropped)
+        how = "dropped" if dropped else "kept"
+        self._replay(f"the UGV is not along V_g: predicted as having {how} its waypoints")
 
     def _predicted_now(self, behind: float = 0.0) -> np.ndarray:
         """V_g at the current time (its last point if the prediction ends sooner), (2,) m;

@@ -95,6 +95,11 @@ class ParticlePredictor:
             waypoints,
             ugv_known,
         )
+        self.handed = None if waypoints is None else np.asarray(waypoints, dtype=float)
+        self.supposes_dropped = False
+        self._start(*self._seed)
+
+    def _start(self, time, qpos, qvel, command, ugv_obstacles, waypoints, ugv_known) -> None:
         self.waypoints = None if waypoints is None else np.asarray(waypoints, dtype=float)
         self.engine.reseed(qpos, qvel, command)
         self.policy = ParticlePolicy(
@@ -112,9 +117,24 @@ class ParticlePredictor:
         For when the belief has gained something the particles drove past
         before it was mapped (an obstacle across the waypoints they track).
         """
-        self.reseed(*self._seed)
+        seed = self._seed
+        if self.supposes_dropped:
+            seed = (*seed[:5], None, seed[6])
+        self._start(*seed)
         while self.times[-1] < until - 1e-9:
             self.step()
+
+    def suppose_dropped(self, dropped: bool) -> None:
+        """From the next replay until the next reseed: predict the UGV as having dropped
+        (True) or kept (False) the waypoints handed to it at the last reseed.
+
+        For a UGV that is nowhere along the prediction: the UGV drops a route that its
+        own LiDAR finds blocked, and what it sees of the true world can tell it to drop a
+        route that the particles, seeing the belief, keep (``b60_fork_clutter`` seed 0
+        with walls carried on 1 m: the UGV dropped the route at 52.8 s and took the
+        northern corridor while the particles kept it into the southern one).
+        """
+        self.supposes_dropped = bool(dropped) and self.handed is not None
 
     def all_stalled(self) -> bool:
         """Whether every particle stands in an obstacle mapped after it drove there: none

@@ -20,6 +20,7 @@ class Particles:
     """Four particles standing still at the start; counts the replays asked of it."""
 
     waypoints = None
+    supposes_dropped = False
 
     def __init__(self):
         self.history, self.times, self.replays = [np.zeros((4, 2))], [0.0], 0
@@ -381,3 +382,66 @@ def test_waypoints_sent_again_are_planned_again_when_water_was_mapped_by_them():
 def test_uav_params_refuse_values_that_would_fail_mid_mission(field, value, match):
     with pytest.raises(ValueError, match=match):
         UavParams(**{field: value})
+
+
+class Searched(Particles):
+    """V_g from the last meeting at (-1.5, 0) east to (-0.5, 0), handed waypoints or not."""
+
+    def __init__(self, handed: bool):
+        super().__init__()
+        self.waypoints = np.array([[1.5, 0.0]]) if handed else None
+        self.handed = self.waypoints
+
+    def trajectory(self):
+        return np.array([[-1.5, 0.0], [-1.0, 0.0], [-0.5, 0.0]]), np.array([0.0, 1.0, 2.0])
+
+    def suppose_dropped(self, dropped):
+        self.supposes_dropped = dropped and self.handed is not None
+        self.waypoints = None if self.supposes_dropped else self.handed
+
+
+class OverTheMeeting(Hovering):
+    def __init__(self):
+        self.flown_to = []
+
+    def sight_ugv(self):
+        return None  # the UGV is not in the camera's footprint
+
+    def fly(self, xy):
+        self.flown_to.append(np.asarray(xy))
+
+
+def search_back_to_the_meeting(handed: bool, search_exhausted: str = "suppose") -> UavAgent:
+    """The UAV over the last meeting, having searched all of V_g back, UGV not in sight."""
+    uav = agent()
+    uav.p = UavParams(search_exhausted=search_exhausted)
+    uav.body, uav.predictor = OverTheMeeting(), Searched(handed)
+    uav.phase, uav.time, uav._lag = Phase.RENDEZVOUS, 3.0, 1.0
+    uav._fly_to_meet(None)
+    return uav
+
+
+def test_a_ugv_nowhere_along_its_prediction_is_predicted_with_its_waypoints_dropped():
+    """It did not do with the handed waypoints what the particles did: the UAV predicts
+    the other way and searches that, instead of hovering over the meeting for good
+    (b60_fork_clutter seed 0 with walls carried on 1 m)."""
+    uav = search_back_to_the_meeting(handed=True)
+    assert uav.predictor.supposes_dropped and uav.predictor.replays == 1
+    assert uav._lag == 0.0
+    np.testing.assert_allclose(uav.body.flown_to[-1], [-0.5, 0.0])  # V_g's front, now
+    uav._lag = 1.0
+    uav._fly_to_meet(None)  # not there either: back to supposing it kept them
+    assert not uav.predictor.supposes_dropped and uav.predictor.replays == 2
+
+
+def test_without_handed_waypoints_the_uav_searches_the_same_prediction_again():
+    uav = search_back_to_the_meeting(handed=False)
+    assert uav.predictor.replays == 0 and not uav.predictor.supposes_dropped
+    assert uav._lag == 0.0
+    np.testing.assert_allclose(uav.body.flown_to[-1], [-0.5, 0.0])
+
+
+def test_by_default_the_uav_hovers_over_the_meeting_once_the_search_is_exhausted():
+    uav = search_back_to_the_meeting(handed=True, search_exhausted="hover")
+    assert uav.predictor.replays == 0 and uav._lag == 1.5
+    np.testing.assert_allclose(uav.body.flown_to[-1], [-1.5, 0.0])

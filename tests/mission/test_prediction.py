@@ -152,3 +152,37 @@ def test_a_prediction_replayed_after_every_particle_stalled_drives_round_the_new
     inside = np.stack(pred.history).reshape(-1, 2)
     cells = spec.world_to_cell(inside)
     assert not block[cells[:, 0], cells[:, 1]].any()
+
+
+def test_a_prediction_supposed_to_have_dropped_its_waypoints_heads_for_the_goal(tmp_path):
+    """Waypoints north of the straight line pull the particles north; replayed as having
+    dropped them, the particles drive at the goal as the UGV alone does; supposed to have
+    kept them, they go north again."""
+    path = tmp_path / "open.xml"
+    path.write_text(
+        '<mujoco model="open"><worldbody><geom name="floor" type="plane" size="8 4 0.1"/>'
+        '<site name="start" pos="-6 0 0"/><site name="goal" pos="6 0 0"/>'
+        "</worldbody></mujoco>"
+    )
+    scen = load_scenario(path)
+    spec = grid_spec_for(scen.info)
+    pred = ParticlePredictor(scen.info, spec, rng=np.random.default_rng(0))
+    pred.set_belief(np.zeros(spec.shape, dtype=bool), np.ones(spec.shape))
+    world = World(scen, with_uav=False)
+    waypoints = np.array([[-3.0, 2.5], [6.0, 0.0]])
+    pred.reseed(0.0, *world.ugv_state(), world.command, np.zeros(spec.shape, bool), waypoints)
+    until = 8.0
+
+    def north_at_end(dropped: bool) -> float:
+        pred.suppose_dropped(dropped)
+        pred.replay(until)
+        assert pred.times[-1] >= until - 1e-9
+        return float(np.abs(pred.trajectory()[0][:, 1]).max())
+
+    assert north_at_end(False) > 1.5 and pred.waypoints is not None
+    assert north_at_end(True) < 0.3 and pred.waypoints is None
+    # the handed waypoints are kept for a replay supposing again that the UGV kept them
+    assert north_at_end(False) > 1.5 and pred.waypoints is not None
+    pred.reseed(0.0, *world.ugv_state(), world.command, np.zeros(spec.shape, bool))
+    pred.suppose_dropped(True)
+    assert not pred.supposes_dropped  # nothing was handed: nothing to drop
