@@ -274,6 +274,7 @@ class Predictor(Protocol):
     history: list[np.ndarray]
     times: list[float]
     waypoints: np.ndarray | None
+    handed: np.ndarray | None  # the waypoints held at the last reseed
     supposes_dropped: bool
 
     def set_belief(self, occupied: np.ndarray, ct: np.ndarray) -> np.ndarray: ...
@@ -804,8 +805,7 @@ class UavAgent:
             return
         target = self._predicted_now(behind=self._lag)
         if np.linalg.norm(target - self._xy()) < SEARCH_STEP:
-            searched = self._lag > 0.0 and np.array_equal(target, self.predictor.trajectory()[0][0])
-            if searched and self.p.search_exhausted == "suppose":
+            if self.p.search_exhausted == "suppose" and self._searched_back(target):
                 self._search_elsewhere()
             else:
                 # arrived and the UGV is not in sight: it is behind its prediction (slower
@@ -814,6 +814,10 @@ class UavAgent:
                 self._lag += SEARCH_STEP
             target = self._predicted_now(behind=self._lag)
         self.body.fly(target)
+
+    def _searched_back(self, target: np.ndarray) -> bool:
+        """Whether the search point ``target`` is V_g's start, reached by searching back."""
+        return self._lag > 0.0 and np.array_equal(target, self.predictor.trajectory()[0][0])
 
     def _search_elsewhere(self) -> None:
         """Searched back along V_g to the last meeting and the UGV was nowhere on it.
@@ -827,7 +831,7 @@ class UavAgent:
         Without handed waypoints there is nothing else to suppose: V_g is searched again.
         """
         self._lag = 0.0
-        if self.predictor.waypoints is None and not self.predictor.supposes_dropped:
+        if self.predictor.handed is None:
             return
         dropped = not self.predictor.supposes_dropped
         self.predictor.suppose_dropped(dropped)

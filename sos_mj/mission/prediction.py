@@ -95,7 +95,6 @@ class ParticlePredictor:
             waypoints,
             ugv_known,
         )
-        self.handed = None if waypoints is None else np.asarray(waypoints, dtype=float)
         self.supposes_dropped = False
         self._start(*self._seed)
 
@@ -123,6 +122,11 @@ class ParticlePredictor:
         self._start(*seed)
         while self.times[-1] < until - 1e-9:
             self.step()
+
+    @property
+    def handed(self) -> np.ndarray | None:
+        """The waypoints the UGV held at the last reseed (k, 2) m, or None."""
+        return self._seed[5]
 
     def suppose_dropped(self, dropped: bool) -> None:
         """From the next replay until the next reseed: predict the UGV as having dropped

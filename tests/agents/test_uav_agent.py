@@ -19,7 +19,7 @@ SPEC = GridSpec(origin=(-2.0, -1.0), res=0.1, shape=(20, 40))
 class Particles:
     """Four particles standing still at the start; counts the replays asked of it."""
 
-    waypoints = None
+    waypoints = handed = None
     supposes_dropped = False
 
     def __init__(self):
