@@ -196,6 +196,10 @@ def test_a_uav_setting_must_name_its_parameter_and_value(setting, capsys, tmp_pa
     ("argv", "message"),
     [
         (["--uav-param", "unknown_wall=sideways"], "unknown_wall must be one of continues, floor"),
+        (
+            ["--uav-param", "particle_waypoints=end"],
+            "particle_waypoints must be one of near, route_end",
+        ),
         (["--ablate", "--uav-param", "replay=false"], "drop --uav-param"),
     ],
 )

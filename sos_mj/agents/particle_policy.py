@@ -81,6 +81,7 @@ class ParticlePolicy:
         waypoints: np.ndarray | None = None,
         params: UgvParams = UgvParams(),
         known: np.ndarray | None = None,
+        pass_at_route_end: bool = False,
     ):
         """known_obstacles: (ny, nx) bool, the UGV's occupied cells at seeding.
 
@@ -88,8 +89,11 @@ class ParticlePolicy:
         None in the *Final Goal* state. known: (ny, nx) bool, the UGV's observed
         cells at seeding; read only with frontier navigation, where None means
         only its obstacle cells are known until the particles' beams sweep more.
+        pass_at_route_end: a particle also passes a waypoint when it stands where its
+        route to it ends (:meth:`_at_route_end`), not only within ``waypoint_tolerance``.
         """
         self.spec, self.params = spec, params
+        self.pass_at_route_end = pass_at_route_end
         self.obstacles = np.asarray(known_obstacles, dtype=bool).copy()
         self.frontier = params.navigation == "frontier"
         self.known = self.obstacles.copy()
@@ -277,13 +281,35 @@ class ParticlePolicy:
         last = len(self.waypoints) - 1
         for _ in range(len(self.waypoints)):
             at = self.waypoints[np.minimum(self._next, last)]
-            passed = (np.linalg.norm(xy - at, axis=1) < self.params.waypoint_tolerance) & (
-                self._next < last
-            )
+            near = np.linalg.norm(xy - at, axis=1) < self.params.waypoint_tolerance
+            if self.pass_at_route_end:
+                near |= self._at_route_end(xy)
+            passed = near & (self._next < last)
             if not passed.any():
                 break
             self._next = self._next + passed
         return np.where((self._next >= last) | self._dropped, -1, self._next)
+
+    def _at_route_end(self, xy: np.ndarray) -> np.ndarray:
+        """Per particle (n,): whether it stands in the cell its route to its next waypoint
+        ends in, a waypoint in an obstacle's inflation snapped to the nearest passable cell.
+
+        The UGV's route ends at the waypoint itself and the UGV creeps along its last leg
+        into the inflation until it passes within ``waypoint_tolerance``; a particle's
+        descent ends in the snapped cell, up to the inflation short of it, and the belief
+        world's cells make a wall up to a cell thicker than it is. Without this every
+        particle stood there for good while the UGV drove on (``b60_maze`` seed 0 with
+        walls carried on 1 m: a waypoint on wall A's face, the particles 0.31 m from it
+        from 50 s, the UGV past it and 4 m on at 62 s). A waypoint on a passable cell is
+        passed by the tolerance first: the cell's half diagonal is shorter.
+        """
+        cells = self.spec.world_to_cell(xy)
+        at_end = np.zeros(len(xy), dtype=bool)
+        for j in np.unique(self._next[self._next < len(self.waypoints) - 1]):
+            mine = self._next == j
+            target = np.array(self._target_cell(self.waypoints[j]))
+            at_end[mine] = (cells[mine] == target).all(axis=1)
+        return at_end
 
     def _field(self, key: int) -> np.ndarray:
         """The cost-to-go field (ny, nx) to target ``key``'s cell.

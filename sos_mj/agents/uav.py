@@ -194,6 +194,12 @@ class UavParams:
     # waypoints (or kept them, if that was the supposition searched) and search along that
     # ("suppose"); opt-in until measured everywhere (README, the method's item 5)
     search_exhausted: str = "hover"
+    # how the particles pass a waypoint inside an obstacle's inflation, which the UGV's
+    # route ends at and the UGV creeps into: within the UGV's waypoint_tolerance ("near"),
+    # which their descent, ending in the nearest passable cell, may never bring them;
+    # or also on reaching that cell ("route_end", ParticlePolicy._at_route_end); opt-in
+    # until measured everywhere (README, the method's item 1)
+    particle_waypoints: str = "near"
 
     def __post_init__(self) -> None:
         _choose("camera_backend", self.camera_backend, BACKENDS)
@@ -210,6 +216,7 @@ class UavParams:
         _choose("unknown_terrain", self.unknown_terrain, ("nearby", "floor"))
         _choose("unknown_wall", self.unknown_wall, ("continues", "floor"))
         _choose("search_exhausted", self.search_exhausted, ("hover", "suppose"))
+        _choose("particle_waypoints", self.particle_waypoints, ("near", "route_end"))
         # a value set by name (--uav-param) must fail here, in one line, not mid-mission
         _numbers(self, lambda v: v > 0, "positive", "speed", "delta_c", "horizon", "replay_every")
         _numbers(self, lambda v: v >= 1, "at least 1", "periods_per_cycle", "compare_every")

@@ -46,8 +46,11 @@ class ParticlePredictor:
         params: PredictionParams = PredictionParams(),
         ugv_params: UgvParams = UgvParams(),
         rng: np.random.Generator | None = None,
+        pass_at_route_end: bool = False,
     ):
+        """pass_at_route_end: :class:`ParticlePolicy`'s, how particles pass waypoints."""
         self.spec, self.params, self.ugv_params = spec, params, ugv_params
+        self.pass_at_route_end = pass_at_route_end
         rng = rng if rng is not None else np.random.default_rng(0)
         self.engine = ParticleEngine(info, spec, params.particles, rng)
         self._belief = np.zeros(spec.shape, dtype=bool)
@@ -102,7 +105,13 @@ class ParticlePredictor:
         self.waypoints = None if waypoints is None else np.asarray(waypoints, dtype=float)
         self.engine.reseed(qpos, qvel, command)
         self.policy = ParticlePolicy(
-            self.spec, ugv_obstacles, self.goal, waypoints, self.ugv_params, ugv_known
+            self.spec,
+            ugv_obstacles,
+            self.goal,
+            waypoints,
+            self.ugv_params,
+            ugv_known,
+            pass_at_route_end=self.pass_at_route_end,
         )
         self.t0 = time
         self.times = [time]

@@ -86,6 +86,7 @@ class Proposed:
             p.prediction,
             brief.ugv,
             np.random.default_rng(ctx.rng.integers(2**32)),
+            pass_at_route_end=p.uav.particle_waypoints == "route_end",
         )
         self.refiner = MppiRefiner(
             brief.arena,

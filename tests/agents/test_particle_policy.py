@@ -294,3 +294,22 @@ def test_a_frontier_field_swept_part_way_descends_as_the_whole_field_after_the_m
                 break
         np.testing.assert_array_equal(paths, descent_paths(whole, now, spec, xy, 30, toward, edges))
     assert np.isfinite(field.values).sum() < np.isfinite(whole).sum()  # it did stop short
+
+
+def test_a_waypoint_in_the_inflation_is_passed_in_the_cell_the_route_to_it_ends_in():
+    """The route to a waypoint on a wall ends in the nearest passable cell, farther from the
+    waypoint than waypoint_tolerance: only with pass_at_route_end does a particle standing
+    there pass it. Elsewhere as far from it, it does not."""
+    wall = np.zeros(SPEC.shape, bool)
+    wall[30:60, 50] = True  # a wall along y at x = 0.05 m, y from -2 to 1 m
+    waypoints = np.array([[0.05, 0.0], [2.0, 2.0], GOAL])  # the first on the wall
+    for pass_at_route_end in (False, True):
+        policy = ParticlePolicy(
+            SPEC, wall, GOAL, waypoints, CROSSING_ONLY, pass_at_route_end=pass_at_route_end
+        )
+        end = SPEC.cell_to_world(np.array(policy._target_cell(waypoints[0])))
+        assert np.linalg.norm(end - waypoints[0]) > CROSSING_ONLY.waypoint_tolerance
+        away = waypoints[0] + (end - waypoints[0]) * np.array([1.0, -1.0])  # mirrored in y
+        xy = np.array([end, away, [-3.0, 0.0]])
+        expected = [1 if pass_at_route_end else 0, 0, 0]
+        assert policy._targets(xy).tolist() == expected

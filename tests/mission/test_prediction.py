@@ -186,3 +186,42 @@ def test_a_prediction_supposed_to_have_dropped_its_waypoints_heads_for_the_goal(
     pred.reseed(0.0, *world.ugv_state(), world.command, np.zeros(spec.shape, bool))
     pred.suppose_dropped(True)
     assert not pred.supposes_dropped  # nothing was handed: nothing to drop
+
+
+def test_particles_pass_a_waypoint_on_a_wall_face_only_at_their_route_end(tmp_path):
+    """A waypoint on a wall's face lies inside the planning inflation: the particles'
+    descent ends in the nearest passable cell, farther from it than the UGV's
+    waypoint_tolerance. Passing it there, they drive on round the wall's end to the
+    next waypoint; passing only within the tolerance, they stand at the wall for good."""
+    path = tmp_path / "wall.xml"
+    path.write_text(
+        '<mujoco model="wall"><worldbody><geom name="floor" type="plane" size="8 4 0.1"/>'
+        '<geom name="obstacle_wall" type="box" pos="0 -1.75 0.3" size="0.15 2.25 0.3"/>'
+        '<site name="start" pos="-3 -3 0"/><site name="goal" pos="6 0 0"/>'
+        "</worldbody></mujoco>"
+    )
+    scen = load_scenario(path)
+    spec = grid_spec_for(scen.info)
+    truth = rasterise(scen.info, spec)
+    # north along the wall's west side, to a waypoint on its face (as on b60_maze's wall A)
+    waypoints = np.array([[-0.5, -2.5], [-0.15, -0.5], [2.0, 2.0], [6.0, 0.0]])
+    # the UGV's map: its LiDAR's hits on the west face fall in the cells west of those
+    # the wall's body covers (b60_maze's wall A is mapped so)
+    face = np.column_stack([np.full(46, -0.15), np.linspace(-4.0, 0.5, 46)])
+    mapped_by_lidar = truth.occupancy == 1
+    mapped_by_lidar[tuple(spec.world_to_cell(face).T)] = True
+
+    def east_after(seconds: float, pass_at_route_end: bool) -> np.ndarray:
+        pred = ParticlePredictor(
+            scen.info, spec, rng=np.random.default_rng(0), pass_at_route_end=pass_at_route_end
+        )
+        pred.set_belief(truth.occupancy == 1, truth.ct)
+        world = World(scen, with_uav=False)
+        obstacles = mapped_by_lidar.copy()
+        pred.reseed(0.0, *world.ugv_state(), world.command, obstacles, waypoints)
+        while pred.times[-1] < seconds - 1e-9:
+            pred.step()
+        return pred.history[-1][:, 0]
+
+    assert (east_after(25.0, pass_at_route_end=False) < -0.15).all()  # all west of the wall
+    assert (east_after(25.0, pass_at_route_end=True) > 0.15).all()  # all past it

@@ -251,3 +251,12 @@ def test_with_a_lost_uav_the_ugv_reaches_wherever_ugv_alone_does(path, fail_at):
         pytest.skip("UGV Alone does not reach the goal here")
     result = runner.run(scen, Proposed(), 0, runner.MissionConfig(uav_fail_at=fail_at))
     assert result.outcome == "reached", result.summary()
+
+
+@pytest.mark.parametrize("choice, passes", [("near", False), ("route_end", True)])
+def test_the_uav_param_particle_waypoints_reaches_the_particle_policy(choice, passes):
+    strategy = Proposed(ProposedParams(uav=UavParams(particle_waypoints=choice)))
+    config = runner.MissionConfig(timeout_s=1.0)
+    runner.run(load_scenario(paths.SCENARIOS / "fork.xml"), strategy, 0, config)
+    assert strategy.predictor.pass_at_route_end is passes
+    assert strategy.predictor.policy.pass_at_route_end is passes
