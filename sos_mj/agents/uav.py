@@ -198,7 +198,7 @@ class UavParams:
     # route ends at and the UGV creeps into: within the UGV's waypoint_tolerance ("near"),
     # which their descent, ending in the nearest passable cell, may never bring them;
     # or also on reaching that cell ("route_end", ParticlePolicy._at_route_end); opt-in
-    # until measured everywhere (README, the method's item 1)
+    # until measured everywhere (README, the method's item 2)
     particle_waypoints: str = "near"
 
     def __post_init__(self) -> None:
