@@ -184,8 +184,9 @@ class UavParams:
     # at least unknown_wall_cost (OccupancyMap.wall_continuations); opt-in: at 4 m its gain
     # on b60_maze's ten seeds stays within their spread and it costs b30_dead_end some 20 s;
     # at 0.5 m it mends b30_dead_end's slow seed but leaves b60_maze and the mean gap
-    # closure as they are; 1 m with search_exhausted "suppose" is the candidate default
-    # (README, the method's item 3)
+    # closure as they are; 1 m with search_exhausted "suppose" and particle_waypoints
+    # "route_end" is the candidate default, which fails eq. 2 by seed on env12, env13 and
+    # fork (README, the method's item 3)
     unknown_wall: str = "floor"
     unknown_wall_reach: float = 4.0  # m
     unknown_wall_cost: float = 10.0  # m of floor per m

@@ -16,6 +16,7 @@ reported known cells and every beam also marks the cells it sweeps.
 from __future__ import annotations
 
 import dataclasses
+from typing import NamedTuple
 
 import numpy as np
 
@@ -34,6 +35,18 @@ class PredictionParams:
     # the particles' LiDAR: the UGV's range; 90 beams suffice to see walls at 2 m
     # (7 cm between beams there) and cost a quarter of 360
     lidar: LidarParams = LidarParams(beams=90)
+
+
+class _Seed(NamedTuple):
+    """What a reseed starts the particles from; a replay starts from it again."""
+
+    time: float
+    qpos: np.ndarray
+    qvel: np.ndarray
+    command: np.ndarray
+    ugv_obstacles: np.ndarray
+    waypoints: np.ndarray | None
+    ugv_known: np.ndarray | None
 
 
 class ParticlePredictor:
@@ -89,14 +102,8 @@ class ParticlePredictor:
         frontier-navigating UGV plan over; without it they know only its obstacles and
         what their own first scan sweeps.
         """
-        self._seed = (
-            time,
-            qpos.copy(),
-            qvel.copy(),
-            np.array(command),
-            ugv_obstacles,
-            waypoints,
-            ugv_known,
+        self._seed = _Seed(
+            time, qpos.copy(), qvel.copy(), np.array(command), ugv_obstacles, waypoints, ugv_known
         )
         self.supposes_dropped = False
         self._start(*self._seed)
@@ -127,7 +134,7 @@ class ParticlePredictor:
         """
         seed = self._seed
         if self.supposes_dropped:
-            seed = (*seed[:5], None, seed[6])
+            seed = seed._replace(waypoints=None)
         self._start(*seed)
         while self.times[-1] < until - 1e-9:
             self.step()
@@ -135,7 +142,7 @@ class ParticlePredictor:
     @property
     def handed(self) -> np.ndarray | None:
         """The waypoints the UGV held at the last reseed (k, 2) m, or None."""
-        return self._seed[5]
+        return self._seed.waypoints
 
     def suppose_dropped(self, dropped: bool) -> None:
         """From the next replay until the next reseed: predict the UGV as having dropped
