@@ -190,6 +190,12 @@ class UavParams:
     unknown_wall: str = "floor"
     unknown_wall_reach: float = 4.0  # m
     unknown_wall_cost: float = 10.0  # m of floor per m
+    # which routes carry the walls on: every route the UAV plans ("all"), or only the routes
+    # it checks and hands over, while Δ_X and a fork's weighing price the unknown as floor
+    # ("handover"). With "all", env13 seed 2 met the UGV at a harmless fork (Δ_X 0.6 s
+    # without the walls) on a route that cost it 9 s; sparing only the fork's weighing
+    # left fork seed 1 and env12 seed 9 as slow as before (README, the method's item 3)
+    unknown_wall_scope: str = "all"
     # the UAV has searched V_g back to the last meeting and not seen the UGV: hover there
     # ("hover"), or predict again from the meeting as if the UGV had dropped the handed
     # waypoints (or kept them, if that was the supposition searched) and search along that
@@ -216,6 +222,7 @@ class UavParams:
         _choose("water_on_route", self.water_on_route, ("meet", "particles"))
         _choose("unknown_terrain", self.unknown_terrain, ("nearby", "floor"))
         _choose("unknown_wall", self.unknown_wall, ("continues", "floor"))
+        _choose("unknown_wall_scope", self.unknown_wall_scope, ("all", "handover"))
         _choose("search_exhausted", self.search_exhausted, ("hover", "suppose"))
         _choose("particle_waypoints", self.particle_waypoints, ("near", "route_end"))
         # a value set by name (--uav-param) must fail here, in one line, not mid-mission
@@ -359,22 +366,26 @@ class UavMap:
         if len(view.points):
             self.map.integrate_classes(view.points, view.classes, view.ct)
 
-    def cost(self, unknown_cost: float = 1.0) -> np.ndarray:
+    def cost(self, unknown_cost: float = 1.0, walls: bool = True) -> np.ndarray:
+        """Cost per m of each cell; ``walls``: carry mapped walls on into the unknown
+        (when :attr:`UavParams.unknown_wall` asks for it)."""
         cost = self.map.cost_map(
             inflate=self.inflate,
             unknown_cost=unknown_cost,
             water_inflate=self.inflate,
             terrain_reach=self.terrain_reach,
             unknown_terrain_reach=self.unknown_terrain_reach,
-            unknown_wall=self.unknown_wall,
+            unknown_wall=self.unknown_wall if walls else None,
             beyond=self._beyond,
         )
         cost[self._off_arena] = np.inf
         return cost
 
-    def route(self, start, goal, unknown_cost: float = 1.0) -> tuple[np.ndarray, float] | None:
+    def route(
+        self, start, goal, unknown_cost: float = 1.0, walls: bool = True
+    ) -> tuple[np.ndarray, float] | None:
         """Smoothed route (k, 2) from ``start`` to ``goal`` and its cost (m of floor)."""
-        cost = self.cost(unknown_cost)
+        cost = self.cost(unknown_cost, walls)
         path = astar.plan(cost, self.spec, np.asarray(start), np.asarray(goal), snap_radius=0.6)
         if path is None:
             return None
@@ -419,6 +430,8 @@ class UavAgent:
         self.predictor, self.refiner = predictor, refiner
         self._send, self._log, self.series = send, log, series
         self.world_map = UavMap(brief, params)
+        # whether Δ_X and a fork's weighing see the walls carried on (unknown_wall_scope)
+        self._walls_judged = params.unknown_wall_scope == "all"
         self.spec, self.goal = brief.spec, brief.goal
         self.phase = Phase.FOLLOW
         self.fork = Fork.NONE
@@ -636,7 +649,9 @@ class UavAgent:
         if self.cycle_index % p.compare_every:
             return
         r = self.rendezvous
-        best, onward = m.route(r.point, self.goal), m.route(traj_xy[-1], self.goal)
+        walls = self._walls_judged
+        best = m.route(r.point, self.goal, walls=walls)
+        onward = m.route(traj_xy[-1], self.goal, walls=walls)
         if best is None or onward is None:
             return
         self.optimal = best[0]
@@ -689,7 +704,8 @@ class UavAgent:
         cruise = self.brief.ugv.cruise_speed
         if self.p.delta_x_to == "goal":
             return delta_x(predicted + onward, optimal, cruise)
-        to_front = self.world_map.route(start, front)  # eq. 13: X* ends at x̂_g(N_k)
+        # eq. 13: X* ends at x̂_g(N_k)
+        to_front = self.world_map.route(start, front, walls=self._walls_judged)
         return None if to_front is None else delta_x(predicted, to_front[1], cruise)
 
     def _weigh_fork(self, traj_t, labels, best) -> None:
@@ -716,7 +732,7 @@ class UavAgent:
         for label in np.unique(labels):
             mine = labels == label
             branch = history[:, mine].mean(axis=1)
-            on = self.world_map.route(branch[-1], self.goal)
+            on = self.world_map.route(branch[-1], self.goal, walls=self._walls_judged)
             leg = polyline_cost(np.vstack([r.point, branch]), self.map.ct, self.spec)
             expected += mine.mean() * (leg + (np.inf if on is None else on[1]))
         gain = delta_x(expected, best[1], self.brief.ugv.cruise_speed)

@@ -45,12 +45,11 @@ def brief() -> MissionBrief:
     return MissionBrief(info, SPEC, UgvParams(), 10.0, 0.2, 1.0)
 
 
-def agent() -> UavAgent:
+def agent(params: UavParams | None = None) -> UavAgent:
     report = StateReport("ugv", 0.0, np.zeros(11), np.zeros(10), np.zeros(2), np.zeros((0, 2)),
                          np.zeros(SPEC.shape, dtype=bool))  # fmt: skip
-    return UavAgent(
-        brief(), UavParams(), None, Particles(), None, None, lambda *a: None, {}, report
-    )
+    params = params or UavParams()
+    return UavAgent(brief(), params, None, Particles(), None, None, lambda *a: None, {}, report)
 
 
 def test_a_replay_forgets_the_hazard_and_the_fork_of_the_prediction_it_replaced():
@@ -299,17 +298,26 @@ def test_a_ugv_seen_where_it_is_predicted_is_met_there():
     assert uav._lag == 0.0
 
 
-def route_past_a_wall_end(unknown_wall: str) -> tuple[np.ndarray, float]:
-    """The UAV's route from south of a wall to north of it, with the wall mapped along
-    y = 0 from x = -1.5 up to x = 0, where the mapped ground (x < 0) ends."""
-    uav_map = UavMap(brief(), UavParams(unknown_wall=unknown_wall, unknown_wall_reach=1.0))
+SOUTH_OF_THE_WALL, NORTH_OF_THE_WALL = (-1.0, -0.6), (-1.0, 0.6)
+
+
+def map_a_wall_into_the_unknown(uav_map: UavMap) -> None:
+    """A wall mapped along y = 0 from x = -1.5 up to x = 0, where the mapped ground (x < 0)
+    ends."""
     cells = np.argwhere(np.ones(SPEC.shape, bool))
     xy = SPEC.cell_to_world(cells)
     seen = xy[:, 0] < 0.0
     wall = seen & (np.abs(xy[:, 1] - 0.05) < 0.01) & (xy[:, 0] > -1.5)
     uav_map.map.integrate_classes(cells[seen & ~wall], [Terrain.FREE] * (seen & ~wall).sum())
     uav_map.map.integrate_classes(cells[wall], [Terrain.OBSTACLE] * wall.sum())
-    route = uav_map.route((-1.0, -0.6), (-1.0, 0.6))
+
+
+def route_past_a_wall_end(unknown_wall: str) -> tuple[np.ndarray, float]:
+    """The UAV's route from south of the wall of :func:`map_a_wall_into_the_unknown` to
+    north of it."""
+    uav_map = UavMap(brief(), UavParams(unknown_wall=unknown_wall, unknown_wall_reach=1.0))
+    map_a_wall_into_the_unknown(uav_map)
+    route = uav_map.route(SOUTH_OF_THE_WALL, NORTH_OF_THE_WALL)
     assert route is not None
     return route
 
@@ -327,6 +335,24 @@ def test_a_wall_mapped_into_the_unknown_is_planned_round_as_if_it_went_on():
 
     assert 0.0 < crossing(floor) < 1.0 <= crossing(on)
     assert on_cost > floor_cost
+
+
+@pytest.mark.parametrize("scope", ["all", "handover"])
+def test_the_walls_carried_on_price_the_triggers_only_with_scope_all(scope):
+    """Δ_X (to the front, eq. 13) of a prediction that costs 4 m from south of the wall to
+    north of it: X* round the wall's end is priced with the walls carried on ("all") or
+    through the unknown as floor ("handover"); the route handed over keeps them either way."""
+    params = UavParams(
+        unknown_wall="continues", unknown_wall_reach=1.0, delta_x_to="front",
+        unknown_wall_scope=scope,
+    )  # fmt: skip
+    uav = agent(params)
+    map_a_wall_into_the_unknown(uav.world_map)
+    dx = uav._delta_x(4.0, 0.0, 0.0, SOUTH_OF_THE_WALL, NORTH_OF_THE_WALL)
+    judged = route_past_a_wall_end("continues" if scope == "all" else "floor")[1]
+    assert dx == pytest.approx((4.0 - judged) / UgvParams().cruise_speed)
+    handed = uav.world_map.route(SOUTH_OF_THE_WALL, NORTH_OF_THE_WALL)
+    np.testing.assert_array_equal(handed[0], route_past_a_wall_end("continues")[0])
 
 
 def water_cell_at(y: float) -> tuple[int, int]:
