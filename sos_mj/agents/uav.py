@@ -194,7 +194,9 @@ class UavParams:
     # it checks and hands over, while Δ_X and a fork's weighing price the unknown as floor
     # ("handover"). With "all", env13 seed 2 met the UGV at a harmless fork (Δ_X 0.6 s
     # without the walls) on a route that cost it 9 s; sparing only the fork's weighing
-    # left fork seed 1 and env12 seed 9 as slow as before (README, the method's item 3)
+    # left fork seed 1 and env12 seed 9 as slow as before. "handover" holds eq. 2 by seed
+    # on the suite but not on fork seed 2, and lowers the benchmark's mean gap closure
+    # from 0.64 to 0.59 (README, Benchmarks, "A candidate default")
     unknown_wall_scope: str = "all"
     # the UAV has searched V_g back to the last meeting and not seen the UGV: hover there
     # ("hover"), or predict again from the meeting as if the UGV had dropped the handed
