@@ -132,6 +132,71 @@ def beams_facing(
     reaches a target's disc within ``max_range`` lies inside the disc's angular
     extent as seen from the sensor, so casting only these pairs finds every hit
     on a target. Returns sensor indices (k,) and beam indices (k,), sorted.
+
+    Compiled: one pass over the (sensor, target) pairs marks each sensor's beams, where
+    :func:`beams_facing_reference` gathers the pairs from a k-d tree into arrays and
+    sorts their beams. The particles all stand within a metre of each other, so the
+    tree prunes few pairs; the pass costs a fraction of building and querying it.
+    """
+    origins = np.asarray(origins, dtype=float)
+    n, b = np.shape(beam_angles)
+    if len(targets) == 0 or n == 0:
+        return np.zeros(0, dtype=int), np.zeros(0, dtype=int)
+    marked = _mark_facing(
+        np.ascontiguousarray(origins),
+        np.ascontiguousarray(np.asarray(beam_angles, dtype=float)[:, 0]),
+        b,
+        np.ascontiguousarray(np.asarray(targets, dtype=float)),
+        float(target_radius),
+        float(max_range),
+    )
+    key = np.flatnonzero(marked)
+    return key // b, key % b
+
+
+@numba.njit(cache=True)
+def _mark_facing(origins, first_angle, b, targets, radius, max_range):  # pragma: no cover
+    n, m = origins.shape[0], targets.shape[0]
+    marked = np.zeros(n * b, dtype=np.bool_)
+    reach = max_range + radius
+    outer = reach * reach * (1.0 + 1e-9)
+    spacing = 2.0 * np.pi / b
+    for i in range(n):
+        for t in range(m):
+            dx, dy = targets[t, 0] - origins[i, 0], targets[t, 1] - origins[i, 1]
+            if dx * dx + dy * dy > outer:  # clearly out of reach: skip the hypot
+                continue
+            dist = np.hypot(dx, dy)
+            if dist > reach:
+                continue
+            # half the disc's angular extent, plus a beam spacing against rounding
+            if dist <= radius:
+                half = np.pi
+            else:
+                half = np.arcsin(min(max(radius / max(dist, 1e-12), 0.0), 1.0)) + 1e-9
+            rel = (np.arctan2(dy, dx) - first_angle[i]) / spacing
+            lo = int(np.ceil(rel - half / spacing))
+            hi = min(int(np.floor(rel + half / spacing)), lo + b - 1)
+            for j in range(lo, hi + 1):
+                marked[i * b + j % b] = True
+    return marked
+
+
+def beams_facing_reference(
+    origins: np.ndarray,
+    beam_angles: np.ndarray,
+    targets: np.ndarray,
+    target_radius: float,
+    max_range: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`beams_facing` with a k-d tree and numpy (the reference).
+
+    origins: (n, 2) m; beam_angles: (n, b) world-frame angles of b evenly spaced
+    beams (beam j at ``beam_angles[:, 0] + 2πj/b``), rad; targets: (m, 2) m,
+    e.g. cell centres with ``target_radius`` their circumradius. A beam that
+    reaches a target's disc within ``max_range`` lies inside the disc's angular
+    extent as seen from the sensor, so casting only these pairs finds every hit
+    on a target. Returns sensor indices (k,) and beam indices (k,), sorted.
     """
     origins = np.asarray(origins, dtype=float)
     n, b = np.shape(beam_angles)

@@ -68,6 +68,25 @@ def test_a_sensor_inside_a_target_disc_casts_every_beam():
     assert beam.tolist() == list(range(8)) and set(sensor.tolist()) == {0}
 
 
+def test_compiled_beams_facing_picks_the_reference_pairs_exactly():
+    """The compiled pass over (sensor, target) pairs against the k-d tree reference, with
+    sensors inside target discs, targets beyond reach, and none at all."""
+    from sos_mj.mapping.raycast import beams_facing_reference
+
+    rng = np.random.default_rng(5)
+    for trial in range(30):
+        n, b = int(rng.integers(1, 40)), int(rng.choice([8, 90, 360]))
+        origins = rng.uniform(-3.0, 3.0, (n, 2))
+        angles = rng.uniform(-4.0, 4.0, (n, 1)) + 2 * np.pi * np.arange(b) / b
+        targets = rng.uniform(-5.0, 5.0, (int(rng.integers(0, 300)), 2))
+        if trial % 3 == 0 and len(targets):
+            targets[: min(len(targets), n)] = origins[: len(targets)] + 0.01  # inside a disc
+        args = (origins, angles, targets, 0.07, 2.0 + 0.1 * trial % 1.0)
+        fast, slow = beams_facing(*args), beams_facing_reference(*args)
+        for f, s in zip(fast, slow, strict=True):
+            np.testing.assert_array_equal(f, s)
+
+
 def test_compiled_first_hits_are_the_reference_points_exactly():
     """The early-stopping march returns the reference's points, in its order."""
     from sos_mj.mapping.raycast import first_hits_reference
