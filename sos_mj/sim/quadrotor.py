@@ -68,7 +68,54 @@ def control(
     pos, vel: world position (3,) m and velocity (3,) m/s; quat: body orientation
     [w, x, y, z]; gyro: body angular velocity (3,) rad/s. Scalar arithmetic on
     purpose: it runs every physics step, where numpy's per-call cost dominates.
+    :func:`control_reference` written out in scalars, operation for operation (tested
+    equal, bit for bit): the world calls it 500 times per simulated second, where the
+    helpers' calls and tuples cost more than MuJoCo's step of the whole world.
     """
+    vx, vy, vz = desired_velocity(pos, setpoint, gains)
+    ax, ay = gains.kv_xy * (vx - vel[0]), gains.kv_xy * (vy - vel[1])
+    a_norm = math.hypot(ax, ay)
+    if a_norm > gains.a_max:
+        ax, ay = ax * gains.a_max / a_norm, ay * gains.a_max / a_norm
+    az = gains.kv_z * (vz - vel[2])
+    fx, fy, fz = MASS * ax, MASS * ay, MASS * (az + GRAVITY)
+    # R from the quaternion (rows r0., r1., r2.), as _quat_to_mat
+    w, x, y, z = float(quat[0]), float(quat[1]), float(quat[2]), float(quat[3])
+    r00, r01, r02 = 1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)
+    r10, r11, r12 = 2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)
+    r20, r21, r22 = 2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)
+    thrust = min(max(fx * r02 + fy * r12 + fz * r22, 0.0), THRUST_MAX)
+    # R_d's columns: the body axes b_x, b_y, b_z wanted, as _desired_rotation
+    fn = max(math.sqrt(fx * fx + fy * fy + fz * fz), 1e-9)
+    zx, zy, zz = fx / fn, fy / fn, fz / fn
+    cx, cy = math.cos(setpoint.yaw), math.sin(setpoint.yaw)
+    yx, yy, yz = zy * 0.0 - zz * cy, zz * cx - zx * 0.0, zx * cy - zy * cx
+    yn = math.sqrt(yx * yx + yy * yy + yz * yz)
+    yx, yy, yz = yx / yn, yy / yn, yz / yn
+    xx, xy, xz = yy * zz - yz * zy, yz * zx - yx * zz, yx * zy - yy * zx
+    # the off-diagonal entries m_ij of R_dᵀR, as _attitude_error
+    m21 = 0.0 + zx * r01 + zy * r11 + zz * r21
+    m12 = 0.0 + yx * r02 + yy * r12 + yz * r22
+    m02 = 0.0 + xx * r02 + xy * r12 + xz * r22
+    m20 = 0.0 + zx * r00 + zy * r10 + zz * r20
+    m10 = 0.0 + yx * r00 + yy * r10 + yz * r20
+    m01 = 0.0 + xx * r01 + xy * r11 + xz * r21
+    e0, e1, e2 = 0.5 * (m21 - m12), 0.5 * (m02 - m20), 0.5 * (m10 - m01)
+    g0, g1, g2 = gyro[0], gyro[1], gyro[2]
+    j0, j1, j2 = INERTIA[0] * g0, INERTIA[1] * g1, INERTIA[2] * g2
+    k_att, k_rate = gains.k_att, gains.k_rate
+    return [
+        thrust,
+        _clip(-k_att * e0 - k_rate * g0 + (g1 * j2 - g2 * j1), MOMENT_MAX[0]),
+        _clip(-k_att * e1 - k_rate * g1 + (g2 * j0 - g0 * j2), MOMENT_MAX[1]),
+        _clip(-k_att * e2 - k_rate * g2 + (g0 * j1 - g1 * j0), MOMENT_MAX[2]),
+    ]
+
+
+def control_reference(
+    pos, vel, quat, gyro, setpoint: Setpoint, gains: FlightGains = FlightGains()
+) -> list[float]:
+    """:func:`control` written out in vectors and small helpers (the reference)."""
     vx, vy, vz = desired_velocity(pos, setpoint, gains)
     ax, ay = gains.kv_xy * (vx - vel[0]), gains.kv_xy * (vy - vel[1])
     a_norm = math.hypot(ax, ay)

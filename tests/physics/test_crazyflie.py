@@ -64,3 +64,26 @@ def test_3_m_step_reached_within_3_s_with_under_10_percent_overshoot(quad):
     assert settled[-1] and np.all(settled[log[:, 0] >= first])  # stays once there
     assert first <= 3.0
     assert overshoot < 0.10
+
+
+def test_the_scalar_controller_is_the_reference_bit_for_bit():
+    """Written out for speed, the controller still computes every control exactly as the
+    vector form does: same operations, same order, same floats (same seed, same flight)."""
+    rng = np.random.default_rng(4)
+    for k in range(2000):
+        quat = rng.normal(size=4)
+        quat /= np.linalg.norm(quat)
+        pos, vel, gyro = (
+            rng.normal(0.0, [3.0, 3.0, 1.0]),
+            rng.normal(0.0, 2.0, 3),
+            rng.normal(size=3),
+        )
+        kind = k % 3
+        setpoint = Setpoint(
+            z=float(rng.uniform(0.0, 2.0)),
+            xy=tuple(rng.normal(0.0, 5.0, 2)) if kind == 0 else None,
+            vxy=tuple(rng.normal(0.0, 2.0, 2)) if kind == 1 else None,
+            yaw=float(rng.uniform(-np.pi, np.pi)),
+        )
+        args = (pos.tolist(), vel.tolist(), quat.tolist(), gyro.tolist(), setpoint)
+        assert quadrotor.control(*args) == quadrotor.control_reference(*args)
