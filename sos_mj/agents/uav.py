@@ -308,6 +308,8 @@ class Predictor(Protocol):
 
     def step(self) -> np.ndarray: ...
 
+    def stacked_history(self) -> np.ndarray: ...
+
     def poses(self) -> np.ndarray: ...
 
     @property
@@ -583,7 +585,7 @@ class UavAgent:
         if self.p.predicted_path == "mean" or n_clusters(labels) == 1:
             return traj_xy, traj_t
         branch = labels == largest_cluster(labels)
-        return np.stack(self.predictor.history)[:, branch].mean(axis=1), traj_t
+        return self.predictor.stacked_history()[:, branch].mean(axis=1), traj_t
 
     def _extend(self) -> None:
         """Advance the particles until their front is R_a from the UAV (or the goal).

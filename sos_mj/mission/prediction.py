@@ -74,6 +74,8 @@ class ParticlePredictor:
         self.times: list[float] = []
         self.history: list[np.ndarray] = []  # positions (n, 2) per period
         self._means: list[np.ndarray] = []  # their means (2,), V_g
+        self._stacked: np.ndarray | None = None  # history's first _filled periods, stacked
+        self._filled = 0
 
     def set_belief(self, occupied: np.ndarray, ct: np.ndarray) -> np.ndarray:
         """The UAV's mapped obstacles (ny, nx) and terrain C_t (ny, nx).
@@ -124,6 +126,7 @@ class ParticlePredictor:
         self.times = [time]
         self.history = [self.engine.positions()]
         self._means = [self.history[0].mean(axis=0)]
+        self._filled = 0
         self._sense()
 
     def replay(self, until: float) -> None:
@@ -226,6 +229,27 @@ class ParticlePredictor:
         if len(hits):
             self.policy.sense(hits, self.engine.positions())
         self.policy.see(seen)
+
+    def stacked_history(self) -> np.ndarray:
+        """``history`` as one read-only array (k, n, 2) m: ``np.stack(history)``, grown in
+        place as periods are added. The UAV follows a branch's mean path every cycle once
+        the particles split: stacking the whole history afresh for it took a few per cent
+        of a Proposed mission's wall time on a 30 × 20 m arena."""
+        k = len(self.history)
+        shape = self.history[0].shape
+        if self._stacked is None or len(self._stacked) < k or self._stacked.shape[1:] != shape:
+            grown = np.empty((max(2 * k, 64), *shape))
+            if self._stacked is not None and self._stacked.shape[1:] == shape:
+                grown[: self._filled] = self._stacked[: self._filled]
+            else:
+                self._filled = 0
+            self._stacked = grown
+        if self._filled < k:
+            self._stacked[self._filled : k] = self.history[self._filled : k]
+            self._filled = k
+        view = self._stacked[:k]
+        view.flags.writeable = False
+        return view
 
     def poses(self) -> np.ndarray:
         """The particles' poses (n, 3) [x, y, yaw] now."""

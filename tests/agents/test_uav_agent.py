@@ -39,6 +39,9 @@ class Particles:
     def all_stalled(self):
         return self.stalled
 
+    def stacked_history(self):
+        return np.stack(self.history)
+
 
 def brief() -> MissionBrief:
     info = ScenarioInfo(name="a", bounds=(-2.0, 2.0, -1.0, 1.0), start=(-1.5, 0, 0), goal=(1.5, 0))

@@ -59,6 +59,20 @@ def test_fork_splits_the_particles_before_the_ugv_reaches_the_fork():
     assert (sides > 0).any() and (sides < 0).any()  # one cluster each way
 
 
+def test_the_stacked_history_is_the_history_stacked_through_growth_and_replays():
+    """The array grown in place equals np.stack of the history list at every period, past
+    its first buffer's end, and again after a replay starts the history afresh."""
+    pred = predictor_at_start(paths.SCENARIOS / "fig1_blocked.xml")
+    for k in range(150):
+        pred.step()
+        if k % 7 == 0 or k > 120:
+            stacked = pred.stacked_history()
+            assert stacked.tobytes() == np.stack(pred.history).tobytes()
+            assert not stacked.flags.writeable
+    pred.replay(until=pred.times[0] + 2.0)
+    assert pred.stacked_history().tobytes() == np.stack(pred.history).tobytes()
+
+
 @pytest.mark.parametrize("seed", [0, 1])
 def test_same_seed_gives_the_same_prediction(seed):
     runs = []
