@@ -389,7 +389,17 @@ class UavMap:
         self, start, goal, unknown_cost: float = 1.0, walls: bool = True
     ) -> tuple[np.ndarray, float] | None:
         """Smoothed route (k, 2) from ``start`` to ``goal`` and its cost (m of floor)."""
+        return self.routes([start], goal, unknown_cost, walls)[0]
+
+    def routes(
+        self, starts, goal, unknown_cost: float = 1.0, walls: bool = True
+    ) -> list[tuple[np.ndarray, float] | None]:
+        """:meth:`route` from each of ``starts`` (k, 2) m on one cost map, made once."""
         cost = self.cost(unknown_cost, walls)
+        cost.flags.writeable = False  # shared by the routes: none may change it
+        return [self._route_on(cost, start, goal) for start in starts]
+
+    def _route_on(self, cost, start, goal) -> tuple[np.ndarray, float] | None:
         path = astar.plan(cost, self.spec, np.asarray(start), np.asarray(goal), snap_radius=0.6)
         if path is None:
             return None
@@ -654,8 +664,7 @@ class UavAgent:
             return
         r = self.rendezvous
         walls = self._walls_judged
-        best = m.route(r.point, self.goal, walls=walls)
-        onward = m.route(traj_xy[-1], self.goal, walls=walls)
+        best, onward = m.routes([r.point, traj_xy[-1]], self.goal, walls=walls)
         if best is None or onward is None:
             return
         self.optimal = best[0]
