@@ -65,7 +65,7 @@ from sos_mj.planning.navfield import (
     descent_paths,
     unsettled_around,
 )
-from sos_mj.planning.smoothing import segments_clear
+from sos_mj.planning.smoothing import farthest_clear
 
 SIGHT = 2.0  # m of each descent path searched for the farthest point in straight sight
 
@@ -261,11 +261,7 @@ class ParticlePolicy:
             )  # (n, K, 2)
             if partial is None or partial.settled_round(self.spec.world_to_cell(paths)):
                 break
-        n, k, _ = paths.shape
-        starts = np.repeat(xy, k, axis=0)
-        clear = segments_clear(self._cost(), self.spec, starts, paths.reshape(-1, 2)).reshape(n, k)
-        clear[:, 0] = True
-        farthest = paths[np.arange(n), k - 1 - np.argmax(clear[:, ::-1], axis=1)]
+        farthest = paths[np.arange(len(paths)), farthest_clear(self._cost(), self.spec, xy, paths)]
         offset = farthest - xy
         dist = np.linalg.norm(offset, axis=1, keepdims=True)
         reach = np.minimum(dist, self.params.lookahead)

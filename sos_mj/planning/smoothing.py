@@ -82,6 +82,39 @@ def segments_clear(
     return ~_segments_blocked(*_compiled_args(cost, spec, starts, ends))
 
 
+def farthest_clear(
+    cost: np.ndarray, spec: GridSpec, starts: np.ndarray, points: np.ndarray
+) -> np.ndarray:
+    """Per start, the index of the farthest point in straight sight of it, (n,) int.
+
+    starts: (n, 2) m; points: (n, K, 2) m, each row a path from its start. Index j is
+    in sight when the segment start → points[i, j] touches only passable cells
+    (:func:`segments_clear`); index 0 counts as in sight whatever it touches. The same
+    as taking the last True of ``segments_clear`` over all K points (tested equal), but
+    each row is searched from its far end and stops at the first segment in sight: a
+    particle's carrot needs only the farthest, and in the open that is the first tried.
+    """
+    starts = np.ascontiguousarray(np.atleast_2d(starts), dtype=float)
+    points = np.ascontiguousarray(points, dtype=float)
+    ox, oy = (float(v) for v in spec.origin)
+    cost = np.ascontiguousarray(cost, dtype=float)
+    return _farthest_clear(cost, ox, oy, float(spec.res), starts, points)
+
+
+@numba.njit(cache=True)
+def _farthest_clear(cost, ox, oy, res, starts, points):  # pragma: no cover - compiled
+    n, k = points.shape[0], points.shape[1]
+    out = np.zeros(n, dtype=np.int64)
+    for i in range(n):
+        for j in range(k - 1, 0, -1):
+            uax, uay, dx, dy = _grid_segment(ox, oy, res, starts[i], points[i, j])
+            ts = _merged_breakpoints(uax, uay, dx, dy)
+            if not _any_impassable(cost, uax, uay, dx, dy, ts):
+                out[i] = j
+                break
+    return out
+
+
 def _compiled_args(cost, spec: GridSpec, starts, ends) -> tuple:
     """The compiled kernels' arguments: the cost map, the grid's origin and cell side, and
     the segments' starts and ends broadcast to (n, 2), all contiguous floats."""

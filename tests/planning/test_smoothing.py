@@ -8,6 +8,7 @@ from scipy import ndimage
 from sos_mj.planning.astar import plan
 from sos_mj.planning.grid import GridSpec
 from sos_mj.planning.smoothing import (
+    farthest_clear,
     path_cost_world,
     segment_cost,
     segment_costs,
@@ -156,6 +157,29 @@ def test_compiled_segments_clear_is_the_reference_exactly(blocked, ends):
     a, b = seg[:, :2], seg[:, 2:]
     expected = np.isfinite(segment_costs_reference(cost, FAST_SPEC, a, b))
     np.testing.assert_array_equal(segments_clear(cost, FAST_SPEC, a, b), expected)
+
+
+@settings(max_examples=150, deadline=None, database=None)
+@given(
+    blocked=hnp.arrays(bool, FAST_SPEC.shape, elements=st.sampled_from([False] * 5 + [True])),
+    rows=st.lists(
+        st.lists(st.tuples(coordinate, coordinate), min_size=2, max_size=8),
+        min_size=1,
+        max_size=6,
+    ),
+)
+def test_the_farthest_point_in_sight_is_the_last_clear_segment_of_all(blocked, rows):
+    """Searched from the far end, the index is the one found by testing every segment."""
+    cost = np.where(blocked, np.inf, 1.0)
+    k = min(len(r) for r in rows)
+    points = np.array([r[:k] for r in rows], dtype=float)  # (n, K, 2), row i from points[i, 0]
+    starts = points[:, 0] + 0.03
+    clear = segments_clear(
+        cost, FAST_SPEC, np.repeat(starts, k, axis=0), points.reshape(-1, 2)
+    ).reshape(len(rows), k)
+    clear[:, 0] = True
+    expected = k - 1 - np.argmax(clear[:, ::-1], axis=1)
+    np.testing.assert_array_equal(farthest_clear(cost, FAST_SPEC, starts, points), expected)
 
 
 @settings(max_examples=150, deadline=None, database=None)
