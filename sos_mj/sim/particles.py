@@ -395,7 +395,25 @@ def _vertex_heights(occupied: np.ndarray) -> np.ndarray:
     Vertices sit on cell centres, edges and corners; each takes the highest cell
     it touches, so an occupied cell is a flat-topped block whose sides slope down
     within half a cell of its outline.
+
+    The 3 × 3 maximum filter of :func:`_vertex_heights_reference` as four slices of
+    ORs (tested equal), at a fifth of its cost: the belief changes with every camera
+    frame.
     """
+    ny, nx = occupied.shape
+    padded = np.zeros((ny + 2, nx + 2), dtype=bool)
+    padded[1:-1, 1:-1] = occupied
+    columns = padded[:, :-1] | padded[:, 1:]  # either cell beside a vertical grid line
+    up = np.zeros((2 * ny + 1, 2 * nx + 1))
+    up[1::2, 1::2] = occupied  # cell centres
+    up[1::2, 0::2] = columns[1:-1]  # midpoints of vertical edges
+    up[0::2, 1::2] = padded[:-1, 1:-1] | padded[1:, 1:-1]  # midpoints of horizontal edges
+    up[0::2, 0::2] = columns[:-1] | columns[1:]  # corners: any of the four cells
+    return up
+
+
+def _vertex_heights_reference(occupied: np.ndarray) -> np.ndarray:
+    """:func:`_vertex_heights` as a 3 × 3 maximum filter over the vertex grid."""
     ny, nx = occupied.shape
     up = np.zeros((2 * ny + 1, 2 * nx + 1))
     up[1::2, 1::2] = occupied

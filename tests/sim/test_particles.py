@@ -15,6 +15,8 @@ from sos_mj.sim.particles import (
     _all_healthy,
     _terrain_under,
     _under_footprint,
+    _vertex_heights,
+    _vertex_heights_reference,
 )
 from sos_mj.sim.world import SimulationDiverged, World
 
@@ -306,3 +308,14 @@ def test_the_period_check_flags_a_non_finite_state_or_a_lagging_clock_but_a_stal
     assert _all_healthy(qpos, time, started, 0.09, stalled)
     qpos[2, 5] = np.inf
     assert not _all_healthy(qpos, time, started, 0.09, stalled)
+
+
+def test_vertex_heights_are_the_maximum_filter_reference_exactly():
+    """The belief heightfield's vertices from slices of ORs equal the 3 × 3 maximum filter
+    over the vertex grid, on grids from one cell to a 60 × 40 m arena's."""
+    rng = np.random.default_rng(2)
+    for shape in [(1, 1), (1, 7), (5, 3), (40, 60), (400, 600)]:
+        for density in (0.0, 0.02, 0.3, 1.0):
+            occupied = rng.random(shape) < density
+            fast, slow = _vertex_heights(occupied), _vertex_heights_reference(occupied)
+            assert fast.dtype == slow.dtype and fast.tobytes() == slow.tobytes()
