@@ -189,15 +189,8 @@ def beams_facing_reference(
     target_radius: float,
     max_range: float,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`beams_facing` with a k-d tree and numpy (the reference).
-
-    origins: (n, 2) m; beam_angles: (n, b) world-frame angles of b evenly spaced
-    beams (beam j at ``beam_angles[:, 0] + 2πj/b``), rad; targets: (m, 2) m,
-    e.g. cell centres with ``target_radius`` their circumradius. A beam that
-    reaches a target's disc within ``max_range`` lies inside the disc's angular
-    extent as seen from the sensor, so casting only these pairs finds every hit
-    on a target. Returns sensor indices (k,) and beam indices (k,), sorted.
-    """
+    """:func:`beams_facing` with a k-d tree and numpy (the reference): the same arguments,
+    the same pairs."""
     origins = np.asarray(origins, dtype=float)
     n, b = np.shape(beam_angles)
     if len(targets) == 0 or n == 0:

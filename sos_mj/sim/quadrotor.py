@@ -60,6 +60,20 @@ def desired_velocity(pos, setpoint: Setpoint, gains: FlightGains) -> tuple[float
     return vx, vy, vz
 
 
+def desired_acceleration(
+    pos, vel, setpoint: Setpoint, gains: FlightGains
+) -> tuple[float, float, float]:
+    """Acceleration command (m/s²) from the position and velocity (3,) and the setpoint:
+    the velocity loop, its horizontal part limited to ``a_max``."""
+    vx, vy, vz = desired_velocity(pos, setpoint, gains)
+    ax, ay = gains.kv_xy * (vx - vel[0]), gains.kv_xy * (vy - vel[1])
+    a_norm = math.hypot(ax, ay)
+    if a_norm > gains.a_max:
+        ax, ay = ax * gains.a_max / a_norm, ay * gains.a_max / a_norm
+    az = gains.kv_z * (vz - vel[2])
+    return ax, ay, az
+
+
 def control(
     pos, vel, quat, gyro, setpoint: Setpoint, gains: FlightGains = FlightGains()
 ) -> list[float]:
@@ -72,12 +86,7 @@ def control(
     equal, bit for bit): the world calls it 500 times per simulated second, where the
     helpers' calls and tuples cost more than MuJoCo's step of the whole world.
     """
-    vx, vy, vz = desired_velocity(pos, setpoint, gains)
-    ax, ay = gains.kv_xy * (vx - vel[0]), gains.kv_xy * (vy - vel[1])
-    a_norm = math.hypot(ax, ay)
-    if a_norm > gains.a_max:
-        ax, ay = ax * gains.a_max / a_norm, ay * gains.a_max / a_norm
-    az = gains.kv_z * (vz - vel[2])
+    ax, ay, az = desired_acceleration(pos, vel, setpoint, gains)
     fx, fy, fz = MASS * ax, MASS * ay, MASS * (az + GRAVITY)
     # R from the quaternion (rows r0., r1., r2.), as _quat_to_mat
     w, x, y, z = float(quat[0]), float(quat[1]), float(quat[2]), float(quat[3])
@@ -116,12 +125,7 @@ def control_reference(
     pos, vel, quat, gyro, setpoint: Setpoint, gains: FlightGains = FlightGains()
 ) -> list[float]:
     """:func:`control` written out in vectors and small helpers (the reference)."""
-    vx, vy, vz = desired_velocity(pos, setpoint, gains)
-    ax, ay = gains.kv_xy * (vx - vel[0]), gains.kv_xy * (vy - vel[1])
-    a_norm = math.hypot(ax, ay)
-    if a_norm > gains.a_max:
-        ax, ay = ax * gains.a_max / a_norm, ay * gains.a_max / a_norm
-    az = gains.kv_z * (vz - vel[2])
+    ax, ay, az = desired_acceleration(pos, vel, setpoint, gains)
     force = (MASS * ax, MASS * ay, MASS * (az + GRAVITY))
     rot = _quat_to_mat(quat)
     body_z = (rot[0][2], rot[1][2], rot[2][2])
