@@ -740,12 +740,14 @@ class UavAgent:
             self._prepare(f"event trigger ({why})")
             return
         k0 = int(np.searchsorted(traj_t, r.time))
-        history = np.stack(self.predictor.history[k0:])  # (K, n, 2)
+        history = self.predictor.stacked_history()[k0:]  # (K, n, 2)
+        shares = [labels == label for label in np.unique(labels)]
+        branches = [history[:, mine].mean(axis=1) for mine in shares]
+        onward = self.world_map.routes(
+            [branch[-1] for branch in branches], self.goal, walls=self._walls_judged
+        )
         expected = 0.0
-        for label in np.unique(labels):
-            mine = labels == label
-            branch = history[:, mine].mean(axis=1)
-            on = self.world_map.route(branch[-1], self.goal, walls=self._walls_judged)
+        for mine, branch, on in zip(shares, branches, onward, strict=True):
             leg = polyline_cost(np.vstack([r.point, branch]), self.map.ct, self.spec)
             expected += mine.mean() * (leg + (np.inf if on is None else on[1]))
         gain = delta_x(expected, best[1], self.brief.ugv.cruise_speed)

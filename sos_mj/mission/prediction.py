@@ -236,14 +236,10 @@ class ParticlePredictor:
         the particles split: stacking the whole history afresh for it took a few per cent
         of a Proposed mission's wall time on a 30 × 20 m arena."""
         k = len(self.history)
-        shape = self.history[0].shape
-        if self._stacked is None or len(self._stacked) < k or self._stacked.shape[1:] != shape:
-            grown = np.empty((max(2 * k, 64), *shape))
-            if self._stacked is not None and self._stacked.shape[1:] == shape:
-                grown[: self._filled] = self._stacked[: self._filled]
-            else:
-                self._filled = 0
-            self._stacked = grown
+        if self._stacked is None or len(self._stacked) < k:
+            old, self._stacked = self._stacked, np.empty((max(2 * k, 64), *self.history[0].shape))
+            if self._filled:
+                self._stacked[: self._filled] = old[: self._filled]
         if self._filled < k:
             self._stacked[self._filled : k] = self.history[self._filled : k]
             self._filled = k

@@ -96,9 +96,7 @@ def farthest_clear(
     """
     starts = np.ascontiguousarray(np.atleast_2d(starts), dtype=float)
     points = np.ascontiguousarray(points, dtype=float)
-    ox, oy = (float(v) for v in spec.origin)
-    cost = np.ascontiguousarray(cost, dtype=float)
-    return _farthest_clear(cost, ox, oy, float(spec.res), starts, points)
+    return _farthest_clear(*_grid_args(cost, spec), starts, points)
 
 
 @numba.njit(cache=True)
@@ -119,15 +117,17 @@ def _compiled_args(cost, spec: GridSpec, starts, ends) -> tuple:
     """The compiled kernels' arguments: the cost map, the grid's origin and cell side, and
     the segments' starts and ends broadcast to (n, 2), all contiguous floats."""
     starts, ends = np.broadcast_arrays(np.atleast_2d(starts), np.atleast_2d(ends))
-    ox, oy = (float(v) for v in spec.origin)
     return (
-        np.ascontiguousarray(cost, dtype=float),
-        ox,
-        oy,
-        float(spec.res),
+        *_grid_args(cost, spec),
         np.ascontiguousarray(starts, dtype=float),
         np.ascontiguousarray(ends, dtype=float),
     )
+
+
+def _grid_args(cost, spec: GridSpec) -> tuple:
+    """The cost map as contiguous floats, the grid's origin x, y and its cell side, m."""
+    ox, oy = (float(v) for v in spec.origin)
+    return np.ascontiguousarray(cost, dtype=float), ox, oy, float(spec.res)
 
 
 def segment_cost(cost: np.ndarray, spec: GridSpec, a: np.ndarray, b: np.ndarray) -> float:
