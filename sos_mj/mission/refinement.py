@@ -51,18 +51,26 @@ class MppiRefiner:
         self.guard = guard
         self.horizon, self.budget_s = horizon, budget_s
         self.rng = rng
+        # a sample that diverges is dropped (no weight in eq. 16's estimate), not the mission
         self.engine = ParticleEngine(
-            info, spec, dataclasses.replace(particle_params, n_particles=params.n_samples), rng
+            info,
+            spec,
+            dataclasses.replace(particle_params, n_particles=params.n_samples),
+            rng,
+            drop_diverged=True,
         )
         self.periods = int(round(horizon / particle_params.control_period))
 
     def rollouts(self, waypoint_sets: np.ndarray, state) -> np.ndarray:
-        """Positions (N, T, 2) of the UGV tracking each waypoint set (N, m, 2) for T_H."""
+        """Positions (N, T, 2) of the UGV tracking each waypoint set (N, m, 2) for T_H; NaN
+        throughout for a sample whose simulation diverged, which then costs inf and gets no
+        weight (:class:`sos_mj.planning.mppi.WaypointCost`)."""
         self.engine.reseed(*state)
         tracker = _WaypointTracker(waypoint_sets, self.ugv_params)
         out = np.empty((len(waypoint_sets), self.periods, 2))
         for k in range(self.periods):
             out[:, k] = self.engine.advance(tracker)
+        out[self.engine.dropped] = np.nan
         return out
 
     def cost(self, uav_map: OccupancyMap) -> mppi.WaypointCost:

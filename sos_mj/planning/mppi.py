@@ -95,12 +95,17 @@ class WaypointCost:
     def __call__(self, trajectories: np.ndarray, waypoints: np.ndarray) -> np.ndarray:
         """Costs (N,) of rollouts (N, T, 2) m of the waypoint sets (N, m, 2) m.
 
-        The trajectory holds x(t_1) .. x(t_{T_H}); x_F is each set's last waypoint.
+        The trajectory holds x(t_1) .. x(t_{T_H}); x_F is each set's last waypoint. A
+        rollout that is not finite throughout (a simulation that diverged) costs inf.
         """
+        sound = np.isfinite(trajectories).all(axis=(1, 2))
+        costs = np.full(len(trajectories), np.inf)
+        trajectories, waypoints = trajectories[sound], waypoints[sound]
         terminal = np.linalg.norm(trajectories[:, -1] - waypoints[:, -1], axis=-1)  # eq. 18
         collided = np.asarray(self.occupied(trajectories), dtype=bool).any(axis=1)  # eq. 19
         running = self.running_cost(trajectories).sum(axis=1)  # eq. 20
-        return self.alpha_f * terminal + self.alpha_o * collided + self.alpha_r * running
+        costs[sound] = self.alpha_f * terminal + self.alpha_o * collided + self.alpha_r * running
+        return costs
 
 
 @dataclasses.dataclass(frozen=True)

@@ -136,8 +136,13 @@ class ParticleEngine:
         grid: Grid,
         params: ParticleParams = ParticleParams(),
         rng: np.random.Generator | None = None,
+        drop_diverged: bool = False,
     ):
+        """drop_diverged: a simulation that diverges is dropped (``dropped``, stalled at its
+        last sound state) rather than raising :class:`SimulationDiverged`: for sampling
+        planners, to which one sample is no loss, unlike the prediction's particles."""
         self.params, self.grid = params, grid
+        self.drop_diverged = drop_diverged
         self.rng = rng if rng is not None else np.random.default_rng(0)
         self.model = _belief_model(info, grid, params)
         self._substeps = int(round(params.control_period / params.timestep))
@@ -167,6 +172,7 @@ class ParticleEngine:
         self._stood_on = np.zeros(grid.shape, dtype=bool)  # cells under the UGV at reseed
         self._lowered = False  # whether mapped cells are left down for standing on them
         self.stalled = np.zeros(params.n_particles, dtype=bool)  # inside a mapped obstacle
+        self.dropped = np.zeros(params.n_particles, dtype=bool)  # diverged (drop_diverged)
         self.time = 0.0  # s, t_p of eq. 9, since the last reseed
         self.steps_taken = 0  # MuJoCo steps stepped, summed over particles, since built
 
@@ -281,6 +287,7 @@ class ParticleEngine:
         self.batch.forward()
         self.time = 0.0
         self.stalled[:] = False
+        self.dropped[:] = False
         self._ct_of[:] = np.nan
         self._apply_terrain()
 
@@ -307,16 +314,19 @@ class ParticleEngine:
         )
         moving = np.flatnonzero(~self.stalled) if self.stalled.any() else None
         started = self._time.copy()
+        sound = (self._qpos.copy(), self._qvel.copy()) if self.drop_diverged else None
         if moving is None or len(moving):
             self.batch.step(ids=moving, nstep=self._substeps)
         self.steps_taken += (self.n if moving is None else len(moving)) * self._substeps
         self.time += p.control_period
-        self._check_diverged(started)
+        self._check_diverged(started, sound)
         self._apply_terrain()
         return self.positions()
 
-    def _check_diverged(self, started: np.ndarray) -> None:
-        """Raise if a particle's state is not finite or MuJoCo reset it since ``started``."""
+    def _check_diverged(self, started: np.ndarray, sound=None) -> None:
+        """Raise if a particle's state is not finite or MuJoCo reset it since ``started``;
+        with ``drop_diverged``, drop it instead, back at ``sound`` (its qpos and qvel before
+        the period)."""
         p = self.params
         # a simulation MuJoCo reset (its state blew up) lags the others' clock
         due = p.control_period - 0.5 * p.timestep
@@ -324,9 +334,13 @@ class ParticleEngine:
             return
         reset = ~self.stalled & (self._time < started + due)
         bad = np.flatnonzero(reset | ~np.isfinite(self._qpos).all(axis=1))
-        raise SimulationDiverged(
-            f"virtual particles {bad[:5].tolist()} diverged at t_p = {self.time:.2f} s"
-        )
+        if sound is None:
+            raise SimulationDiverged(
+                f"virtual particles {bad[:5].tolist()} diverged at t_p = {self.time:.2f} s"
+            )
+        log.warning("dropped diverged simulations %s at t_p = %.2f s", bad[:5].tolist(), self.time)
+        self._qpos[bad], self._qvel[bad] = sound[0][bad], 0.0
+        self.dropped[bad] = self.stalled[bad] = True
 
 
 @numba.njit(cache=True)

@@ -68,3 +68,26 @@ def test_refined_waypoints_at_least_halve_the_share_of_rollouts_entering_water(n
     assert before.mean() > 0.05, "the raw route must be risky for the test to mean anything"
     assert after.mean() <= 0.5 * before.mean()
     assert np.array_equal(refined[0], raw[0]) and np.array_equal(refined[-1], raw[-1])
+
+
+def test_a_diverged_sample_is_dropped_from_the_refinement_not_the_mission(near_the_pool):
+    """One MPPI sample whose simulation blows up gets no weight; the refinement goes on."""
+    scen, spec, truth, state, raw = near_the_pool
+    params = mppi.MPPIParams(n_samples=16, n_iter=1)
+    refiner = MppiRefiner(
+        scen.info, spec, params, ParticleParams(), UgvParams(), 2.0, np.random.default_rng(1)
+    )
+    refiner.engine.set_belief(truth.occupancy == 1, truth.ct)
+    reseed = refiner.engine.reseed
+
+    def reseed_and_spoil(*args):
+        reseed(*args)
+        refiner.engine._qvel[5, :3] = 1e12  # absurd speed: MuJoCo resets it
+
+    refiner.engine.reseed = reseed_and_spoil
+    trajectories = refiner.rollouts(np.repeat(raw[None], 16, axis=0), state)
+    assert np.isnan(trajectories[5]).all()
+    assert np.isfinite(np.delete(trajectories, 5, axis=0)).all()
+    costs = refiner.cost(truth)(trajectories, np.repeat(raw[None], 16, axis=0))
+    assert costs[5] == np.inf and np.isfinite(np.delete(costs, 5)).all()
+    assert np.isfinite(refiner.refine(truth, state, raw, budget=None)).all()

@@ -189,6 +189,18 @@ def test_waypoint_cost_follows_eq_17_to_21():
     np.testing.assert_allclose(cost(trajectories, waypoints), expected)
 
 
+def test_a_rollout_that_is_not_finite_costs_inf_and_the_others_what_they_did():
+    cost = WaypointCost(occupied=nowhere, hazard=in_hazard, ct=free_floor)
+    trajectories = np.array(
+        [[[1.0, 0.0], [2.0, 0.0]], [[1.0, 0.0], [np.nan, np.nan]], [[0.5, 0.2], [1.5, 0.1]]]
+    )
+    waypoints = np.repeat(np.array([[[0.0, 0.0], [3.0, 0.0]]]), 3, axis=0)
+    costs = cost(trajectories, waypoints)
+    assert costs[1] == np.inf
+    sound = cost(trajectories[[0, 2]], waypoints[[0, 2]])
+    assert costs[[0, 2]].tolist() == sound.tolist() and np.isfinite(sound).all()
+
+
 def test_from_params_copies_the_weights():
     params = MPPIParams(alpha_f=2.0, alpha_o=3.0, alpha_r=4.0, delta_h=5.0)
     cost = WaypointCost.from_params(nowhere, in_hazard, free_floor, params)

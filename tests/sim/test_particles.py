@@ -207,6 +207,30 @@ def test_a_particle_mujoco_resets_raises_simulation_diverged(field):
         _drive(engine, 1)
 
 
+def test_a_dropping_engine_drops_a_diverged_simulation_and_steps_the_others_alike(field):
+    """For a sampling planner one diverged sample is no loss: the engine holds it at its
+    last sound pose and steps the rest as it would have without it."""
+    world = World(field, with_uav=False)
+    runs = []
+    for sabotage in (False, True):
+        spec = grid_spec_for(field.info)
+        engine = ParticleEngine(
+            field.info, spec, ParticleParams(n_particles=4), np.random.default_rng(3), True
+        )
+        engine.reseed(*world.ugv_state(), world.command)
+        start = engine.positions()
+        if sabotage:
+            engine._qvel[2, :3] = 1e12  # absurd speed: the unstable-acceleration check fires
+        _drive(engine, 3)
+        runs.append((start, engine.positions(), engine.dropped.copy()))
+    (_, clean, none), (start, spoilt, dropped) = runs
+    assert not none.any() and dropped.tolist() == [False, False, True, False]
+    assert spoilt[[0, 1, 3]].tobytes() == clean[[0, 1, 3]].tobytes()
+    assert spoilt[2].tolist() == start[2].tolist()
+    engine.reseed(*world.ugv_state(), world.command)
+    assert not engine.dropped.any() and not engine.stalled.any()
+
+
 def test_particles_on_mapped_mud_slow_to_its_ct(tmp_path):
     path = tmp_path / "mudfield.xml"
     path.write_text(f'<mujoco model="mudfield"><worldbody>{OPEN_FIELD}</worldbody></mujoco>')
