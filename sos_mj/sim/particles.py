@@ -325,8 +325,8 @@ class ParticleEngine:
 
     def _check_diverged(self, started: np.ndarray, sound=None) -> None:
         """Raise if a particle's state is not finite or MuJoCo reset it since ``started``;
-        with ``drop_diverged``, drop it instead, back at ``sound`` (its qpos and qvel before
-        the period)."""
+        with ``drop_diverged``, drop it instead: stalled, at rest, at its pose before the
+        period (``sound``: every simulation's qpos and qvel then)."""
         p = self.params
         # a simulation MuJoCo reset (its state blew up) lags the others' clock
         due = p.control_period - 0.5 * p.timestep
