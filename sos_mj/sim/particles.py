@@ -314,7 +314,7 @@ class ParticleEngine:
         )
         moving = np.flatnonzero(~self.stalled) if self.stalled.any() else None
         started = self._time.copy()
-        sound = (self._qpos.copy(), self._qvel.copy()) if self.drop_diverged else None
+        sound = self._qpos.copy() if self.drop_diverged else None
         if moving is None or len(moving):
             self.batch.step(ids=moving, nstep=self._substeps)
         self.steps_taken += (self.n if moving is None else len(moving)) * self._substeps
@@ -326,7 +326,7 @@ class ParticleEngine:
     def _check_diverged(self, started: np.ndarray, sound=None) -> None:
         """Raise if a particle's state is not finite or MuJoCo reset it since ``started``;
         with ``drop_diverged``, drop it instead: stalled, at rest, at its pose before the
-        period (``sound``: every simulation's qpos and qvel then)."""
+        period (``sound``: every simulation's qpos then)."""
         p = self.params
         # a simulation MuJoCo reset (its state blew up) lags the others' clock
         due = p.control_period - 0.5 * p.timestep
@@ -339,7 +339,7 @@ class ParticleEngine:
                 f"virtual particles {bad[:5].tolist()} diverged at t_p = {self.time:.2f} s"
             )
         log.warning("dropped diverged simulations %s at t_p = %.2f s", bad[:5].tolist(), self.time)
-        self._qpos[bad], self._qvel[bad] = sound[0][bad], 0.0
+        self._qpos[bad], self._qvel[bad] = sound[bad], 0.0
         self.dropped[bad] = self.stalled[bad] = True
 
 
