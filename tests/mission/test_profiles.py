@@ -224,3 +224,50 @@ def test_a_uav_setting_by_name_flies_the_mission_that_changing_it_in_code_does(i
         named.pop(key), coded.pop(key)
     assert named == coded
     assert named["config"]["strategy_params"]["uav"]["compare_every"] == 3
+
+
+# The paper's profiles, every value recorded: a new UavParams (or UgvParams, ...) field
+# inherits our default in every profile, so without this record a change of ours could move
+# the paper's method silently. A deliberate change regenerates the file
+# (`python -m tests.mission.test_profiles`) and is committed with it.
+PINNED = paths.ROOT / "tests" / "data" / "pinned_profiles.json"
+PINNED_PROFILES = ("paper", "lab")
+
+
+def profile_values(profile: str) -> dict:
+    """Every parameter of ``profile``'s method as JSON values (mission, Proposed, Ideal)."""
+    method = profiles.resolve(profile).method
+    return json.loads(json.dumps(dataclasses.asdict(method), allow_nan=False))
+
+
+def _differences(pinned, now, at: str = "") -> list[str]:
+    """Where two JSON values differ, as ``path: pinned -> now`` lines."""
+    if isinstance(pinned, dict) and isinstance(now, dict):
+        keys = sorted(set(pinned) | set(now))
+        return [d for k in keys for d in _differences(pinned.get(k), now.get(k), f"{at}.{k}")]
+    return [] if pinned == now else [f"{at[1:]}: {pinned!r} -> {now!r}"]
+
+
+@pytest.mark.parametrize("profile", PINNED_PROFILES)
+def test_the_papers_profiles_hold_every_value_they_were_pinned_with(profile):
+    pinned = json.loads(PINNED.read_text())[profile]
+    changed = _differences(pinned, profile_values(profile))
+    assert not changed, (
+        f"the {profile} profile moved ({'; '.join(changed)}): give a new departure of ours a "
+        "Switch, or regenerate with `python -m tests.mission.test_profiles` if the paper's "
+        "method is meant to change"
+    )
+
+
+def test_a_new_field_with_our_default_is_caught_by_the_pin():
+    pinned = json.loads(PINNED.read_text())["paper"]
+    moved = profiles.resolve("paper").method.with_uav(replay_every=3.0)
+    now = json.loads(json.dumps(dataclasses.asdict(moved)))
+    assert _differences(pinned, now) == ["proposed.uav.replay_every: 2.0 -> 3.0"]
+    now["proposed"]["uav"]["brand_new"] = "ours"
+    assert "proposed.uav.brand_new: None -> 'ours'" in _differences(pinned, now)
+
+
+if __name__ == "__main__":
+    PINNED.write_text(json.dumps({p: profile_values(p) for p in PINNED_PROFILES}, indent=1) + "\n")
+    print(f"wrote {PINNED}")
