@@ -201,8 +201,8 @@ def test_a_uav_setting_must_name_its_parameter_and_value(setting, capsys, tmp_pa
             "particle_waypoints must be one of near, route_end",
         ),
         (
-            ["--uav-param", "unknown_wall_scope=fork"],
-            "unknown_wall_scope must be one of all, handover",
+            ["--uav-param", "unknown_wall_scope=sideways"],
+            "unknown_wall_scope must be one of all, handover, fork",
         ),
         (["--ablate", "--uav-param", "replay=false"], "drop --uav-param"),
     ],

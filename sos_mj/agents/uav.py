@@ -196,7 +196,10 @@ class UavParams:
     # without the walls) on a route that cost it 9 s; sparing only the fork's weighing
     # left fork seed 1 and env12 seed 9 as slow as before. "handover" holds eq. 2 by seed
     # on the suite but not on fork seed 2, and lowers the benchmark's mean gap closure
-    # from 0.64 to 0.59 (README, Benchmarks, "A candidate default")
+    # from 0.64 to 0.59 (README, Benchmarks, "A candidate default"). "fork": every route
+    # but those of a fork's weighing (the branches' ways on and X* beside them), which
+    # asks whether the UGV's own choice at a fork may cost it: a branch that passes a
+    # wall's mapped end is no worse for the line carried on past it
     unknown_wall_scope: str = "all"
     # the UAV has searched V_g back to the last meeting and not seen the UGV: hover there
     # ("hover"), or predict again from the meeting as if the UGV had dropped the handed
@@ -224,7 +227,7 @@ class UavParams:
         _choose("water_on_route", self.water_on_route, ("meet", "particles"))
         _choose("unknown_terrain", self.unknown_terrain, ("nearby", "floor"))
         _choose("unknown_wall", self.unknown_wall, ("continues", "floor"))
-        _choose("unknown_wall_scope", self.unknown_wall_scope, ("all", "handover"))
+        _choose("unknown_wall_scope", self.unknown_wall_scope, ("all", "handover", "fork"))
         _choose("search_exhausted", self.search_exhausted, ("hover", "suppose"))
         _choose("particle_waypoints", self.particle_waypoints, ("near", "route_end"))
         # a value set by name (--uav-param) must fail here, in one line, not mid-mission
@@ -445,7 +448,8 @@ class UavAgent:
         self._send, self._log, self.series = send, log, series
         self.world_map = UavMap(brief, params)
         # whether Δ_X and a fork's weighing see the walls carried on (unknown_wall_scope)
-        self._walls_judged = params.unknown_wall_scope == "all"
+        self._walls_judged = params.unknown_wall_scope in ("all", "fork")
+        self._walls_in_fork = params.unknown_wall_scope == "all"
         self.spec, self.goal = brief.spec, brief.goal
         self.phase = Phase.FOLLOW
         self.fork = Fork.NONE
@@ -730,7 +734,8 @@ class UavAgent:
         particles on it) is compared with X* from x_r to the goal: only a fork
         that may cost the UGV more than δ_X is worth a rendezvous. A split of
         particles that track the UAV's own waypoints always is: some of them
-        left the route it vouched for. ``best``: X* and its cost.
+        left the route it vouched for. ``best``: X* and its cost as Δ_X priced them;
+        priced again when a fork's weighing sees the walls otherwise (unknown_wall_scope).
         """
         r = self.rendezvous
         self.fork = Fork.WEIGHED
@@ -739,12 +744,14 @@ class UavAgent:
             self._log("event_trigger", f"‖x_c − x_r‖ < δ_t at a fork ({_fmt(r.point)})")
             self._prepare(f"event trigger ({why})")
             return
+        if self._walls_in_fork != self._walls_judged:
+            best = self.world_map.route(r.point, self.goal, walls=self._walls_in_fork) or best
         k0 = int(np.searchsorted(traj_t, r.time))
         history = self.predictor.stacked_history()[k0:]  # (K, n, 2)
         shares = [labels == label for label in np.unique(labels)]
         branches = [history[:, mine].mean(axis=1) for mine in shares]
         onward = self.world_map.routes(
-            [branch[-1] for branch in branches], self.goal, walls=self._walls_judged
+            [branch[-1] for branch in branches], self.goal, walls=self._walls_in_fork
         )
         expected = 0.0
         for mine, branch, on in zip(shares, branches, onward, strict=True):

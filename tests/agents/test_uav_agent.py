@@ -11,6 +11,7 @@ from sos_mj.mapping.grid import OCCUPIED, Terrain
 from sos_mj.planning.clusters import cluster_particles
 from sos_mj.planning.grid import GridSpec
 from sos_mj.planning.rendezvous import Rendezvous
+from sos_mj.planning.triggers import TriggerParams
 from sos_mj.scenario.semantics import ScenarioInfo
 
 SPEC = GridSpec(origin=(-2.0, -1.0), res=0.1, shape=(20, 40))
@@ -340,11 +341,12 @@ def test_a_wall_mapped_into_the_unknown_is_planned_round_as_if_it_went_on():
     assert on_cost > floor_cost
 
 
-@pytest.mark.parametrize("scope", ["all", "handover"])
-def test_the_walls_carried_on_price_the_triggers_only_with_scope_all(scope):
+@pytest.mark.parametrize("scope", ["all", "handover", "fork"])
+def test_the_walls_carried_on_price_the_triggers_unless_the_scope_is_handover(scope):
     """Δ_X (to the front, eq. 13) of a prediction that costs 4 m from south of the wall to
-    north of it: X* round the wall's end is priced with the walls carried on ("all") or
-    through the unknown as floor ("handover"); the route handed over keeps them either way."""
+    north of it: X* round the wall's end is priced with the walls carried on ("all",
+    "fork") or through the unknown as floor ("handover"); the route handed over keeps them
+    either way."""
     params = UavParams(
         unknown_wall="continues", unknown_wall_reach=1.0, delta_x_to="front",
         unknown_wall_scope=scope,
@@ -352,10 +354,42 @@ def test_the_walls_carried_on_price_the_triggers_only_with_scope_all(scope):
     uav = agent(params)
     map_a_wall_into_the_unknown(uav.world_map)
     dx = uav._delta_x(4.0, 0.0, 0.0, SOUTH_OF_THE_WALL, NORTH_OF_THE_WALL)
-    judged = route_past_a_wall_end("continues" if scope == "all" else "floor")[1]
+    judged = route_past_a_wall_end("floor" if scope == "handover" else "continues")[1]
     assert dx == pytest.approx((4.0 - judged) / UgvParams().cruise_speed)
     handed = uav.world_map.route(SOUTH_OF_THE_WALL, NORTH_OF_THE_WALL)
     np.testing.assert_array_equal(handed[0], route_past_a_wall_end("continues")[0])
+
+
+def weighed_gain(scope: str) -> float:
+    """ΔX (s) a fork's weighing finds for two particles that part at x_r = (-1.5, 0.6) and
+    drive east past the wall's mapped end, one north of its line and one ending 0.2 m
+    south of it, as its log line gives it."""
+    params = UavParams(
+        unknown_wall="continues", unknown_wall_reach=1.0, unknown_wall_scope=scope,
+        trigger=TriggerParams(delta_x=1e9),  # weighed harmless, so the gain is logged
+    )  # fmt: skip
+    uav = agent(params)
+    map_a_wall_into_the_unknown(uav.world_map)
+    steps = np.linspace(0.0, 1.0, 6)[:, None]
+    north = (-1.5, 0.6) + steps * ((0.5, 0.6) - np.array([-1.5, 0.6]))
+    south = (-1.5, 0.6) + steps * ((0.5, -0.15) - np.array([-1.5, 0.6]))
+    uav.predictor.history = list(np.stack([north, south], axis=1))
+    uav.rendezvous = Rendezvous(np.array([-1.5, 0.6]), 0, 0.0, 0.0, True)
+    logged = []
+    uav._log = lambda kind, detail: logged.append(detail)
+    best = uav.world_map.route(uav.rendezvous.point, uav.goal, walls=scope == "all")
+    uav._weigh_fork(np.linspace(0.0, 0.5, 6), np.array([0, 1]), best)
+    (line,) = logged
+    return float(line.split("ΔX = ")[1].split(" s")[0])
+
+
+def test_a_forks_weighing_prices_the_unknown_as_floor_unless_the_scope_is_all():
+    """The southern branch ends within the planning inflation of the wall's line carried on
+    past its mapped end: with the walls ("all") its way on to x_d starts in ground priced
+    as wall; priced as floor ("fork", "handover") both branches are as good as X*."""
+    gains = {scope: weighed_gain(scope) for scope in ("all", "fork", "handover")}
+    assert gains["fork"] == gains["handover"]
+    assert gains["all"] > gains["fork"]
 
 
 def water_cell_at(y: float) -> tuple[int, int]:
