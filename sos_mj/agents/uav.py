@@ -189,7 +189,10 @@ class UavParams:
     # fork (README, the method's item 3)
     unknown_wall: str = "floor"
     unknown_wall_reach: float = 4.0  # m
-    unknown_wall_cost: float = 10.0  # m of floor per m
+    # m of floor per m. At 3-5 the carried banks of fork's corridor leave it open, but
+    # b60_maze's routes then cut across the carried lines and lose the gain (README,
+    # Benchmarks, "Tried at stop 44")
+    unknown_wall_cost: float = 10.0
     # which routes carry the walls on: every route the UAV plans ("all"), or only the routes
     # it checks and hands over, while Δ_X and a fork's weighing price the unknown as floor
     # ("handover"). With "all", env13 seed 2 met the UGV at a harmless fork (Δ_X 0.6 s
