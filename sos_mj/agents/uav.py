@@ -453,6 +453,10 @@ class UavAgent:
         # whether Δ_X and a fork's weighing see the walls carried on (unknown_wall_scope)
         self._walls_judged = params.unknown_wall_scope in ("all", "fork")
         self._walls_in_fork = params.unknown_wall_scope == "all"
+        # X* priced again for a fork's weighing: only where the walls priced it otherwise
+        self._reprice_fork = (
+            params.unknown_wall_scope == "fork" and self.world_map.unknown_wall is not None
+        )
         self.spec, self.goal = brief.spec, brief.goal
         self.phase = Phase.FOLLOW
         self.fork = Fork.NONE
@@ -747,8 +751,8 @@ class UavAgent:
             self._log("event_trigger", f"‖x_c − x_r‖ < δ_t at a fork ({_fmt(r.point)})")
             self._prepare(f"event trigger ({why})")
             return
-        if self._walls_in_fork != self._walls_judged:
-            best = self.world_map.route(r.point, self.goal, walls=self._walls_in_fork) or best
+        if self._reprice_fork:
+            best = self.world_map.route(r.point, self.goal, walls=False) or best
         k0 = int(np.searchsorted(traj_t, r.time))
         history = self.predictor.stacked_history()[k0:]  # (K, n, 2)
         shares = [labels == label for label in np.unique(labels)]
