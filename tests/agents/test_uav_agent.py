@@ -377,7 +377,8 @@ def weighed_gain(scope: str) -> float:
     uav.rendezvous = Rendezvous(np.array([-1.5, 0.6]), 0, 0.0, 0.0, True)
     logged = []
     uav._log = lambda kind, detail: logged.append(detail)
-    best = uav.world_map.route(uav.rendezvous.point, uav.goal, walls=scope == "all")
+    # X* as Δ_X priced it: the weighing must price it again itself where it differs
+    best = uav.world_map.route(uav.rendezvous.point, uav.goal, walls=scope != "handover")
     uav._weigh_fork(np.linspace(0.0, 0.5, 6), np.array([0, 1]), best)
     (line,) = logged
     return float(line.split("ΔX = ")[1].split(" s")[0])

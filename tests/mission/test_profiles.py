@@ -234,10 +234,13 @@ PINNED = paths.ROOT / "tests" / "data" / "pinned_profiles.json"
 PINNED_PROFILES = ("paper", "lab")
 
 
-def profile_values(profile: str) -> dict:
-    """Every parameter of ``profile``'s method as JSON values (mission, Proposed, Ideal)."""
-    method = profiles.resolve(profile).method
+def method_values(method: profiles.Method) -> dict:
+    """Every parameter of ``method`` as JSON values (mission, Proposed, Ideal)."""
     return json.loads(json.dumps(dataclasses.asdict(method), allow_nan=False))
+
+
+def profile_values(profile: str) -> dict:
+    return method_values(profiles.resolve(profile).method)
 
 
 def _differences(pinned, now, at: str = "") -> list[str]:
@@ -262,7 +265,7 @@ def test_the_papers_profiles_hold_every_value_they_were_pinned_with(profile):
 def test_a_new_field_with_our_default_is_caught_by_the_pin():
     pinned = json.loads(PINNED.read_text())["paper"]
     moved = profiles.resolve("paper").method.with_uav(replay_every=3.0)
-    now = json.loads(json.dumps(dataclasses.asdict(moved)))
+    now = method_values(moved)
     assert _differences(pinned, now) == ["proposed.uav.replay_every: 2.0 -> 3.0"]
     now["proposed"]["uav"]["brand_new"] = "ours"
     assert "proposed.uav.brand_new: None -> 'ours'" in _differences(pinned, now)
