@@ -193,6 +193,12 @@ class UavParams:
     # b60_maze's routes then cut across the carried lines and lose the gain (README,
     # Benchmarks, "Tried at stop 44")
     unknown_wall_cost: float = 10.0
+    # which mapped runs of wall cells are carried on: any run of WALL_RUN m ("any"), or
+    # only a run with floor seen beside it ("seen", a face). With "any", where the round
+    # edge of the camera's footprint cut fork's northern bank, the bank's columns were
+    # carried south across the corridor in front of its face and closed it (README,
+    # Benchmarks, "Tried at stop 45")
+    unknown_wall_faces: str = "any"
     # which routes carry the walls on: every route the UAV plans ("all"), or only the routes
     # it checks and hands over, while Δ_X and a fork's weighing price the unknown as floor
     # ("handover"). With "all", env13 seed 2 met the UGV at a harmless fork (Δ_X 0.6 s
@@ -231,6 +237,7 @@ class UavParams:
         _choose("unknown_terrain", self.unknown_terrain, ("nearby", "floor"))
         _choose("unknown_wall", self.unknown_wall, ("continues", "floor"))
         _choose("unknown_wall_scope", self.unknown_wall_scope, ("all", "handover", "fork"))
+        _choose("unknown_wall_faces", self.unknown_wall_faces, ("any", "seen"))
         _choose("search_exhausted", self.search_exhausted, ("hover", "suppose"))
         _choose("particle_waypoints", self.particle_waypoints, ("near", "route_end"))
         # a value set by name (--uav-param) must fail here, in one line, not mid-mission
@@ -362,8 +369,11 @@ class UavMap:
         nearby = params.unknown_terrain == "nearby"
         self.unknown_terrain_reach = params.unknown_terrain_reach if nearby else None
         continues = params.unknown_wall == "continues"
+        faces_seen = params.unknown_wall_faces == "seen"
         self.unknown_wall = (
-            (params.unknown_wall_reach, params.unknown_wall_cost) if continues else None
+            (params.unknown_wall_reach, params.unknown_wall_cost, faces_seen)
+            if continues
+            else None
         )
         # The arena's bounds are part of the mission, known to both robots: its walls stand
         # on them, so a route keeps its inflation from them even where the UAV has not yet

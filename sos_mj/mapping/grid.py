@@ -275,7 +275,7 @@ class OccupancyMap:
         water_inflate: float = 0.0,
         terrain_reach: float = 0.0,
         unknown_terrain_reach: float | None = None,
-        unknown_wall: tuple[float, float] | None = None,
+        unknown_wall: tuple[float, float] | tuple[float, float, bool] | None = None,
         beyond: np.ndarray | None = None,
     ) -> np.ndarray:
         """Cost per metre travelled (ny, nx) float, in metres of plain floor per metre.
@@ -290,9 +290,10 @@ class OccupancyMap:
         distance over the UGV's top speed. With ``unknown_terrain_reach`` an
         unknown cell costs at least the worst known 1/C_t within that many m:
         ground next to mapped mud is likely the same mud. With ``unknown_wall``
-        ``(reach, cost)`` an unknown cell within ``inflate`` m of where a mapped wall
-        would run on for ``reach`` m (:meth:`wall_continuations`) costs at least
-        ``cost``: a wall mapped to the edge of what was seen likely goes on. ``beyond``
+        ``(reach, cost)`` or ``(reach, cost, faces_seen)`` an unknown cell within
+        ``inflate`` m of where a mapped wall would run on for ``reach`` m
+        (:meth:`wall_continuations`) costs at least ``cost``: a wall mapped to the edge of
+        what was seen likely goes on. ``beyond``
         (ny, nx) bool: cells outside the world, into which no wall is carried.
         """
         terrain = self._terrain_within(terrain_reach)
@@ -300,13 +301,16 @@ class OccupancyMap:
         if unknown_terrain_reach is not None:
             unknown = np.maximum(unknown_cost, self._terrain_within(unknown_terrain_reach))
         if unknown_wall is not None:
-            reach, wall_cost = unknown_wall
+            reach, wall_cost, *faces = unknown_wall
+            faces_seen = bool(faces and faces[0])
             # made again only as the map changes (``beyond`` is fixed for a map's owner)
             near_line = self._remembered(
-                ("wall_line", reach, inflate),
+                ("wall_line", reach, inflate, faces_seen),
                 self.occupancy,
                 lambda occupancy: (
-                    _inflate(self.wall_continuations(reach, beyond), inflate, self.spec.res)
+                    _inflate(
+                        self.wall_continuations(reach, beyond, faces_seen), inflate, self.spec.res
+                    )
                     & (occupancy == UNKNOWN)
                 ),
             )
@@ -323,7 +327,9 @@ class OccupancyMap:
             ("terrain", reach), self.ct, lambda ct: _worst_within(1.0 / ct, reach, self.spec.res)
         )
 
-    def wall_continuations(self, reach: float, beyond: np.ndarray | None = None) -> np.ndarray:
+    def wall_continuations(
+        self, reach: float, beyond: np.ndarray | None = None, faces_seen: bool = False
+    ) -> np.ndarray:
         """UNKNOWN cells (ny, nx) bool where mapped walls would run on, up to ``reach`` m.
 
         A wall runs in one of the eight grid directions through a cell when the
@@ -332,17 +338,25 @@ class OccupancyMap:
         first known cell. Sideways from a wall nothing is carried: the unknown beside a
         wall seen from one side is not taken for wall. A block's rows are carried on as a
         wall's are, but not its corners diagonally: a diagonal run counts only through a
-        cell that is not occupied on both its sides behind.
+        cell that is not occupied on both its sides behind. With ``faces_seen`` a run
+        counts only where floor was seen beside one of its last ``WALL_RUN`` m of cells,
+        within ``WALL_SIDE`` m across it: a wall's face is known only where the floor in
+        front of it was seen. Without it, where the round edge of the camera's footprint
+        cuts a block, the block's cross-section on that edge (its columns, all occupied)
+        is carried on out of its mapped face, across the ground in front of it.
         """
         unknown = self.occupancy == UNKNOWN
         if beyond is not None:
             unknown &= ~beyond
         occupied = self.occupancy == OCCUPIED
         run = int(round(WALL_RUN / self.spec.res))
+        side = max(1, int(round(WALL_SIDE / self.spec.res)))
         out = np.zeros_like(unknown)
         for dy, dx in NEIGHBOUR_STEPS:
             reach_cells = int(reach / (self.spec.res * np.hypot(dy, dx)))
             line = _runs_on(occupied, (dy, dx), run)
+            if faces_seen:
+                line &= _seen_beside(self.occupancy == FREE, (dy, dx), run, side)
             if dy and dx:  # a block's corner is no diagonal wall: its both sides behind are
                 line &= ~(_shifted(occupied, dy, 0) & _shifted(occupied, 0, dx))
             for _ in range(reach_cells):
@@ -424,6 +438,9 @@ def beam_cells(
 # a wall must be seen to run this far (m) through a cell to be carried on past it: a
 # 0.3 m-thick wall runs along its length, not across it
 WALL_RUN = 0.4
+# m across a wall's run within which seen floor makes it a face (``faces_seen``): two
+# cells at 0.1 m, for a face mapped ragged by the camera's ray casting
+WALL_SIDE = 0.2
 
 
 def _runs_on(occupied: np.ndarray, step: tuple[int, int], cells: int) -> np.ndarray:
@@ -434,6 +451,21 @@ def _runs_on(occupied: np.ndarray, step: tuple[int, int], cells: int) -> np.ndar
     for k in range(cells + 1):
         line[cells + k * dy, cells + k * dx] = True
     return ndimage.binary_erosion(occupied, structure=line, border_value=0)
+
+
+def _seen_beside(
+    free: np.ndarray, step: tuple[int, int], cells: int, side: int
+) -> np.ndarray:
+    """(ny, nx) bool: cells with a ``free`` cell within ``side`` cells across ``step``
+    (either way) beside themselves or one of their next ``cells`` cells along ``step``."""
+    dy, dx = step
+    across = np.zeros_like(free)
+    for k in range(1, side + 1):
+        across |= _shifted(free, k * dx, -k * dy) | _shifted(free, -k * dx, k * dy)
+    out = across.copy()
+    for k in range(1, cells + 1):
+        out |= _shifted(across, k * dy, k * dx)
+    return out
 
 
 def _shifted(mask: np.ndarray, dy: int, dx: int) -> np.ndarray:
