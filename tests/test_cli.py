@@ -204,6 +204,10 @@ def test_a_uav_setting_must_name_its_parameter_and_value(setting, capsys, tmp_pa
             ["--uav-param", "unknown_wall_scope=sideways"],
             "unknown_wall_scope must be one of all, handover, fork",
         ),
+        (
+            ["--uav-param", "unknown_wall_faces=both"],
+            "unknown_wall_faces must be one of any, seen",
+        ),
         (["--ablate", "--uav-param", "replay=false"], "drop --uav-param"),
     ],
 )
