@@ -371,9 +371,7 @@ class UavMap:
         continues = params.unknown_wall == "continues"
         faces_seen = params.unknown_wall_faces == "seen"
         self.unknown_wall = (
-            (params.unknown_wall_reach, params.unknown_wall_cost, faces_seen)
-            if continues
-            else None
+            (params.unknown_wall_reach, params.unknown_wall_cost, faces_seen) if continues else None
         )
         # The arena's bounds are part of the mission, known to both robots: its walls stand
         # on them, so a route keeps its inflation from them even where the UAV has not yet

@@ -453,9 +453,7 @@ def _runs_on(occupied: np.ndarray, step: tuple[int, int], cells: int) -> np.ndar
     return ndimage.binary_erosion(occupied, structure=line, border_value=0)
 
 
-def _seen_beside(
-    free: np.ndarray, step: tuple[int, int], cells: int, side: int
-) -> np.ndarray:
+def _seen_beside(free: np.ndarray, step: tuple[int, int], cells: int, side: int) -> np.ndarray:
     """(ny, nx) bool: cells with a ``free`` cell within ``side`` cells across ``step``
     (either way) beside themselves or one of their next ``cells`` cells along ``step``."""
     dy, dx = step
