@@ -339,11 +339,13 @@ class OccupancyMap:
         wall seen from one side is not taken for wall. A block's rows are carried on as a
         wall's are, but not its corners diagonally: a diagonal run counts only through a
         cell that is not occupied on both its sides behind. With ``faces_seen`` a run
-        counts only where floor was seen beside one of its last ``WALL_RUN`` m of cells,
+        counts only where floor was seen beside each of its last ``WALL_RUN`` m of cells,
         within ``WALL_SIDE`` m across it: a wall's face is known only where the floor in
         front of it was seen. Without it, where the round edge of the camera's footprint
         cuts a block, the block's cross-section on that edge (its columns, all occupied)
-        is carried on out of its mapped face, across the ground in front of it.
+        is carried on out of its mapped face, across the ground in front of it; and a
+        staircase of mapped cells along that edge, floor seen beside its last cell alone,
+        is carried on diagonally.
         """
         unknown = self.occupancy == UNKNOWN
         if beyond is not None:
@@ -455,14 +457,15 @@ def _runs_on(occupied: np.ndarray, step: tuple[int, int], cells: int) -> np.ndar
 
 def _seen_beside(free: np.ndarray, step: tuple[int, int], cells: int, side: int) -> np.ndarray:
     """(ny, nx) bool: cells with a ``free`` cell within ``side`` cells across ``step``
-    (either way) beside themselves or one of their next ``cells`` cells along ``step``."""
+    (either way) beside themselves and beside each of their next ``cells`` cells along
+    ``step``."""
     dy, dx = step
     across = np.zeros_like(free)
     for k in range(1, side + 1):
         across |= _shifted(free, k * dx, -k * dy) | _shifted(free, -k * dx, k * dy)
     out = across.copy()
     for k in range(1, cells + 1):
-        out |= _shifted(across, k * dy, k * dx)
+        out &= _shifted(across, k * dy, k * dx)
     return out
 
 

@@ -348,12 +348,12 @@ def test_a_wall_is_carried_on_into_the_unknown_along_its_line_only():
     assert _cells(m.wall_continuations(reach=3 * RES)) == {(4, 6)}
 
 
-def _block_cut_by_the_footprint() -> OccupancyMap:
+def _block_before_seen_floor(floor_columns: int) -> OccupancyMap:
     """12 × 12 cells: a block over rows 6-11 and columns 0-5, its face along row 6; the
-    floor in front of the face (rows 0-5) seen over columns 0-3 only, and columns 6-11
-    unknown, as where the round edge of the camera's footprint cuts across a block."""
+    floor in front of the face (rows 0-5) seen over columns 0 to ``floor_columns`` - 1,
+    the rest unknown, as where the round edge of the camera's footprint cuts a block."""
     m = OccupancyMap(GridSpec(origin=(0.0, 0.0), res=RES, shape=(12, 12)))
-    floor = np.argwhere(np.ones((6, 4), bool))
+    floor = np.argwhere(np.ones((6, floor_columns), bool))
     m.integrate_classes(floor, [Terrain.FREE] * len(floor))
     block = np.argwhere(np.ones((6, 6), bool)) + [6, 0]
     m.integrate_classes(block, [Terrain.OBSTACLE] * len(block))
@@ -362,14 +362,17 @@ def _block_cut_by_the_footprint() -> OccupancyMap:
 
 def test_a_blocks_cross_section_is_carried_across_its_face_unless_faces_must_be_seen():
     """A block's columns cut by the footprint's edge are runs of wall cells too; only a run
-    with floor seen beside it is a face, and only a face goes on into the unknown."""
-    m = _block_cut_by_the_footprint()
+    with floor seen beside each of its last cells is a face, and only a face goes on."""
     reach = 3 * RES
+    cut = _block_before_seen_floor(floor_columns=4)
     in_front = {(iy, ix) for iy in range(6) for ix in (4, 5)}  # unseen ground before the face
-    assert _cells(m.wall_continuations(reach)) & in_front  # the columns carried south
-    faces = _cells(m.wall_continuations(reach, faces_seen=True))
-    assert not faces & in_front
-    assert {(6, 6), (6, 7), (6, 8)} <= faces  # the face row, floor seen before it, goes on
+    assert _cells(cut.wall_continuations(reach)) & in_front  # the columns carried south
+    assert not cut.wall_continuations(
+        reach, faces_seen=True
+    ).any()  # no face's floor seen to its end
+    seen = _block_before_seen_floor(floor_columns=6)
+    faces = _cells(seen.wall_continuations(reach, faces_seen=True))
+    assert {(6, 6), (6, 7), (6, 8)} <= faces  # the face row, its floor seen, goes on
     assert not {(9, 6), (11, 6)} & faces  # rows inside the block, no floor beside them
     # the same wall seen from its floor side is carried on either way
     wall = _wall_into_the_unknown(length=5)
