@@ -184,9 +184,10 @@ class UavParams:
     # at least unknown_wall_cost (OccupancyMap.wall_continuations); opt-in: at 4 m its gain
     # on b60_maze's ten seeds stays within their spread and it costs b30_dead_end some 20 s;
     # at 0.5 m it mends b30_dead_end's slow seed but leaves b60_maze and the mean gap
-    # closure as they are; 1 m with search_exhausted "suppose" and particle_waypoints
-    # "route_end" is the candidate default, which fails eq. 2 by seed on env12, env13 and
-    # fork (README, the method's item 3)
+    # closure as they are; 1 m with search_exhausted "suppose", particle_waypoints
+    # "route_end", unknown_wall_scope "handover" and unknown_wall_faces "seen" is the best
+    # candidate default yet: eq. 2 by seed on the suite and the shipped scenarios, but not
+    # on b60_maze (README, Benchmarks, "Tried at stop 45")
     unknown_wall: str = "floor"
     unknown_wall_reach: float = 4.0  # m
     # m of floor per m. At 3-5 the carried banks of fork's corridor leave it open, but
