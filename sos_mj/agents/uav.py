@@ -370,10 +370,10 @@ class UavMap:
         nearby = params.unknown_terrain == "nearby"
         self.unknown_terrain_reach = params.unknown_terrain_reach if nearby else None
         continues = params.unknown_wall == "continues"
-        faces_seen = params.unknown_wall_faces == "seen"
         self.unknown_wall = (
-            (params.unknown_wall_reach, params.unknown_wall_cost, faces_seen) if continues else None
+            (params.unknown_wall_reach, params.unknown_wall_cost) if continues else None
         )
+        self.wall_faces_seen = params.unknown_wall_faces == "seen"
         # The arena's bounds are part of the mission, known to both robots: its walls stand
         # on them, so a route keeps its inflation from them even where the UAV has not yet
         # seen a wall (the grid's margin beyond the bounds is unknown, not free).
@@ -396,6 +396,7 @@ class UavMap:
             unknown_terrain_reach=self.unknown_terrain_reach,
             unknown_wall=self.unknown_wall if walls else None,
             beyond=self._beyond,
+            wall_faces_seen=self.wall_faces_seen,
         )
         cost[self._off_arena] = np.inf
         return cost

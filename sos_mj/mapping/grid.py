@@ -275,8 +275,9 @@ class OccupancyMap:
         water_inflate: float = 0.0,
         terrain_reach: float = 0.0,
         unknown_terrain_reach: float | None = None,
-        unknown_wall: tuple[float, float] | tuple[float, float, bool] | None = None,
+        unknown_wall: tuple[float, float] | None = None,
         beyond: np.ndarray | None = None,
+        wall_faces_seen: bool = False,
     ) -> np.ndarray:
         """Cost per metre travelled (ny, nx) float, in metres of plain floor per metre.
 
@@ -290,26 +291,27 @@ class OccupancyMap:
         distance over the UGV's top speed. With ``unknown_terrain_reach`` an
         unknown cell costs at least the worst known 1/C_t within that many m:
         ground next to mapped mud is likely the same mud. With ``unknown_wall``
-        ``(reach, cost)`` or ``(reach, cost, faces_seen)`` an unknown cell within
-        ``inflate`` m of where a mapped wall would run on for ``reach`` m
-        (:meth:`wall_continuations`) costs at least ``cost``: a wall mapped to the edge of
-        what was seen likely goes on. ``beyond``
-        (ny, nx) bool: cells outside the world, into which no wall is carried.
+        ``(reach, cost)`` an unknown cell within ``inflate`` m of where a mapped wall
+        would run on for ``reach`` m (:meth:`wall_continuations`, with
+        ``wall_faces_seen`` as its ``faces_seen``) costs at least ``cost``: a wall mapped
+        to the edge of what was seen likely goes on. ``beyond`` (ny, nx) bool: cells
+        outside the world, into which no wall is carried.
         """
         terrain = self._terrain_within(terrain_reach)
         unknown = unknown_cost
         if unknown_terrain_reach is not None:
             unknown = np.maximum(unknown_cost, self._terrain_within(unknown_terrain_reach))
         if unknown_wall is not None:
-            reach, wall_cost, *faces = unknown_wall
-            faces_seen = bool(faces and faces[0])
+            reach, wall_cost = unknown_wall
             # made again only as the map changes (``beyond`` is fixed for a map's owner)
             near_line = self._remembered(
-                ("wall_line", reach, inflate, faces_seen),
+                ("wall_line", reach, inflate, wall_faces_seen),
                 self.occupancy,
                 lambda occupancy: (
                     _inflate(
-                        self.wall_continuations(reach, beyond, faces_seen), inflate, self.spec.res
+                        self.wall_continuations(reach, beyond, wall_faces_seen),
+                        inflate,
+                        self.spec.res,
                     )
                     & (occupancy == UNKNOWN)
                 ),
@@ -351,6 +353,7 @@ class OccupancyMap:
         if beyond is not None:
             unknown &= ~beyond
         occupied = self.occupancy == OCCUPIED
+        free = self.occupancy == FREE
         run = int(round(WALL_RUN / self.spec.res))
         side = max(1, int(round(WALL_SIDE / self.spec.res)))
         out = np.zeros_like(unknown)
@@ -358,7 +361,7 @@ class OccupancyMap:
             reach_cells = int(reach / (self.spec.res * np.hypot(dy, dx)))
             line = _runs_on(occupied, (dy, dx), run)
             if faces_seen:
-                line &= _seen_beside(self.occupancy == FREE, (dy, dx), run, side)
+                line &= _seen_beside(free, (dy, dx), run, side)
             if dy and dx:  # a block's corner is no diagonal wall: its both sides behind are
                 line &= ~(_shifted(occupied, dy, 0) & _shifted(occupied, 0, dx))
             for _ in range(reach_cells):

@@ -367,9 +367,8 @@ def test_a_blocks_cross_section_is_carried_across_its_face_unless_faces_must_be_
     cut = _block_before_seen_floor(floor_columns=4)
     in_front = {(iy, ix) for iy in range(6) for ix in (4, 5)}  # unseen ground before the face
     assert _cells(cut.wall_continuations(reach)) & in_front  # the columns carried south
-    assert not cut.wall_continuations(
-        reach, faces_seen=True
-    ).any()  # no face's floor seen to its end
+    # no run has floor seen beside it to its end: nothing is carried on
+    assert not cut.wall_continuations(reach, faces_seen=True).any()
     seen = _block_before_seen_floor(floor_columns=6)
     faces = _cells(seen.wall_continuations(reach, faces_seen=True))
     assert {(6, 6), (6, 7), (6, 8)} <= faces  # the face row, its floor seen, goes on
