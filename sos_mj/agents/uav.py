@@ -51,7 +51,7 @@ from sos_mj.agents.uav_decisions import (
     water_near_route,
 )
 from sos_mj.agents.ugv import UgvParams, blocks_waypoints, drop_reach
-from sos_mj.mapping.grid import OCCUPIED, OccupancyMap
+from sos_mj.mapping.grid import OCCUPIED, WALL_FACES, OccupancyMap
 from sos_mj.mapping.truth import cell_centres
 from sos_mj.planning import astar, frontier, smoothing
 from sos_mj.planning.clusters import cluster_particles, largest_cluster, n_clusters
@@ -198,7 +198,11 @@ class UavParams:
     # only a run with floor seen beside it ("seen", a face). With "any", where the round
     # edge of the camera's footprint cut fork's northern bank, the bank's columns were
     # carried south across the corridor in front of its face and closed it (README,
-    # Benchmarks, "Tried at stop 45")
+    # Benchmarks, "Tried at stop 45"). "junctions": as "seen" for a diagonal run, but a
+    # run along a grid axis needs floor beside one of its last cells only; with "seen",
+    # where fig1_blocked's pocket wall meets the back wall, the back wall's end was not
+    # carried and a route squeezed through the unseen 0.75 m between it and the arena's
+    # bound (README, Benchmarks, "Tried at stop 46")
     unknown_wall_faces: str = "any"
     # which routes carry the walls on: every route the UAV plans ("all"), or only the routes
     # it checks and hands over, while Δ_X and a fork's weighing price the unknown as floor
@@ -238,7 +242,7 @@ class UavParams:
         _choose("unknown_terrain", self.unknown_terrain, ("nearby", "floor"))
         _choose("unknown_wall", self.unknown_wall, ("continues", "floor"))
         _choose("unknown_wall_scope", self.unknown_wall_scope, ("all", "handover", "fork"))
-        _choose("unknown_wall_faces", self.unknown_wall_faces, ("any", "seen"))
+        _choose("unknown_wall_faces", self.unknown_wall_faces, WALL_FACES)
         _choose("search_exhausted", self.search_exhausted, ("hover", "suppose"))
         _choose("particle_waypoints", self.particle_waypoints, ("near", "route_end"))
         # a value set by name (--uav-param) must fail here, in one line, not mid-mission
@@ -373,7 +377,7 @@ class UavMap:
         self.unknown_wall = (
             (params.unknown_wall_reach, params.unknown_wall_cost) if continues else None
         )
-        self.wall_faces_seen = params.unknown_wall_faces == "seen"
+        self.wall_faces = params.unknown_wall_faces
         # The arena's bounds are part of the mission, known to both robots: its walls stand
         # on them, so a route keeps its inflation from them even where the UAV has not yet
         # seen a wall (the grid's margin beyond the bounds is unknown, not free).
@@ -396,7 +400,7 @@ class UavMap:
             unknown_terrain_reach=self.unknown_terrain_reach,
             unknown_wall=self.unknown_wall if walls else None,
             beyond=self._beyond,
-            wall_faces_seen=self.wall_faces_seen,
+            wall_faces=self.wall_faces,
         )
         cost[self._off_arena] = np.inf
         return cost

@@ -277,7 +277,7 @@ class OccupancyMap:
         unknown_terrain_reach: float | None = None,
         unknown_wall: tuple[float, float] | None = None,
         beyond: np.ndarray | None = None,
-        wall_faces_seen: bool = False,
+        wall_faces: str = "any",
     ) -> np.ndarray:
         """Cost per metre travelled (ny, nx) float, in metres of plain floor per metre.
 
@@ -293,7 +293,7 @@ class OccupancyMap:
         ground next to mapped mud is likely the same mud. With ``unknown_wall``
         ``(reach, cost)`` an unknown cell within ``inflate`` m of where a mapped wall
         would run on for ``reach`` m (:meth:`wall_continuations`, with
-        ``wall_faces_seen`` as its ``faces_seen``) costs at least ``cost``: a wall mapped
+        ``wall_faces`` as its ``faces``) costs at least ``cost``: a wall mapped
         to the edge of what was seen likely goes on. ``beyond`` (ny, nx) bool: cells
         outside the world, into which no wall is carried.
         """
@@ -305,11 +305,11 @@ class OccupancyMap:
             reach, wall_cost = unknown_wall
             # made again only as the map changes (``beyond`` is fixed for a map's owner)
             near_line = self._remembered(
-                ("wall_line", reach, inflate, wall_faces_seen),
+                ("wall_line", reach, inflate, wall_faces),
                 self.occupancy,
                 lambda occupancy: (
                     _inflate(
-                        self.wall_continuations(reach, beyond, wall_faces_seen),
+                        self.wall_continuations(reach, beyond, wall_faces),
                         inflate,
                         self.spec.res,
                     )
@@ -330,7 +330,7 @@ class OccupancyMap:
         )
 
     def wall_continuations(
-        self, reach: float, beyond: np.ndarray | None = None, faces_seen: bool = False
+        self, reach: float, beyond: np.ndarray | None = None, faces: str = "any"
     ) -> np.ndarray:
         """UNKNOWN cells (ny, nx) bool where mapped walls would run on, up to ``reach`` m.
 
@@ -340,14 +340,18 @@ class OccupancyMap:
         first known cell. Sideways from a wall nothing is carried: the unknown beside a
         wall seen from one side is not taken for wall. A block's rows are carried on as a
         wall's are, but not its corners diagonally: a diagonal run counts only through a
-        cell that is not occupied on both its sides behind. With ``faces_seen`` a run
-        counts only where floor was seen beside each of its last ``WALL_RUN`` m of cells,
-        within ``WALL_SIDE`` m across it: a wall's face is known only where the floor in
-        front of it was seen. Without it, where the round edge of the camera's footprint
-        cuts a block, the block's cross-section on that edge (its columns, all occupied)
-        is carried on out of its mapped face, across the ground in front of it; and a
-        staircase of mapped cells along that edge, floor seen beside its last cell alone,
-        is carried on diagonally.
+        cell that is not occupied on both its sides behind. ``faces`` (:data:`WALL_FACES`)
+        asks for a wall's face: with "seen" a run counts only where floor was seen beside
+        each of its last ``WALL_RUN`` m of cells, within ``WALL_SIDE`` m across it, since a
+        wall's face is known only where the floor in front of it was seen. With "any",
+        where the round edge of the camera's footprint cuts a block, the block's
+        cross-section on that edge (its columns, all occupied) is carried on out of its
+        mapped face, across the ground in front of it; and a staircase of mapped cells
+        along that edge, floor seen beside its last cell alone, is carried on diagonally.
+        "junctions" asks it of a diagonal run as "seen" does, but of a run along a grid
+        axis only beside one of its last cells: where another wall meets a wall's mapped
+        end, the cells of the junction have no floor beside them, and "seen" leaves the
+        end there, though its face is seen up to it.
         """
         unknown = self.occupancy == UNKNOWN
         if beyond is not None:
@@ -360,8 +364,9 @@ class OccupancyMap:
         for dy, dx in NEIGHBOUR_STEPS:
             reach_cells = int(reach / (self.spec.res * np.hypot(dy, dx)))
             line = _runs_on(occupied, (dy, dx), run)
-            if faces_seen:
-                line &= _seen_beside(free, (dy, dx), run, side)
+            if faces != "any":
+                every = faces == "seen" or bool(dy and dx)
+                line &= _seen_beside(free, (dy, dx), run, side, every)
             if dy and dx:  # a block's corner is no diagonal wall: its both sides behind are
                 line &= ~(_shifted(occupied, dy, 0) & _shifted(occupied, 0, dx))
             for _ in range(reach_cells):
@@ -443,7 +448,9 @@ def beam_cells(
 # a wall must be seen to run this far (m) through a cell to be carried on past it: a
 # 0.3 m-thick wall runs along its length, not across it
 WALL_RUN = 0.4
-# m across a wall's run within which seen floor makes it a face (``faces_seen``): two
+# how much of a wall's face must be seen for it to be carried on (wall_continuations)
+WALL_FACES = ("any", "seen", "junctions")
+# m across a wall's run within which seen floor makes it a face (``faces``): two
 # cells at 0.1 m, for a face mapped ragged by the camera's ray casting
 WALL_SIDE = 0.2
 
@@ -458,17 +465,22 @@ def _runs_on(occupied: np.ndarray, step: tuple[int, int], cells: int) -> np.ndar
     return ndimage.binary_erosion(occupied, structure=line, border_value=0)
 
 
-def _seen_beside(free: np.ndarray, step: tuple[int, int], cells: int, side: int) -> np.ndarray:
+def _seen_beside(
+    free: np.ndarray, step: tuple[int, int], cells: int, side: int, every: bool = True
+) -> np.ndarray:
     """(ny, nx) bool: cells with a ``free`` cell within ``side`` cells across ``step``
     (either way) beside themselves and beside each of their next ``cells`` cells along
-    ``step``."""
+    ``step`` (``every``), or beside one of them."""
     dy, dx = step
     across = np.zeros_like(free)
     for k in range(1, side + 1):
         across |= _shifted(free, k * dx, -k * dy) | _shifted(free, -k * dx, k * dy)
     out = across.copy()
     for k in range(1, cells + 1):
-        out &= _shifted(across, k * dy, k * dx)
+        if every:
+            out &= _shifted(across, k * dy, k * dx)
+        else:
+            out |= _shifted(across, k * dy, k * dx)
     return out
 
 

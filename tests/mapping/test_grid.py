@@ -368,16 +368,59 @@ def test_a_blocks_cross_section_is_carried_across_its_face_unless_faces_must_be_
     in_front = {(iy, ix) for iy in range(6) for ix in (4, 5)}  # unseen ground before the face
     assert _cells(cut.wall_continuations(reach)) & in_front  # the columns carried south
     # no run has floor seen beside it to its end: nothing is carried on
-    assert not cut.wall_continuations(reach, faces_seen=True).any()
+    assert not cut.wall_continuations(reach, faces="seen").any()
     seen = _block_before_seen_floor(floor_columns=6)
-    faces = _cells(seen.wall_continuations(reach, faces_seen=True))
+    faces = _cells(seen.wall_continuations(reach, faces="seen"))
     assert {(6, 6), (6, 7), (6, 8)} <= faces  # the face row, its floor seen, goes on
     assert not {(9, 6), (11, 6)} & faces  # rows inside the block, no floor beside them
     # the same wall seen from its floor side is carried on either way
     wall = _wall_into_the_unknown(length=5)
     assert np.array_equal(
-        wall.wall_continuations(reach, faces_seen=True), wall.wall_continuations(reach)
+        wall.wall_continuations(reach, faces="seen"), wall.wall_continuations(reach)
     )
+
+
+def _wall_met_at_its_end() -> OccupancyMap:
+    """12 × 12 cells: a wall up column 5 over rows 0-7, its west face seen (floor over
+    columns 0-4, rows 0-5); a second wall over rows 6-7, columns 0-4, meets it at its
+    mapped end, as a pocket's side meets its back wall. Rows 8 on and the east unknown."""
+    m = OccupancyMap(GridSpec(origin=(0.0, 0.0), res=RES, shape=(12, 12)))
+    floor = np.argwhere(np.ones((6, 5), bool))
+    m.integrate_classes(floor, [Terrain.FREE] * len(floor))
+    walls = np.array([[iy, 5] for iy in range(8)] + [[iy, ix] for iy in (6, 7) for ix in range(5)])
+    m.integrate_classes(walls, [Terrain.OBSTACLE] * len(walls))
+    return m
+
+
+def _bank_cut_diagonally() -> OccupancyMap:
+    """16 × 16 cells: a bank over rows 8-15 mapped only where row + column ≤ 16 (the
+    footprint's edge cutting it in a staircase), its face along row 8 with the floor in
+    front seen over rows 0-7, columns 0-8; the rest unknown."""
+    m = OccupancyMap(GridSpec(origin=(0.0, 0.0), res=RES, shape=(16, 16)))
+    floor = np.argwhere(np.ones((8, 9), bool))
+    m.integrate_classes(floor, [Terrain.FREE] * len(floor))
+    bank = np.array([[iy, ix] for iy in range(8, 16) for ix in range(16) if iy + ix <= 16])
+    m.integrate_classes(bank, [Terrain.OBSTACLE] * len(bank))
+    return m
+
+
+def test_a_wall_met_at_its_end_goes_on_with_junctions_and_a_staircase_does_not():
+    """Where another wall meets a wall's mapped end, the junction's cells have no floor
+    beside them: "seen" stops the wall there, "junctions" (floor beside one of the last
+    cells of a run along an axis) carries it on. A staircase of mapped cells along the
+    footprint's diagonal edge has floor beside its last cell alone, and neither carries
+    it on across the ground in front of the bank's face."""
+    reach = 3 * RES
+    met = _wall_met_at_its_end()
+    up = {(8, 5), (9, 5), (10, 5)}
+    assert up <= _cells(met.wall_continuations(reach))
+    assert not up & _cells(met.wall_continuations(reach, faces="seen"))
+    assert up <= _cells(met.wall_continuations(reach, faces="junctions"))
+    cut = _bank_cut_diagonally()
+    in_front = {(iy, ix) for iy in range(8) for ix in range(9, 16)}  # unseen, before the face
+    assert _cells(cut.wall_continuations(reach)) & in_front  # the staircase carried on
+    for faces in ("seen", "junctions"):
+        assert not _cells(cut.wall_continuations(reach, faces=faces)) & in_front, faces
 
 
 def test_a_wall_seen_shorter_than_its_run_or_across_its_thickness_is_not_carried_on():
