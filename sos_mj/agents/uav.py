@@ -226,6 +226,15 @@ class UavParams:
     # or also on reaching that cell ("route_end", ParticlePolicy._at_route_end); opt-in
     # until measured everywhere (README, the method's item 2)
     particle_waypoints: str = "near"
+    # which way the route handed over goes round what lies ahead: the best route on the
+    # UAV's map ("best"), or the way the UGV's own prediction goes on from its front,
+    # through the first turn of the best route from there, when that costs at most
+    # δ_X × cruise more ("predicted": δ_X's own purpose, no reroute for a minimal gain).
+    # On b60_maze seed 4 the first meeting's best route went round the south end of the
+    # 5 m of wall A then mapped, the north end a metre longer; the meetings after it
+    # moved that end south along the wall while the gap is at its north end (README,
+    # Benchmarks, "Tried at stop 46")
+    handover_way: str = "best"
 
     def __post_init__(self) -> None:
         _choose("camera_backend", self.camera_backend, BACKENDS)
@@ -245,6 +254,7 @@ class UavParams:
         _choose("unknown_wall_faces", self.unknown_wall_faces, WALL_FACES)
         _choose("search_exhausted", self.search_exhausted, ("hover", "suppose"))
         _choose("particle_waypoints", self.particle_waypoints, ("near", "route_end"))
+        _choose("handover_way", self.handover_way, ("best", "predicted"))
         # a value set by name (--uav-param) must fail here, in one line, not mid-mission
         _numbers(self, lambda v: v > 0, "positive", "speed", "delta_c", "horizon", "replay_every")
         _numbers(self, lambda v: v >= 1, "at least 1", "periods_per_cycle", "compare_every")
@@ -923,7 +933,7 @@ class UavAgent:
             self._log("event_trigger", "water mapped by the waypoints to send again: planned again")
             self._refined, self.phase = None, Phase.RENDEZVOUS
         if self.phase is Phase.RENDEZVOUS:
-            planned = self.world_map.route(report.xy, self.goal)
+            planned = self._handover_route(report.xy)
             if planned is not None:
                 self._enter(Phase.REFINE, "met the UGV")
                 self._refined = self._refine(report, planned[0])[1:]
@@ -942,6 +952,30 @@ class UavAgent:
         self.trigger.reset()
         self.fork = Fork.NONE
         self._enter(Phase.FOLLOW, "waypoints delivered")
+
+    def _handover_route(self, start: np.ndarray) -> tuple[np.ndarray, float] | None:
+        """The route (k, 2) m from ``start`` to the goal to hand over, and its cost (m of
+        floor): the best on the UAV's map, or with ``handover_way`` "predicted" the best
+        through the first turn of the best way on from the prediction's front, the way
+        the UGV was predicted to go, when it costs at most δ_X × cruise more."""
+        m = self.world_map
+        best = m.route(start, self.goal)
+        if self.p.handover_way == "best" or best is None:
+            return best
+        front = self.predictor.trajectory()[0][-1]
+        onward = m.route(front, self.goal)
+        if onward is None or len(onward[0]) < 3:
+            return best  # the way on from the front turns nowhere
+        turn = onward[0][1]
+        to_turn, on = m.route(start, turn), m.route(turn, self.goal)
+        if to_turn is None or on is None:
+            return best
+        cost = to_turn[1] + on[1]
+        if cost > best[1] + self.p.trigger.delta_x * self.brief.ugv.cruise_speed:
+            return best
+        self._log("handover_way", f"the predicted way, through {_fmt(turn)}: {cost:.1f} m "
+                  f"against the best's {best[1]:.1f} m")  # fmt: skip
+        return np.vstack([to_turn[0], on[0][1:]]), cost
 
     def _wet_since_refined(self, report: StateReport) -> bool:
         """Whether water mapped since the waypoints to send again were refined lies within

@@ -509,3 +509,43 @@ def test_by_default_the_uav_hovers_over_the_meeting_once_the_search_is_exhausted
     uav = search_back_to_the_meeting(handed=True, search_exhausted="hover")
     assert uav.predictor.replays == 0 and uav._lag == 1.5
     np.testing.assert_allclose(uav.body.flown_to[-1], [-1.5, 0.0])
+
+
+class HeadingSouth(Particles):
+    """V_g: from the start (-1.5, 0) south-east to (-0.5, -0.5) over 1 s."""
+
+    def trajectory(self):
+        t = np.arange(11) * 0.1
+        return np.column_stack([-1.5 + t, -0.5 * t]), t
+
+
+def handed_over(way: str, delta_x: float = 2.0) -> np.ndarray:
+    """The waypoints the UAV hands over at a meeting at the start, the map all floor but
+    for a wall across x = 0 from y = -0.3 to 0.2 m, its north end the nearer; the UGV
+    predicted to head for its south end."""
+    uav = agent(UavParams(handover_way=way, trigger=TriggerParams(delta_x=delta_x)))
+    cells = np.argwhere(np.ones(SPEC.shape, bool))
+    xy = SPEC.cell_to_world(cells)
+    wall = (np.abs(xy[:, 0] - 0.05) < 0.01) & (xy[:, 1] > -0.3) & (xy[:, 1] < 0.2)
+    uav.world_map.map.integrate_classes(cells[~wall], [Terrain.FREE] * (~wall).sum())
+    uav.world_map.map.integrate_classes(cells[wall], [Terrain.OBSTACLE] * wall.sum())
+    uav.predictor, uav.phase = HeadingSouth(), Phase.RENDEZVOUS
+    sent = []
+    uav._send = lambda message: sent.append(message.waypoints) or True
+    uav._refine = lambda report, route: route  # MPPI stands aside: the plan is sent as it is
+    qpos = np.r_[-1.5, 0.0, 0.0, 1.0, np.zeros(7)]  # at the start, facing east
+    no_map = np.zeros(SPEC.shape, dtype=bool)
+    uav._meet(StateReport("ugv", 1.0, qpos, np.zeros(10), np.zeros(2), np.zeros((0, 2)), no_map))
+    (waypoints,) = sent
+    return waypoints
+
+
+def test_the_route_handed_over_keeps_the_predicted_way_round_unless_the_best_gains_delta_x():
+    """Round the wall's north end is a few cm shorter than round its south end, where the
+    UGV is predicted to go: "best" hands over the north way, "predicted" the UGV's own, as
+    it costs less than δ_X × cruise (1 m) more; with δ_X = 0.01 s (5 mm) the best again."""
+    assert handed_over("best")[0][1] > 0.2
+    assert handed_over("predicted")[0][1] < -0.3
+    assert handed_over("predicted", delta_x=0.01)[0][1] > 0.2
+    for way in ("best", "predicted"):
+        np.testing.assert_allclose(handed_over(way)[-1], (1.5, 0.0))  # on to the goal
