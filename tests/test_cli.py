@@ -206,8 +206,9 @@ def test_a_uav_setting_must_name_its_parameter_and_value(setting, capsys, tmp_pa
         ),
         (
             ["--uav-param", "unknown_wall_faces=both"],
-            "unknown_wall_faces must be one of any, seen",
+            "unknown_wall_faces must be one of any, seen, junctions",
         ),
+        (["--uav-param", "handover_way=shortest"], "handover_way must be one of best, predicted"),
         (["--ablate", "--uav-param", "replay=false"], "drop --uav-param"),
     ],
 )
