@@ -185,9 +185,10 @@ class UavParams:
     # on b60_maze's ten seeds stays within their spread and it costs b30_dead_end some 20 s;
     # at 0.5 m it mends b30_dead_end's slow seed but leaves b60_maze and the mean gap
     # closure as they are; 1 m with search_exhausted "suppose", particle_waypoints
-    # "route_end", unknown_wall_scope "handover" and unknown_wall_faces "seen" is the best
-    # candidate default yet: eq. 2 by seed on the suite and the shipped scenarios, but not
-    # on b60_maze (README, Benchmarks, "Tried at stop 45")
+    # "route_end", unknown_wall_scope "handover", unknown_wall_faces "junctions" and
+    # handover_way "predicted" is the best candidate default yet: eq. 2 by seed on the
+    # shipped scenarios, every b60_maze seed within 10 % of UGV Alone's, but not eq. 2's
+    # interval there (README, Benchmarks, "Tried at stop 46")
     unknown_wall: str = "floor"
     unknown_wall_reach: float = 4.0  # m
     # m of floor per m. At 3-5 the carried banks of fork's corridor leave it open, but
