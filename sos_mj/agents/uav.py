@@ -202,8 +202,8 @@ class UavParams:
     # Benchmarks, "Tried at stop 45"). "junctions": as "seen" for a diagonal run, but a
     # run along a grid axis needs floor beside one of its last cells only; with "seen",
     # where fig1_blocked's pocket wall meets the back wall, the back wall's end was not
-    # carried and a route squeezed through the unseen 0.75 m between it and the arena's
-    # bound (README, Benchmarks, "Tried at stop 46")
+    # carried and a route went round it through the unseen gap to the arena's bound that
+    # a block closes (README, Benchmarks, "Tried at stop 46")
     unknown_wall_faces: str = "any"
     # which routes carry the walls on: every route the UAV plans ("all"), or only the routes
     # it checks and hands over, while Δ_X and a fork's weighing price the unknown as floor
