@@ -232,9 +232,9 @@ class UavParams:
     # through the first turn of the best route from there, when that costs at most
     # δ_X × cruise more ("predicted": δ_X's own purpose, no reroute for a minimal gain).
     # On b60_maze seed 4 the first meeting's best route went round the south end of the
-    # 5 m of wall A then mapped, the north end a metre longer; the meetings after it
-    # moved that end south along the wall while the gap is at its north end (README,
-    # Benchmarks, "Tried at stop 46")
+    # 5 m of wall A then mapped, its two ends as far from the line to the goal; the
+    # meetings after it moved that end south along the wall while the gap is at its north
+    # end (README, Benchmarks, "Tried at stop 46")
     handover_way: str = "best"
 
     def __post_init__(self) -> None:
