@@ -960,13 +960,12 @@ class UavAgent:
         through the first turn of the best way on from the prediction's front, the way
         the UGV was predicted to go, when it costs at most δ_X × cruise more."""
         m = self.world_map
-        best = m.route(start, self.goal)
-        if self.p.handover_way == "best" or best is None:
-            return best
+        if self.p.handover_way == "best":
+            return m.route(start, self.goal)
         front = self.predictor.trajectory()[0][-1]
-        onward = m.route(front, self.goal)
-        if onward is None or len(onward[0]) < 3:
-            return best  # the way on from the front turns nowhere
+        best, onward = m.routes([start, front], self.goal)  # one cost map for both
+        if best is None or onward is None or len(onward[0]) < 3:
+            return best  # no route, or the way on from the front turns nowhere
         turn = onward[0][1]
         to_turn, on = m.route(start, turn), m.route(turn, self.goal)
         if to_turn is None or on is None:
