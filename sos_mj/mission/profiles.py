@@ -226,6 +226,43 @@ SWITCHES: tuple[Switch, ...] = (
         lambda m: m.with_uav(unknown_terrain="floor"),
     ),
     Switch(
+        "unknown_wall",
+        "the UAV plans round a wall's mapped end through the unknown as plain floor",
+        "a mapped wall with floor seen beside it is carried 1 m on into the unknown, at "
+        "10 m of floor per m, on the routes the UAV checks and hands over",
+        "on b60_maze each meeting moved the route round the wall's mapped end a few metres "
+        "on along a 37 m wall",
+        lambda m: m.with_uav(unknown_wall="floor"),
+    ),
+    Switch(
+        "particle_waypoints",
+        "the particles, copies of the UGV, pass a waypoint within the UGV's tolerance of it",
+        "also on reaching the end of their route to it, the nearest passable cell, when the "
+        "waypoint lies inside an obstacle's inflation",
+        "their descent ends at that cell, where the UGV creeps on: on b60_maze the particles "
+        "stood at a waypoint on a wall's face and the prediction froze",
+        lambda m: m.with_uav(particle_waypoints="near"),
+    ),
+    Switch(
+        "search_exhausted",
+        "the UAV flies to the rendezvous point (Algorithm 1); the paper gives no rule for a "
+        "UGV it does not find there, and the UAV stays over the last meeting",
+        "having searched the prediction back to the last meeting, it predicts again as if "
+        "the UGV had dropped (or kept) the handed waypoints and searches along that",
+        "on b60_fork_clutter the UAV lost the UGV and hovered over the last meeting while "
+        "the UGV drove on alone, behind UGV Alone's time",
+        lambda m: m.with_uav(search_exhausted="hover"),
+    ),
+    Switch(
+        "handover_way",
+        "the UAV hands over the best route it has found (X*, refined by MPPI)",
+        "the best route through the first turn of the way the UGV was predicted to go on, "
+        "when that costs at most δ_X × cruise more",
+        "on b60_maze seed 4 the best route went round the south end of a wall mapped 5 m "
+        "long; later meetings moved that end south while the gap was at the north end",
+        lambda m: m.with_uav(handover_way="best"),
+    ),
+    Switch(
         "ideal_plan",
         "T*_f: one A* plan on the full map",
         "four plans (two clearances, two terrain reaches), each rehearsed, the fastest dry one",

@@ -43,6 +43,10 @@ class Particles:
     def stacked_history(self):
         return np.stack(self.history)
 
+    def trajectory(self):
+        """V_g (T, 2) m and its times (T,) s: the particles' mean, period by period."""
+        return self.stacked_history().mean(axis=1), np.asarray(self.times)
+
 
 def brief() -> MissionBrief:
     info = ScenarioInfo(name="a", bounds=(-2.0, 2.0, -1.0, 1.0), start=(-1.5, 0, 0), goal=(1.5, 0))
