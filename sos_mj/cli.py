@@ -737,7 +737,7 @@ def _add_uav_param(p: argparse.ArgumentParser) -> None:
         metavar="NAME=VALUE",
         help="set one of the UAV's parameters (sos_mj.agents.uav.UavParams) by name, after "
         "the profile; a dotted name sets a field of the trigger or the camera "
-        "(trigger.delta_x, camera.radius); repeatable, e.g. --uav-param unknown_wall=continues",
+        "(trigger.delta_x, camera.radius); repeatable, e.g. --uav-param unknown_wall_faces=seen",
     )
 
 

@@ -23,7 +23,7 @@ a time (:mod:`sos_mj.experiments.ablation`).
 
 :func:`resolve` gives a profile's method, with further switches flipped and any
 UAV parameter set by name (``--uav-param NAME=VALUE``: an opt-in such as
-``unknown_wall=continues``, or a value to sweep); :func:`rebuild` the method a
+``unknown_wall_faces=seen``, or a value to sweep); :func:`rebuild` the method a
 mission JSON's ``config`` records, so that any row of a campaign can be run again
 exactly.
 """
@@ -327,7 +327,7 @@ class Resolved:
     @property
     def label(self) -> str:
         """The profile's name, with the switches flipped and the UAV parameters set beyond
-        it: ``default+paper:replay``, ``default+uav:unknown_wall=continues``."""
+        it: ``default+paper:replay``, ``default+uav:unknown_wall_faces=seen``."""
         label = self.profile
         if self.paper_switches:
             label += f"+paper:{','.join(self.paper_switches)}"

@@ -23,8 +23,8 @@ from sos_mj.sim import paths
 SHIPPED = sorted(paths.SCENARIOS.glob("*.xml")) + sorted(paths.SCENARIOS.glob("suite/*.xml"))
 STRATEGIES = ("proposed", "ugv_alone", "ideal", "uav_explore")
 # T_f − T̂_f's upper 95 % end nearest 3 % of T̂_f in the 10-seed campaigns: env13 (1.5 % in
-# the previous round's, 0.0 % in this round's, where it matches UGV Alone on every seed as six
-# others do), env09 (1.0 %, then below), env12 (−0.2 %)
+# an earlier round's, 0.0 % since, where it matches UGV Alone on every seed as six others
+# do), env09 (1.0 %, then below), env12 (−0.2 %; 1.0 % with stop 47's default)
 CLOSEST = ("env09_fork_long", "env12_random_s12", "env13_random_s13")
 
 
