@@ -249,8 +249,8 @@ SWITCHES: tuple[Switch, ...] = (
         "UGV it does not find there, and the UAV stays over the last meeting",
         "having searched the prediction back to the last meeting, it predicts again as if "
         "the UGV had dropped (or kept) the handed waypoints and searches along that",
-        "on b60_fork_clutter the UAV lost the UGV and hovered over the last meeting while "
-        "the UGV drove on alone, behind UGV Alone's time",
+        "on b60_fork_clutter seed 0, walls carried on, the UAV lost the UGV and hovered over "
+        "the last meeting while the UGV drove on alone: 258.8 s against UGV Alone's 248.5 s",
         lambda m: m.with_uav(search_exhausted="hover"),
     ),
     Switch(
