@@ -48,6 +48,7 @@ from mujoco import rollout  # noqa: E402
 
 from sos_mj.experiments.generate import generate_scenario  # noqa: E402
 from sos_mj.experiments.run import run_mission  # noqa: E402
+from sos_mj.files import write_text_atomic  # noqa: E402
 from sos_mj.mapping.truth import grid_spec_for, rasterise  # noqa: E402
 from sos_mj.planning import mppi  # noqa: E402
 from sos_mj.scenario.load import load_scenario  # noqa: E402
@@ -220,10 +221,8 @@ def main(argv=None) -> dict:
         "large_particle_steps": large_steps,
         "large_proposed_ceiling_over_ugv_alone": large_ceiling,
     }
-    if args.json:
-        with open(args.json, "w") as f:
-            json.dump(figures, f, indent=2)
-            f.write("\n")
+    if args.json:  # whole or not at all: a run cut short leaves the last file as it was
+        write_text_atomic(args.json, json.dumps(figures, indent=2) + "\n")
     if args.markdown:
         print("\n".join(table_rows(figures)))
     return figures
