@@ -423,9 +423,17 @@ class UavMap:
         self, starts, goal, unknown_cost: float = 1.0, walls: bool = True
     ) -> list[tuple[np.ndarray, float] | None]:
         """:meth:`route` from each of ``starts`` (k, 2) m on one cost map, made once."""
+        plan = self.planner(unknown_cost, walls)
+        return [plan(start, goal) for start in starts]
+
+    def planner(
+        self, unknown_cost: float = 1.0, walls: bool = True
+    ) -> Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, float] | None]:
+        """:meth:`route` as a function of (start, goal), each (2,) m, on one cost map of
+        the map as it is now, made once, for routes that are planned one after another."""
         cost = self.cost(unknown_cost, walls)
         cost.flags.writeable = False  # shared by the routes: none may change it
-        return [self._route_on(cost, start, goal) for start in starts]
+        return lambda start, goal: self._route_on(cost, start, goal)
 
     def _route_on(self, cost, start, goal) -> tuple[np.ndarray, float] | None:
         path = astar.plan(cost, self.spec, np.asarray(start), np.asarray(goal), snap_radius=0.6)
@@ -956,15 +964,15 @@ class UavAgent:
         floor): the best on the UAV's map, or with ``handover_way`` "predicted" the best
         through the first turn of the best way on from the prediction's front, the way
         the UGV was predicted to go, when it costs at most δ_X × cruise more."""
-        m = self.world_map
         if self.p.handover_way == "best":
-            return m.route(start, self.goal)
+            return self.world_map.route(start, self.goal)
+        plan = self.world_map.planner()  # one cost map for the four routes
         front = self.predictor.trajectory()[0][-1]
-        best, onward = m.routes([start, front], self.goal)  # one cost map for both
+        best, onward = plan(start, self.goal), plan(front, self.goal)
         if best is None or onward is None or len(onward[0]) < 3:
             return best  # no route, or the way on from the front turns nowhere
         turn = onward[0][1]
-        to_turn, on = m.route(start, turn), m.route(turn, self.goal)
+        to_turn, on = plan(start, turn), plan(turn, self.goal)
         if to_turn is None or on is None:
             return best
         cost = to_turn[1] + on[1]
