@@ -402,6 +402,13 @@ def water_cell_at(y: float) -> tuple[int, int]:
     return int(SPEC.world_to_cell(np.array([0.0, y]))[0]), 20
 
 
+def report_at_start() -> StateReport:
+    """The UGV's report at 1 s from the start (-1.5, 0), facing east, with no map of its own."""
+    qpos = np.r_[-1.5, 0.0, 0.0, 1.0, np.zeros(7)]
+    no_map = np.zeros(SPEC.shape, dtype=bool)
+    return StateReport("ugv", 1.0, qpos, np.zeros(10), np.zeros(2), np.zeros((0, 2)), no_map)
+
+
 def resent_after_water_at(y: float) -> tuple[np.ndarray, list]:
     """Waypoints lost on the radio, a detour north through (0, 0.6), are sent again after a
     cell of water is mapped at (0, y): what goes out, and what the UAV logged."""
@@ -414,10 +421,7 @@ def resent_after_water_at(y: float) -> tuple[np.ndarray, list]:
     uav._refined = np.array([[0.0, 0.6], [1.5, 0.0]])
     uav._refined_on = uav.map.water.copy()
     uav.map.water[water_cell_at(y)] = True
-    qpos = np.r_[-1.5, 0.0, 0.0, 1.0, np.zeros(7)]  # at the start, facing east
-    no_map = np.zeros(SPEC.shape, dtype=bool)
-    report = StateReport("ugv", 1.0, qpos, np.zeros(10), np.zeros(2), np.zeros((0, 2)), no_map)
-    uav._meet(report)
+    uav._meet(report_at_start())
     assert len(sent) == 1 and uav.phase is Phase.FOLLOW
     return sent[0], logged
 
@@ -537,9 +541,7 @@ def handed_over(way: str, delta_x: float = 2.0) -> np.ndarray:
     sent = []
     uav._send = lambda message: sent.append(message.waypoints) or True
     uav._refine = lambda report, route: route  # MPPI stands aside: the plan is sent as it is
-    qpos = np.r_[-1.5, 0.0, 0.0, 1.0, np.zeros(7)]  # at the start, facing east
-    no_map = np.zeros(SPEC.shape, dtype=bool)
-    uav._meet(StateReport("ugv", 1.0, qpos, np.zeros(10), np.zeros(2), np.zeros((0, 2)), no_map))
+    uav._meet(report_at_start())
     (waypoints,) = sent
     return waypoints
 
