@@ -48,7 +48,6 @@ from sos_mj.agents.uav_decisions import (
     parting_point,
     polyline_cost,
     route_ahead,
-    unseen_wall_end,
     water_near_route,
 )
 from sos_mj.agents.ugv import UgvParams, blocks_waypoints, drop_reach
@@ -234,16 +233,6 @@ class UavParams:
     # meetings after it moved that end south along the wall while the gap is at its north
     # end (README, Benchmarks, "Tried at stop 46")
     handover_way: str = "predicted"
-    # the check before a meeting also flies over where the route to hand over goes round
-    # a wall's carried end that nobody has seen ("wall_end"), within the route's first
-    # corner_check_reach m and for corner_check_s at most, even where the UGV is too near
-    # the turn-off to wait for the check of path_check_reach; "none" (the paper's, which
-    # has no carried walls): no such check. On b60_maze's wall B (seeds 6, 7, 9), closed
-    # at the arena's bound, each meeting handed over a route round its end as then
-    # mapped, a few metres further north each time (README, Benchmarks, "Tried at stop 48")
-    corner_check: str = "none"
-    corner_check_reach: float = 12.0  # m, four camera footprints
-    corner_check_s: float = 10.0  # s
 
     def __post_init__(self) -> None:
         _choose("camera_backend", self.camera_backend, BACKENDS)
@@ -264,7 +253,6 @@ class UavParams:
         _choose("search_exhausted", self.search_exhausted, ("hover", "suppose"))
         _choose("particle_waypoints", self.particle_waypoints, ("near", "route_end"))
         _choose("handover_way", self.handover_way, ("best", "predicted"))
-        _choose("corner_check", self.corner_check, ("none", "wall_end"))
         # a value set by name (--uav-param) must fail here, in one line, not mid-mission
         _numbers(self, lambda v: v > 0, "positive", "speed", "delta_c", "horizon", "replay_every")
         _numbers(self, lambda v: v >= 1, "at least 1", "periods_per_cycle", "compare_every")
@@ -279,8 +267,6 @@ class UavParams:
             "unknown_terrain_reach",
             "unknown_wall_reach",
             "unknown_wall_cost",
-            "corner_check_reach",
-            "corner_check_s",
         )
 
     @property
@@ -464,13 +450,6 @@ class UavMap:
     @property
     def known(self) -> np.ndarray:
         return self.map.observed
-
-    def carried_walls(self) -> np.ndarray:
-        """(ny, nx) bool: the unknown cells mapped walls are carried on over (none unless
-        :attr:`UavParams.unknown_wall` is "continues")."""
-        if self.unknown_wall is None:
-            return np.zeros(self.map.occupancy.shape, dtype=bool)
-        return self.map.wall_continuations(self.unknown_wall[0], self._beyond, self.wall_faces)
 
     def frontier_target(self, xy: np.ndarray) -> np.ndarray:
         """The frontier point of eq. 4–6 nearest the goal (the UAV has no heading cost)."""
@@ -861,12 +840,10 @@ class UavAgent:
         """
         if meet_at is None and self.fork is not Fork.NONE:
             meet_at = self.checkpoint
-        corners = check and self.p.corner_check == "wall_end"
         self._handover = _Handover(
             why=why,
             until=self.time + (self.p.path_check_limits[1] if check else 0.0),
             meet_at=meet_at if check else None,
-            corner_until=self.time + self.p.corner_check_s if corners else -np.inf,
         )
         self._check_handover()
 
@@ -875,35 +852,20 @@ class UavAgent:
 
         The route runs from where the UGV is predicted now to the goal; once its
         first ``path_check_reach`` m (all of it with ``path_check`` "route") are
-        mapped, or the check's time is up, the UAV goes to meet the UGV. With
-        ``corner_check`` "wall_end" it then flies over where the route goes round a
-        wall's unseen carried end (:meth:`_unseen_wall_end`) while that check's own
-        time lasts.
+        mapped, or the check's time is up, the UAV goes to meet the UGV.
         """
         m, h = self.world_map, self._handover
         planned = m.route(self._predicted_now(), self.goal)
-        gap, what = None, "unknown cells"
+        gap = None
         if planned is not None and self.time < h.until and self._can_wait(h.meet_at):
             gap = first_unknown(planned[0], m.known, self.spec, self.p.path_check_limits[0])
-        if gap is None and planned is not None and self.time < h.corner_until:
-            gap, what = self._unseen_wall_end(planned[0]), "a wall's unseen end"
         if gap is not None:
-            self._enter(Phase.CHECK_HANDOVER, f"{what} at {_fmt(gap)}")
+            self._enter(Phase.CHECK_HANDOVER, f"unknown cells at {_fmt(gap)}")
             self.body.fly(gap)
             return
         self._enter(Phase.RENDEZVOUS, h.why)
         self._handover = None
         self._lag = 0.0
-
-    def _unseen_wall_end(self, route: np.ndarray) -> np.ndarray | None:
-        """Where ``route`` (k, 2) m, within its first ``corner_check_reach`` m, passes an
-        unseen cell by a wall carried on into the unknown (within the planning inflation
-        and a cell of it), or None."""
-        m = self.world_map
-        radius = m.inflate + self.spec.res
-        return unseen_wall_end(
-            route, m.known, m.carried_walls(), self.spec, self.p.corner_check_reach, radius
-        )
 
     def _can_wait(self, meet_at: np.ndarray | None) -> bool:
         """At a fork: whether the UAV could still reach x_c before the UGV is predicted there."""
@@ -1122,7 +1084,6 @@ class _Handover:
     why: str  # the trigger, logged when the UAV sets off to meet
     until: float  # s, the check's deadline
     meet_at: np.ndarray | None  # x_c at a fork: the check ends while the UAV can reach it first
-    corner_until: float  # s, the deadline of the check of a wall's unseen end (-inf: none)
 
 
 def _fmt(xy) -> str:

@@ -10,7 +10,6 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 
 import numpy as np
-from scipy import ndimage
 
 from sos_mj.agents.ugv import distance_to_polyline
 from sos_mj.planning.grid import GridSpec
@@ -76,36 +75,6 @@ def first_unknown(
     unknown = np.zeros(len(points), dtype=bool)
     unknown[inside] = ~known[cells[inside, 0], cells[inside, 1]]
     return points[np.argmax(unknown)] if unknown.any() else None
-
-
-def unseen_wall_end(
-    path_xy: np.ndarray,
-    known: np.ndarray,
-    carried: np.ndarray,
-    spec: GridSpec,
-    within: float,
-    radius: float,
-) -> np.ndarray | None:
-    """The first point (2,) of a polyline (k, 2) m over an unobserved cell that lies
-    within ``radius`` m of a cell a mapped wall is carried on over (``carried``, (ny, nx)
-    bool), searched over the first ``within`` m; None if there is none.
-
-    Such a point is where a route goes round a wall's end that nobody has seen: the
-    wall may stop there or run on, and the camera over the point tells which.
-    """
-    path_xy = np.asarray(path_xy, dtype=float)
-    if len(path_xy) < 2 or not carried.any():
-        return None
-    points, along = _densify(path_xy, spec.res / 2)
-    points = points[along <= within]
-    cells = spec.world_to_cell(points)
-    inside = spec.in_bounds(cells)
-    rows, cols = cells[inside, 0], cells[inside, 1]
-    # m from each cell to the nearest carried cell (0 on one)
-    to_carried = ndimage.distance_transform_edt(~carried) * spec.res
-    hit = np.zeros(len(points), dtype=bool)
-    hit[inside] = ~known[rows, cols] & (to_carried[rows, cols] <= radius)
-    return points[np.argmax(hit)] if hit.any() else None
 
 
 def parting_point(

@@ -449,8 +449,6 @@ def test_waypoints_sent_again_are_planned_again_when_water_was_mapped_by_them():
         ("unknown_wall_reach", -0.1, "unknown_wall_reach must be at least 0"),
         ("clearance", float("nan"), "clearance must be at least 0"),
         ("camera_backend", "film", "camera_backend must be one of render, ray"),
-        ("corner_check", "always", "corner_check must be one of none, wall_end"),
-        ("corner_check_s", -1.0, "corner_check_s must be at least 0"),
     ],
 )
 def test_uav_params_refuse_values_that_would_fail_mid_mission(field, value, match):
@@ -557,34 +555,3 @@ def test_the_route_handed_over_keeps_the_predicted_way_round_unless_the_best_gai
     assert handed_over("predicted", delta_x=0.01)[0][1] > 0.2
     for way in ("best", "predicted"):
         np.testing.assert_allclose(handed_over(way)[-1], (1.5, 0.0))  # on to the goal
-
-
-class AtTheWall(Particles):
-    """V_g: the UGV south of the wall of :func:`map_a_wall_into_the_unknown`, now."""
-
-    def trajectory(self):
-        return np.array([SOUTH_OF_THE_WALL]), np.array([0.0])
-
-
-def checked_before_meeting(corner_check: str) -> UavAgent:
-    """The UAV asked to meet the UGV at once (x_c where the UGV is: no time to wait for the
-    check of the route's first metres), its route to the goal past the wall's mapped end."""
-    uav = agent(UavParams(corner_check=corner_check))
-    map_a_wall_into_the_unknown(uav.world_map)
-    uav.predictor, uav.body = AtTheWall(), Searching(at=SOUTH_OF_THE_WALL, ugv=(5.0, 5.0))
-    uav._prepare("event trigger (turn-off)", meet_at=np.array(SOUTH_OF_THE_WALL))
-    return uav
-
-
-def test_the_check_before_a_meeting_flies_over_a_carried_wall_end_only_when_asked():
-    """corner_check "wall_end": the route goes round the end of a wall carried into the
-    unknown, so the UAV looks there first, and meets once that end is mapped."""
-    assert checked_before_meeting("none").phase is Phase.RENDEZVOUS
-    uav = checked_before_meeting("wall_end")
-    assert uav.phase is Phase.CHECK_HANDOVER
-    x, y = uav.body.sent[-1]
-    assert 0.0 <= x <= 1.0 + 0.45 and abs(y - 0.05) <= 0.45 + 0.05  # by the carried line
-    cells = np.argwhere(~uav.world_map.known)  # the camera sees the wall end at x = 0
-    uav.world_map.map.integrate_classes(cells, [Terrain.FREE] * len(cells))
-    uav._check_handover()
-    assert uav.phase is Phase.RENDEZVOUS and len(uav.body.sent) == 1

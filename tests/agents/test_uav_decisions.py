@@ -11,7 +11,6 @@ from sos_mj.agents.uav_decisions import (
     parting_point,
     polyline_cost,
     route_ahead,
-    unseen_wall_end,
     water_near_route,
 )
 from sos_mj.planning.grid import GridSpec
@@ -48,23 +47,6 @@ def test_first_unknown_searches_only_within_the_given_length():
     assert gap is not None and 3.0 <= gap[0] < 3.05
     assert first_unknown(line, known, SPEC, within=2.0) is None
     assert first_unknown(line, known, SPEC, within=2.6) is not None
-
-
-def test_an_unseen_wall_end_is_where_the_route_passes_unknown_ground_by_a_carried_wall():
-    known = np.ones(SPEC.shape, bool)
-    known[10:, :] = False  # unmapped north of y = 1 m
-    carried = np.zeros(SPEC.shape, bool)
-    carried[10:15, 20] = True  # a wall at x = 2.0-2.1 m carried 0.5 m on into the unknown
-    route = np.array([[1.0, 0.5], [1.7, 1.6], [3.5, 1.6]])  # round the carried end
-    gap = first_unknown(route, known, SPEC)
-    end = unseen_wall_end(route, known, carried, SPEC, within=np.inf, radius=0.45)
-    # the route enters the unknown at y = 1 m, 0.7 m (cell centre to cell centre) from
-    # the carried line, and first comes within 0.45 m of it at x = 1.6 m, 0.4 m off
-    assert gap is not None and np.isclose(gap[1], 1.0, atol=0.05)
-    assert end is not None and 1.6 <= end[0] < 1.65 and end[1] > gap[1]
-    assert unseen_wall_end(route, known, carried, SPEC, within=1.0, radius=0.45) is None
-    assert unseen_wall_end(route, known, np.zeros_like(carried), SPEC, np.inf, 0.45) is None
-    assert unseen_wall_end(route, np.ones_like(known), carried, SPEC, np.inf, 0.45) is None
 
 
 def test_a_refinement_may_not_run_closer_to_an_obstacle_than_needed_or_than_x_star():
