@@ -188,11 +188,6 @@ class UavParams:
     # and every shipped scenario (README, Benchmarks, "Tried at stop 46")
     unknown_wall: str = "continues"
     unknown_wall_reach: float = 1.0  # m
-    # m carried on per m of a wall's mapped run along a grid axis, where that is further
-    # than unknown_wall_reach (0: every wall the same). On b60_maze's wall B, closed at
-    # the arena's bound, each meeting handed over a route round the north end as then
-    # mapped, a few m on (README, The benchmark); a long wall likely goes on far
-    unknown_wall_reach_per_m: float = 0.0  # m/m
     # m of floor per m. At 3-5 the carried banks of fork's corridor leave it open, but
     # b60_maze's routes then cut across the carried lines and lose the gain (README,
     # Benchmarks, "Tried at stop 44")
@@ -271,7 +266,6 @@ class UavParams:
             "meet_margin_s",
             "unknown_terrain_reach",
             "unknown_wall_reach",
-            "unknown_wall_reach_per_m",
             "unknown_wall_cost",
         )
 
@@ -389,9 +383,7 @@ class UavMap:
         self.unknown_terrain_reach = params.unknown_terrain_reach if nearby else None
         continues = params.unknown_wall == "continues"
         self.unknown_wall = (
-            (params.unknown_wall_reach, params.unknown_wall_cost, params.unknown_wall_reach_per_m)
-            if continues
-            else None
+            (params.unknown_wall_reach, params.unknown_wall_cost) if continues else None
         )
         self.wall_faces = params.unknown_wall_faces
         # The arena's bounds are part of the mission, known to both robots: its walls stand

@@ -275,7 +275,7 @@ class OccupancyMap:
         water_inflate: float = 0.0,
         terrain_reach: float = 0.0,
         unknown_terrain_reach: float | None = None,
-        unknown_wall: tuple[float, float] | tuple[float, float, float] | None = None,
+        unknown_wall: tuple[float, float] | None = None,
         beyond: np.ndarray | None = None,
         wall_faces: str = "any",
     ) -> np.ndarray:
@@ -291,11 +291,9 @@ class OccupancyMap:
         distance over the UGV's top speed. With ``unknown_terrain_reach`` an
         unknown cell costs at least the worst known 1/C_t within that many m:
         ground next to mapped mud is likely the same mud. With ``unknown_wall``
-        ``(reach, cost)`` or ``(reach, cost, reach_per_m)`` an unknown cell within
-        ``inflate`` m of where a mapped wall would run on for ``reach`` m (or
-        ``reach_per_m`` m per m of its mapped run, if that is further;
-        :meth:`wall_continuations`, with ``wall_faces`` as its ``faces``) costs at least
-        ``cost``: a wall mapped
+        ``(reach, cost)`` an unknown cell within ``inflate`` m of where a mapped wall
+        would run on for ``reach`` m (:meth:`wall_continuations`, with
+        ``wall_faces`` as its ``faces``) costs at least ``cost``: a wall mapped
         to the edge of what was seen likely goes on. ``beyond`` (ny, nx) bool: cells
         outside the world, into which no wall is carried.
         """
@@ -304,14 +302,14 @@ class OccupancyMap:
         if unknown_terrain_reach is not None:
             unknown = np.maximum(unknown_cost, self._terrain_within(unknown_terrain_reach))
         if unknown_wall is not None:
-            reach, wall_cost, per_m = (*unknown_wall, 0.0)[:3]
+            reach, wall_cost = unknown_wall
             # made again only as the map changes (``beyond`` is fixed for a map's owner)
             near_line = self._remembered(
-                ("wall_line", reach, per_m, inflate, wall_faces),
+                ("wall_line", reach, inflate, wall_faces),
                 self.occupancy,
                 lambda occupancy: (
                     _inflate(
-                        self.wall_continuations(reach, beyond, wall_faces, per_m),
+                        self.wall_continuations(reach, beyond, wall_faces),
                         inflate,
                         self.spec.res,
                     )
@@ -332,11 +330,7 @@ class OccupancyMap:
         )
 
     def wall_continuations(
-        self,
-        reach: float,
-        beyond: np.ndarray | None = None,
-        faces: str = "any",
-        reach_per_m: float = 0.0,
+        self, reach: float, beyond: np.ndarray | None = None, faces: str = "any"
     ) -> np.ndarray:
         """UNKNOWN cells (ny, nx) bool where mapped walls would run on, up to ``reach`` m.
 
@@ -357,13 +351,8 @@ class OccupancyMap:
         "junctions" asks it of a diagonal run as "seen" does, but of a run along a grid
         axis only beside one of its last cells: where another wall meets a wall's mapped
         end, the cells of the junction have no floor beside them, and "seen" leaves the
-        end there, though its face is seen up to it. With ``reach_per_m`` a run along a grid
-        axis is carried on for that many m per m of its mapped length (its unbroken
-        occupied cells along the axis), where that is further than ``reach``: a long wall
-        is likelier than a short one to go on a long way. Diagonal runs keep ``reach``.
+        end there, though its face is seen up to it.
         """
-        if reach_per_m > 0.0:
-            return self._continuations_by_length(reach, beyond, faces, reach_per_m)
         unknown = self.occupancy == UNKNOWN
         if beyond is not None:
             unknown &= ~beyond
@@ -385,39 +374,6 @@ class OccupancyMap:
                 if not line.any():
                     break
                 out |= line
-        return out
-
-    def _continuations_by_length(
-        self, reach: float, beyond: np.ndarray | None, faces: str, reach_per_m: float
-    ) -> np.ndarray:
-        """:meth:`wall_continuations` with each axis run's reach grown with its length."""
-        unknown = self.occupancy == UNKNOWN
-        if beyond is not None:
-            unknown &= ~beyond
-        occupied = self.occupancy == OCCUPIED
-        free = self.occupancy == FREE
-        run = int(round(WALL_RUN / self.spec.res))
-        side = max(1, int(round(WALL_SIDE / self.spec.res)))
-        out = np.zeros_like(unknown)
-        for dy, dx in NEIGHBOUR_STEPS:
-            line = _runs_on(occupied, (dy, dx), run)
-            if faces != "any":
-                every = faces == "seen" or bool(dy and dx)
-                line &= _seen_beside(free, (dy, dx), run, side, every)
-            base = int(reach / (self.spec.res * np.hypot(dy, dx)))
-            if dy and dx:
-                line &= ~(_shifted(occupied, dy, 0) & _shifted(occupied, 0, dx))
-                left = np.where(line, base, 0)
-            else:
-                # reach_per_m m per m of run is that many cells per cell of it
-                grown = np.floor(reach_per_m * _run_length(occupied, (dy, dx)) + 1e-9)
-                left = np.where(line, np.maximum(base, grown.astype(int)), 0)
-            # cells of the carried line still to go, moved one cell on each pass
-            while left.any():
-                left = _shifted(left, dy, dx)
-                left[~unknown] = 0
-                out |= left > 0
-                left = np.maximum(left - 1, 0)
         return out
 
     def frontier_cells(self) -> np.ndarray:
@@ -507,19 +463,6 @@ def _runs_on(occupied: np.ndarray, step: tuple[int, int], cells: int) -> np.ndar
     for k in range(cells + 1):
         line[cells + k * dy, cells + k * dx] = True
     return ndimage.binary_erosion(occupied, structure=line, border_value=0)
-
-
-def _run_length(occupied: np.ndarray, step: tuple[int, int]) -> np.ndarray:
-    """(ny, nx) int: how many occupied cells run unbroken from each cell along ``step``,
-    a grid axis (the cell itself included; 0 on a cell not occupied)."""
-    axis = 0 if step[0] else 1
-    ahead = (step[0] or step[1]) > 0
-    occ = np.flip(occupied, axis) if ahead else occupied
-    # consecutive occupied cells ending at each cell, counted towards growing index
-    count = np.cumsum(occ, axis=axis)
-    reset = np.maximum.accumulate(np.where(occ, 0, count), axis=axis)
-    length = count - reset
-    return np.flip(length, axis) if ahead else length
 
 
 def _seen_beside(

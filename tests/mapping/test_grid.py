@@ -348,53 +348,6 @@ def test_a_wall_is_carried_on_into_the_unknown_along_its_line_only():
     assert _cells(m.wall_continuations(reach=3 * RES)) == {(4, 6)}
 
 
-def test_a_long_wall_is_carried_on_further_than_a_short_one_with_reach_per_m():
-    """With ``reach_per_m`` a wall's run along an axis goes on in proportion to its mapped
-    length, where that is further than the fixed reach; a short run keeps the fixed one."""
-    base = 1 * RES
-    long_wall, short_wall = _wall_into_the_unknown(length=6), _wall_into_the_unknown(length=5)
-    # 6 cells mapped (0.6 m) at 0.5 m/m: 0.3 m on, three cells; 5 cells: 0.25 m, two cells
-    assert _cells(long_wall.wall_continuations(base, reach_per_m=0.5)) == {
-        (4, 6),
-        (4, 7),
-        (4, 8),
-    }
-    assert _cells(short_wall.wall_continuations(base, reach_per_m=0.5)) == {(4, 6), (4, 7)}
-    beyond = np.zeros(long_wall.spec.shape, bool)
-    beyond[:, 8:] = True  # the arena's bound closes the long wall's line there
-    assert _cells(long_wall.wall_continuations(base, beyond, reach_per_m=0.5)) == {
-        (4, 6),
-        (4, 7),
-    }
-
-
-@pytest.mark.parametrize("seed", range(6))
-@pytest.mark.parametrize("faces", ["any", "seen", "junctions"])
-def test_reach_per_m_below_the_fixed_reach_carries_walls_as_the_fixed_reach(seed, faces):
-    """The length-scaled pass is the fixed one wherever no run is long enough to go
-    further: the same cells on maps of random walls (axis runs and diagonals) running
-    from seen floor into the unknown."""
-    rng = np.random.default_rng(seed)
-    m = OccupancyMap(GridSpec(origin=(0.0, 0.0), res=RES, shape=(30, 40)))
-    seen = np.argwhere(rng.random((30, 20)) < 0.8)  # the west half seen, in patches
-    m.integrate_classes(seen, [Terrain.FREE] * len(seen))
-    walls = []
-    for _ in range(20):
-        start = rng.integers((2, 8), (28, 18))
-        step = rng.choice([(0, 1), (1, 0), (-1, 0), (1, 1), (-1, 1)])
-        walls += [start + k * step for k in range(int(rng.integers(5, 12)))]
-    walls = np.array([w for w in walls if 0 <= w[0] < 30 and 0 <= w[1] < 40])
-    m.integrate_classes(walls, [Terrain.OBSTACLE] * len(walls))
-    beyond = np.zeros(m.spec.shape, bool)
-    beyond[:, 36:] = True
-    reach = 5 * RES
-    fixed = m.wall_continuations(reach, beyond, faces)
-    assert fixed.any()
-    # no run is over 40 cells long: at 0.01 m/m none goes past the fixed 0.5 m
-    assert np.array_equal(m.wall_continuations(reach, beyond, faces, reach_per_m=0.01), fixed)
-    assert (m.wall_continuations(reach, beyond, faces, reach_per_m=5.0) >= fixed).all()
-
-
 def _block_before_seen_floor(floor_columns: int) -> OccupancyMap:
     """12 × 12 cells: a block over rows 6-11 and columns 0-5, its face along row 6; the
     floor in front of the face (rows 0-5) seen over columns 0 to ``floor_columns`` - 1,
