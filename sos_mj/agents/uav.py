@@ -233,12 +233,6 @@ class UavParams:
     # meetings after it moved that end south along the wall while the gap is at its north
     # end (README, Benchmarks, "Tried at stop 46")
     handover_way: str = "predicted"
-    # a turn-off trigger whose route starts through cells not yet mapped, within
-    # path_check_reach m, when the UAV cannot fly over them before the UGV reaches the
-    # turn-off: meet and hand the route over all the same ("meet"), or let the UGV drive on
-    # and keep scouting ("decline"). On b60_maze seed 7 each meeting at wall B handed over
-    # a route round its north end as then mapped, a few m on (README, The benchmark)
-    unverified_turn_off: str = "meet"
 
     def __post_init__(self) -> None:
         _choose("camera_backend", self.camera_backend, BACKENDS)
@@ -259,7 +253,6 @@ class UavParams:
         _choose("search_exhausted", self.search_exhausted, ("hover", "suppose"))
         _choose("particle_waypoints", self.particle_waypoints, ("near", "route_end"))
         _choose("handover_way", self.handover_way, ("best", "predicted"))
-        _choose("unverified_turn_off", self.unverified_turn_off, ("meet", "decline"))
         # a value set by name (--uav-param) must fail here, in one line, not mid-mission
         _numbers(self, lambda v: v > 0, "positive", "speed", "delta_c", "horizon", "replay_every")
         _numbers(self, lambda v: v >= 1, "at least 1", "periods_per_cycle", "compare_every")
@@ -756,7 +749,7 @@ class UavAgent:
         ):
             return False
         self._log("event_trigger", f"‖x_p − x_r‖ < δ_t where X* parts from X̂ ({_fmt(turn_off)})")
-        self._prepare("event trigger (turn-off)", meet_at=turn_off, declinable=True)
+        self._prepare("event trigger (turn-off)", meet_at=turn_off)
         return True
 
     def _delta_x(self, predicted, onward, optimal, start, front) -> float | None:
@@ -837,21 +830,13 @@ class UavAgent:
 
     # ------------------------------------------------------------------ rendezvous
 
-    def _prepare(
-        self,
-        why: str,
-        check: bool = True,
-        meet_at: np.ndarray | None = None,
-        declinable: bool = False,
-    ) -> None:
+    def _prepare(self, why: str, check: bool = True, meet_at: np.ndarray | None = None) -> None:
         """Triggered: Optimal Path Check of the route to hand over, then UGV Rendezvous.
 
         A hazard's safe route is checked before its event trigger fires, and the
         UGV is closing on the hazard then: it goes straight to the rendezvous. The
         check of any other route ends while the UAV can still meet the UGV ahead of
-        ``meet_at`` (x_c at a fork, the turn-off of a reroute). ``declinable``: with
-        :attr:`UavParams.unverified_turn_off` "decline", a route whose start the UAV cannot
-        check in time is not handed over, and the UAV scouts on.
+        ``meet_at`` (x_c at a fork, the turn-off of a reroute).
         """
         if meet_at is None and self.fork is not Fork.NONE:
             meet_at = self.checkpoint
@@ -860,25 +845,7 @@ class UavAgent:
             until=self.time + (self.p.path_check_limits[1] if check else 0.0),
             meet_at=meet_at if check else None,
         )
-        if declinable and check and self._unverified_in_time(meet_at):
-            self._handover = None
-            return
         self._check_handover()
-
-    def _unverified_in_time(self, meet_at: np.ndarray | None) -> bool:
-        """Whether the route to hand over starts through unmapped cells that the UAV can no
-        longer fly over ahead of the UGV at ``meet_at`` (``unverified_turn_off`` "decline";
-        logged as ``handover_declined``)."""
-        if self.p.unverified_turn_off != "decline" or self._can_wait(meet_at):
-            return False
-        m = self.world_map
-        planned = m.route(self._predicted_now(), self.goal)
-        if planned is None:
-            return False
-        gap = first_unknown(planned[0], m.known, self.spec, self.p.path_check_limits[0])
-        if gap is not None:
-            self._log("handover_declined", f"the route's start is unmapped at {_fmt(gap)}")
-        return gap is not None
 
     def _check_handover(self) -> None:
         """Fly over the first unmapped point near the start of the route the UGV will get.
