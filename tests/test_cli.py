@@ -361,6 +361,13 @@ def test_a_full_disk_is_one_error_line_and_leaves_nothing(tmp_path):
 
 
 def test_survey_png_on_a_full_disk_leaves_no_empty_file(tmp_path):
+    # the disk fills after matplotlib's font cache was made (it is the sandbox's, which the
+    # child shares), as on any machine that has drawn a figure before: else the child's own
+    # try to save that cache under the cap warns first, whenever no earlier test in this
+    # process made it (`-k`, another split of the files)
+    from matplotlib import font_manager
+
+    font_manager.findfont("DejaVu Sans")
     out, png = tmp_path / "s.json", tmp_path / "s.png"
     scen = paths.SCENARIOS / "fig1_blocked.xml"  # a mission far longer than the wait
     proc = _cli(
