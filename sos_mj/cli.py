@@ -528,7 +528,7 @@ def build_parser() -> argparse.ArgumentParser:
         "suite",
         nargs="?",
         default=paths.SCENARIOS / "suite",
-        help="folder of scenario files (default scenarios/suite)",
+        help="folder of scenario files, or one scenario file (default scenarios/suite)",
     )
     p.add_argument(
         "--strategies",

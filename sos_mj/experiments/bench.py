@@ -200,10 +200,16 @@ def resolve_strategies(names: Sequence[str] | None) -> tuple[str, ...]:
 
 
 def suite_files(suite: str | Path) -> list[Path]:
-    """The scenario files (``*.xml``) of a suite folder, sorted by name."""
+    """The scenario files (``*.xml``) of a suite folder, sorted by name; or one scenario
+    file, a suite of its own (its version is that file's hash, not its folder's)."""
     suite = Path(suite)
+    if suite.is_file():
+        if suite.suffix != ".xml":
+            raise BenchError(f"{suite}: not a scenario file (*.xml)")
+        return [suite]
     if not suite.is_dir():
-        raise BenchError(f"{suite}: no such directory")
+        missing = "file" if suite.suffix == ".xml" else "directory"
+        raise BenchError(f"{suite}: no such {missing}")
     files = sorted(suite.glob("*.xml"))
     if not files:
         raise BenchError(f"{suite}: no scenario files (*.xml)")

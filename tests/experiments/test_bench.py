@@ -119,6 +119,25 @@ def test_bad_suite_is_one_error_line(tmp_path, capsys):
     assert capsys.readouterr().err.strip() == f"error: {tmp_path / 'missing'}: no such directory"
 
 
+def test_one_scenario_file_is_a_suite_of_its_own(suite, tmp_path, capsys):
+    """A campaign over one file runs that file alone; its version hashes that file only, so
+    its rows never mix with its folder's."""
+    first = sorted(suite.glob("*.xml"))[0]
+    files = bench.suite_files(first)
+    assert files == [first]
+    tasks, _ = bench.plan_tasks(files, STRATS, 1)
+    folder_tasks, _ = bench.plan_tasks(bench.suite_files(suite), STRATS, 1)
+    version = bench.suite_version(files, tasks)
+    assert version != bench.suite_version(bench.suite_files(suite), folder_tasks)
+    assert {t.file_name for t in tasks} == {first.name}
+    text = tmp_path / "notes.txt"
+    text.write_text("not a scenario")
+    for path, why in ((text, "not a scenario file (*.xml)"), (tmp_path / "no.xml", "no such file")):
+        assert cli.main(["bench", str(path), "--out", str(tmp_path / "o")]) == 2
+        assert capsys.readouterr().err.strip() == f"error: {path}: {why}"
+    assert not (tmp_path / "o").exists()
+
+
 def test_default_strategies_are_the_papers_that_exist():
     expected = tuple(s for s in bench.PAPER_STRATEGIES if s in STRATEGIES)
     assert bench.resolve_strategies(None) == expected
