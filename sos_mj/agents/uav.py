@@ -44,7 +44,6 @@ from sos_mj.agents.uav_decisions import (
     delta_x,
     first_unknown,
     last_safe_mean,
-    last_turn,
     particles_in_hazard,
     parting_point,
     polyline_cost,
@@ -82,8 +81,6 @@ class Phase(enum.Enum):
     CHECK_ROUTE = ("check_route", UavState.OPTIMAL_PATH_CHECK)  # hazard: fly its unknown cells
     # triggered: fly over the unknown start of the route to hand over, then meet
     CHECK_HANDOVER = ("check_handover", UavState.OPTIMAL_PATH_CHECK)
-    # delivered: fly over the unknown start of the route as planned now, then scout on
-    CHECK_DELIVERED = ("check_delivered", UavState.OPTIMAL_PATH_CHECK)
     RENDEZVOUS = ("rendezvous", UavState.RENDEZVOUS)  # fly to the UGV until its report arrives
     REFINE = ("refine", UavState.PATH_REFINEMENT)  # MPPI on the route (within one cycle)
     RESEND = ("resend", UavState.RENDEZVOUS)  # refined waypoints were lost: send them again
@@ -236,11 +233,6 @@ class UavParams:
     # meetings after it moved that end south along the wall while the gap is at its north
     # end (README, Benchmarks, "Tried at stop 46")
     handover_way: str = "predicted"
-    # s: after a delivery, fly over the first unknown cells within delivered_check_reach m of
-    # the route the UAV would hand over now, for this long at most, before any trigger may
-    # call the next meeting (0: scout along the prediction at once, as the paper does)
-    delivered_check_s: float = 0.0
-    delivered_check_reach: float = 15.0  # m
 
     def __post_init__(self) -> None:
         _choose("camera_backend", self.camera_backend, BACKENDS)
@@ -250,7 +242,7 @@ class UavParams:
         _choose("terrain_cost", self.terrain_cost, ("reach", "cell"))
         _choose("checkpoint", self.checkpoint, CHECKPOINTS)
         _choose("particle_advance", self.particle_advance, ("seen", "range"))
-        _choose("reroute_trigger", self.reroute_trigger, ("parting", "last_turn", "none"))
+        _choose("reroute_trigger", self.reroute_trigger, ("parting", "none"))
         _choose("hazard_check", self.hazard_check, ("body", "point"))
         _choose("predicted_path", self.predicted_path, ("branch", "mean"))
         _choose("water_on_route", self.water_on_route, ("meet", "particles"))
@@ -275,8 +267,6 @@ class UavParams:
             "unknown_terrain_reach",
             "unknown_wall_reach",
             "unknown_wall_cost",
-            "delivered_check_s",
-            "delivered_check_reach",
         )
 
     @property
@@ -516,8 +506,6 @@ class UavAgent:
         self._water_seen = np.zeros(self.spec.shape, dtype=bool)  # water cells already weighed
         self._lag = 0.0  # m the UAV has searched back along V_g for a UGV not where predicted
         self._handover: _Handover | None = None  # the check before a meeting (CHECK_HANDOVER)
-        self._delivered_until = -np.inf  # s: the end of the check after a delivery
-        self._delivered_gap: np.ndarray | None = None  # where that check flies (CHECK_DELIVERED)
         self._refined: np.ndarray | None = None  # waypoints to send again (RESEND)
         self._refined_on: np.ndarray | None = None  # the water map they were refined on
         self._reseed(first_report, None)
@@ -712,11 +700,8 @@ class UavAgent:
     def _follow_and_compare(self, traj_xy, traj_t, labels) -> None:
         p, m = self.p, self.world_map
         follow = self.predictor.history[-1][labels == largest_cluster(labels)].mean(axis=0)
-        checking = self.phase is Phase.CHECK_DELIVERED
-        self.body.fly(self._delivered_gap if checking else follow)
+        self.body.fly(follow)
         if self.cycle_index % p.compare_every:
-            return
-        if checking and self._check_delivered():
             return
         r = self.rendezvous
         walls = self._walls_judged
@@ -741,29 +726,24 @@ class UavAgent:
             self._prepare("self trigger")
         elif self.fork is Fork.SPLIT and event_trigger(self.checkpoint, r.point, p.trigger.delta_t):
             self._weigh_fork(traj_t, labels, best)
-        elif dx > p.trigger.delta_x and self._at_turn_off(x_hat, best):
+        elif dx > p.trigger.delta_x and self._at_turn_off(x_hat, best[0]):
             return
         elif self._predicted_reaches_goal(traj_xy) and dx <= p.trigger.delta_x:
             self._enter(Phase.DONE, "the UGV is on a safe, efficient route")
 
-    def _at_turn_off(self, predicted: np.ndarray, best: tuple[np.ndarray, float]) -> bool:
-        """Event trigger at the turn-off: x_r within δ_t of where the UGV should leave X̂.
+    def _at_turn_off(self, predicted: np.ndarray, optimal: np.ndarray) -> bool:
+        """Event trigger at the turn-off: x_r within δ_t of where X* parts from X̂.
 
         The self trigger waits for Δ_X to peak, and the UGV drives on meanwhile. When
         the better route leaves the predicted path just ahead of x_r, a later meeting
         hands it over past the turn-off: on env06 the UGV met the UAV inside deep mud
         and had to turn there to reach the firm band X* crosses on (seeds 1, 3, 6, 7
-        and 8, 49-60 s against 33 s). The turn-off is where X* parts from X̂
-        ("parting"), or the last point of X̂ from which the best way on costs at most
-        δ_X more than X* ("last_turn"). ``predicted``: X̂ from x_r (k, 2) m; ``best``:
-        X* from x_r (m, 2) m and its cost (m of floor). Returns whether it fired.
+        and 8, 49-60 s against 33 s). ``predicted``: X̂ from x_r (k, 2) m;
+        ``optimal``: X* from x_r (m, 2) m. Returns whether it fired.
         """
         if self.p.reroute_trigger == "none":
             return False
-        if self.p.reroute_trigger == "last_turn":
-            turn_off = self._last_turn(predicted, best[1])
-        else:
-            turn_off = parting_point(best[0], predicted, 0.5 * self.p.delta_c, self.spec.res)
+        turn_off = parting_point(optimal, predicted, 0.5 * self.p.delta_c, self.spec.res)
         if turn_off is None or not event_trigger(
             turn_off, self.rendezvous.point, self.p.trigger.delta_t
         ):
@@ -771,18 +751,6 @@ class UavAgent:
         self._log("event_trigger", f"‖x_p − x_r‖ < δ_t where X* parts from X̂ ({_fmt(turn_off)})")
         self._prepare("event trigger (turn-off)", meet_at=turn_off)
         return True
-
-    def _last_turn(self, predicted: np.ndarray, best_cost: float) -> np.ndarray | None:
-        """The last point of X̂ (k, 2) m to turn onto the best way on, δ_X's worth of
-        floor worse than X* at most (:func:`uav_decisions.last_turn`)."""
-        plan = self.world_map.planner(walls=self._walls_judged)
-
-        def way_on(xy: np.ndarray) -> float | None:
-            route = plan(xy, self.goal)
-            return None if route is None else route[1]
-
-        allowance = self.p.trigger.delta_x * self.brief.ugv.cruise_speed
-        return last_turn(predicted, self.map.ct, self.spec, way_on, best_cost, allowance)
 
     def _delta_x(self, predicted, onward, optimal, start, front) -> float | None:
         """Δ_X in s from the costs (m of floor) of X̂ from x_r to x̂_g(N_k), of the best
@@ -990,33 +958,6 @@ class UavAgent:
         self.trigger.reset()
         self.fork = Fork.NONE
         self._enter(Phase.FOLLOW, "waypoints delivered")
-        if delivered is not None and self.p.delivered_check_s > 0.0:
-            self._delivered_until = self.time + self.p.delivered_check_s
-            self._check_delivered()
-
-    def _check_delivered(self) -> bool:
-        """After a delivery: fly over the first unknown point within delivered_check_reach m
-        of the route the UAV would hand over now, until none is left or time is up.
-
-        A route handed over round a wall's mapped end, through the unknown, is moved a
-        few metres along the wall at each meeting after it as the camera maps the wall
-        on (``b60_maze``); looking along it first lets the next meeting hand over what
-        the wall's end really is. Returns whether the check goes on.
-        """
-        planned = None
-        if self.time < self._delivered_until:
-            planned = self.world_map.route(self._predicted_now(), self.goal)
-        gap = None
-        if planned is not None:
-            known = self.world_map.known
-            gap = first_unknown(planned[0], known, self.spec, self.p.delivered_check_reach)
-        if gap is None:
-            self._delivered_until = -np.inf
-            self._enter(Phase.FOLLOW, "the delivered way is checked")
-            return False
-        self._delivered_gap = gap
-        self._enter(Phase.CHECK_DELIVERED, f"unknown cells at {_fmt(gap)}")
-        return True
 
     def _handover_route(self, start: np.ndarray) -> tuple[np.ndarray, float] | None:
         """The route (k, 2) m from ``start`` to the goal to hand over, and its cost (m of

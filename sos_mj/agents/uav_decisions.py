@@ -90,55 +90,6 @@ def parting_point(
     return points[np.argmax(off)] if off.any() else None
 
 
-def last_turn(
-    path_xy: np.ndarray,
-    ct: np.ndarray,
-    spec: GridSpec,
-    way_on: Callable[[np.ndarray], float | None],
-    best_cost: float,
-    allowance: float,
-    spacing: float = 1.0,
-) -> np.ndarray | None:
-    """The last point (2,) of a path (k ≥ 2, 2) m from which turning onto the best way on
-    still costs at most ``allowance`` m of floor more than ``best_cost``; None if every
-    point of the path does.
-
-    The regret of turning at a point p is the path's cost from its start to p
-    (terrain-weighted, :func:`polyline_cost`) plus ``way_on(p)``, the cost of the best
-    route from p to the goal (None: no route), less ``best_cost``, that of the best route
-    from the path's start. The path is sampled every ``spacing`` m and the regret taken
-    to grow along it (a UGV driving on the wrong way goes further wrong), so a bisection
-    finds where it first exceeds the allowance with a few routes planned.
-    """
-    path_xy = np.asarray(path_xy, dtype=float)
-    if len(path_xy) < 2:
-        return None
-    points, along = _densify(path_xy, spec.res / 2)
-    lengths = np.diff(along)
-    cells = spec.world_to_cell(0.5 * (points[1:] + points[:-1]))
-    inside = spec.in_bounds(cells)
-    c = np.ones(len(cells))
-    c[inside] = ct[cells[inside, 0], cells[inside, 1]]
-    leg = np.concatenate([[0.0], np.cumsum(lengths / c)])
-    samples = np.unique(np.searchsorted(along, np.arange(0.0, along[-1], spacing)))
-    samples = np.append(samples[samples < len(points) - 1], len(points) - 1)
-
-    def regret(i: int) -> float:
-        on = way_on(points[samples[i]])
-        return np.inf if on is None else leg[samples[i]] + on - best_cost
-
-    lo, hi = 0, len(samples) - 1
-    if regret(hi) <= allowance:
-        return None
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        if regret(mid) <= allowance:
-            lo = mid
-        else:
-            hi = mid
-    return points[samples[lo]]
-
-
 def _densify(path_xy: np.ndarray, spacing: float) -> tuple[np.ndarray, np.ndarray]:
     """Points (n, 2) along a polyline (k ≥ 2, 2) at most ``spacing`` m apart, both ends
     included, and their distance (n,) m along it."""

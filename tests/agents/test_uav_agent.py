@@ -140,7 +140,7 @@ def turn_off_asks(parts_at: float, reroute_trigger: str = "parting") -> list:
     predicted = np.array([[-1.5, 0.0], [1.5, 0.0]])
     bend = -1.5 + parts_at - 0.5  # X* bends north 45° here, so it is 0.5 m off at parts_at
     optimal = np.array([[-1.5, 0.0], [bend, 0.0], [bend + 1.0, 1.0]])
-    uav._at_turn_off(predicted, (optimal, 0.0))  # X* and its cost (last_turn reads it)
+    uav._at_turn_off(predicted, optimal)
     return asked
 
 

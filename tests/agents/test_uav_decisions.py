@@ -8,7 +8,6 @@ from sos_mj.agents.uav_decisions import (
     first_unknown,
     keeps_clearance,
     last_safe_mean,
-    last_turn,
     parting_point,
     polyline_cost,
     route_ahead,
@@ -104,39 +103,6 @@ def test_parting_point_of_a_route_off_from_its_start_is_its_start():
     point = parting_point(np.array([[0.0, 1.0], [1.0, 1.0]]), np.array([[0.0, 0.0], [1.0, 0.0]]),
                           0.5, 0.1)  # fmt: skip
     assert np.array_equal(point, [0.0, 1.0])
-
-
-def test_the_last_turn_is_where_driving_on_first_costs_more_than_the_allowance():
-    # the path runs east along y = 0; the goal lies north-east at (5, 10) in the open, so
-    # the best way on from any point is the straight line, and turning at (x, 0) costs
-    # x + |(5 - x, 10)| - |(5, 10)| more than going from the start at once
-    goal = np.array([5.0, 10.0])
-    path = np.column_stack([np.linspace(0.0, 10.0, 1001), np.zeros(1001)])
-    calls = []
-
-    def way_on(xy):
-        calls.append(xy)
-        return float(np.linalg.norm(goal - xy))
-
-    ct = np.ones((200, 200))
-    spec = GridSpec(origin=(-5.0, -5.0), res=0.1, shape=(200, 200))
-    best = float(np.linalg.norm(goal))
-    turn = last_turn(path, ct, spec, way_on, best, allowance=1.0, spacing=0.25)
-    xs = np.linspace(0.0, 10.0, 100001)
-    limit = xs[np.argmax(xs + np.hypot(5.0 - xs, 10.0) - best > 1.0)]  # about 2.6 m
-    assert limit - 0.25 <= turn[0] <= limit and turn[1] == 0.0
-    assert len(calls) <= 8  # a bisection over 41 samples, not a route from each
-    # mud on the path makes driving on dearer: the last turn comes sooner
-    ct[:, 50:] = 0.5  # x >= 0
-    assert last_turn(path, ct, spec, way_on, best, 1.0, 0.25)[0] < turn[0]
-
-
-def test_no_last_turn_when_the_whole_path_stays_within_the_allowance():
-    path = np.array([[0.0, 0.0], [3.0, 0.0]])
-    spec = GridSpec(origin=(-1.0, -1.0), res=0.1, shape=(20, 50))
-    ct = np.ones(spec.shape)
-    way_on = lambda xy: float(np.linalg.norm(np.array([10.0, 0.0]) - xy))  # noqa: E731
-    assert last_turn(path, ct, spec, way_on, 10.0, allowance=1.0) is None  # on the way
 
 
 def test_the_route_ahead_starts_at_the_foot_of_the_robot_on_its_nearest_leg():
