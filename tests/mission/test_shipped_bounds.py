@@ -4,10 +4,11 @@ Eq. 2 (T*_f ≤ T_f ≤ T̂_f) seed by seed (:func:`sos_mj.experiments.bench.see
 Proposed reaches the goal dry on every seed, the upper end of the 95 % interval of
 T_f − T̂_f lies within 3 % of T̂_f and no seed is more than 10 % behind UGV Alone (a
 failed UGV Alone counts as ∞). T*_f ≤ T_f within 3 % on the seed means, and T_f beats
-UAV Explore. The slow test runs seeds 0–9 on the shipped scenarios and the suite (about
-an hour on two workers); the fast one two non-zero seeds on the three environments where
-Proposed came closest to UGV Alone in the 10-seed campaign (of the short ones), each seed
-judged alone.
+UAV Explore. The slow tests run seeds 0–9 on the shipped scenarios and the suite (about
+an hour on two workers), and eq. 2 by seed on the benchmark (Proposed and UGV Alone, about
+an hour more); the fast one two non-zero seeds on the three environments where Proposed
+came closest to UGV Alone in the 10-seed campaign (of the short ones), each seed judged
+alone.
 """
 
 import math
@@ -21,6 +22,7 @@ from sos_mj.experiments import bench
 from sos_mj.sim import paths
 
 SHIPPED = sorted(paths.SCENARIOS.glob("*.xml")) + sorted(paths.SCENARIOS.glob("suite/*.xml"))
+BENCHMARK = sorted(paths.SCENARIOS.glob("benchmark/*.xml"))
 STRATEGIES = ("proposed", "ugv_alone", "ideal", "uav_explore")
 # T_f − T̂_f's upper 95 % end nearest 3 % of T̂_f in the 10-seed campaigns: env13 (1.5 % in
 # an earlier round's, 0.0 % since, where it matches UGV Alone on every seed as six others
@@ -51,8 +53,15 @@ def assert_eq2(cells: dict) -> None:
         assert proposed.time < cells["uav_explore"].time_if_reached
 
 
-# measured and not yet fixed (README, "The UAV's method")
-KNOWN_FAILURES: dict[str, str] = {}  # scenario stem -> the mechanism, as the README gives it
+# measured and not yet fixed: scenario stem -> the mechanism, as the README gives it
+KNOWN_FAILURES: dict[str, str] = {
+    "b60_maze": (
+        "README, The benchmark, b60_maze: eq. 2 fails on its interval alone (upper end of "
+        "T_f - T̂_f +11.9 s against the 3 % allowance of 7.3 s); seeds 6, 7 and 9 lose "
+        "about 20 s at wall B, sent round its closed north end, unscouted, after the UAV "
+        "saw the south stretch run on"
+    ),
+}
 
 
 def _case(path):
@@ -65,6 +74,14 @@ def _case(path):
 @pytest.mark.parametrize("path", [_case(p) for p in SHIPPED])
 def test_eq2_holds_on_every_shipped_scenario_under_seeds_0_to_9(path, tmp_path):
     assert_eq2(campaign(path, tmp_path, seeds=10))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("path", [_case(p) for p in BENCHMARK])
+def test_eq2_holds_by_seed_on_every_benchmark_environment_under_seeds_0_to_9(path, tmp_path):
+    """The README's default table of the benchmark: eq. 2 by seed (Proposed dry on every
+    seed, against UGV Alone) in all but the known failures."""
+    assert_eq2(campaign(path, tmp_path, seeds=10, strategies=("proposed", "ugv_alone")))
 
 
 def test_eq2_holds_on_the_closest_environments_under_seeds_1_and_2():
