@@ -265,6 +265,7 @@ class MissionResult:
             "uav_fail_at": self.uav_fail_at,
             "radio": self.radio or _NO_RADIO,
             "events": [e.to_json_dict() for e in self.events],
+            "ugv_trajectory": np.round(self.trajectory, 4).tolist(),
             **{name: np.round(rows, 4).tolist() for name, rows in sorted(self.series.items())},
         }
 

@@ -21,6 +21,7 @@ JSON_KEYS = {
     "scenario", "strategy", "seed", "outcome", "mission_time_s", "path_length_m",
     "hazard_entries", "reroutes", "sim_steps", "wall_time_s", "realtime_factor", "events",
     "radio_loss", "uav_fail_at", "radio", "dropped_deliveries", "replays", "config",
+    "ugv_trajectory",
 }  # fmt: skip
 
 OPEN_FIELD = """<mujoco model="open_field"><worldbody>
@@ -235,6 +236,19 @@ def test_json_has_the_documented_keys(open_field_run, tmp_path):
     assert {"t", "kind", "detail"} == set(data["events"][0])
     assert open_field_run.realtime_factor > 1.0
     assert "reached" in open_field_run.summary()
+
+
+def test_the_json_ugv_trajectory_is_the_path_driven_once_per_control_cycle(
+    open_field_run, tmp_path
+):
+    data = json.loads(write_json(open_field_run, tmp_path / "run.json").read_text())
+    rows = np.array(data["ugv_trajectory"])  # [t s, x m, y m, yaw rad]
+    assert rows.shape[1] == 4
+    np.testing.assert_allclose(np.diff(rows[:, 0]), 0.1, atol=1e-9)  # the 10 Hz control cycle
+    np.testing.assert_allclose(rows[0, 1:3], [-4.0, 0.0], atol=0.05)  # the start site
+    assert np.linalg.norm(rows[-1, 1:3] - [4.0, 0.0]) <= 0.2  # reached: within the tolerance
+    driven = np.linalg.norm(np.diff(rows[:, 1:3], axis=0), axis=1).sum()
+    assert driven == pytest.approx(data["path_length_m"], abs=1e-2)
 
 
 def test_the_json_config_reruns_the_mission_exactly(open_field):
