@@ -924,7 +924,11 @@ def _main(argv: Sequence[str] | None) -> int:
     # library warnings (numpy, matplotlib) go to the log, shown with -v only: stderr holds
     # the one error line
     logging.captureWarnings(True)
-    logging.getLogger("py.warnings").setLevel(logging.INFO if args.verbose else logging.ERROR)
+    quiet = logging.INFO if args.verbose else logging.ERROR
+    logging.getLogger("py.warnings").setLevel(quiet)
+    # matplotlib logs its own warnings: one that cannot save its font cache (a full disk, on
+    # a machine that never drew a figure) came before the error line
+    logging.getLogger("matplotlib").setLevel(quiet)
     try:
         return args.func(args)
     except (UsageError, OutputError) as err:

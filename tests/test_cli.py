@@ -332,9 +332,8 @@ def _limited_file_size(limit: int):
     return apply
 
 
-def _cli(argv, **kwargs):
-
-    env = dict(os.environ, PYTHONPATH=str(Path(__file__).resolve().parents[1]))
+def _cli(argv, extra_env=None, **kwargs):
+    env = dict(os.environ, PYTHONPATH=str(Path(__file__).resolve().parents[1]), **(extra_env or {}))
     return subprocess.run(
         [sys.executable, "-m", "sos_mj", *argv],
         capture_output=True,
@@ -362,9 +361,8 @@ def test_a_full_disk_is_one_error_line_and_leaves_nothing(tmp_path):
 
 def test_survey_png_on_a_full_disk_leaves_no_empty_file(tmp_path):
     # the disk fills after matplotlib's font cache was made (it is the sandbox's, which the
-    # child shares), as on any machine that has drawn a figure before: else the child's own
-    # try to save that cache under the cap warns first, whenever no earlier test in this
-    # process made it (`-k`, another split of the files)
+    # child shares), as on any machine that has drawn a figure before, so that the PNG is
+    # what meets the cap; the test after this one has the child make the cache under it
     from matplotlib import font_manager
 
     font_manager.findfont("DejaVu Sans")
@@ -377,6 +375,20 @@ def test_survey_png_on_a_full_disk_leaves_no_empty_file(tmp_path):
     assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr
     assert proc.stderr.strip() == f"error: {png}: cannot write: File too large"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["s.json"]  # the JSON fitted
+
+
+def test_a_full_disk_where_matplotlib_never_ran_is_still_one_error_line(tmp_path):
+    # a config folder of its own, with no font cache: the child makes it under the cap, and
+    # matplotlib's warning that it cannot save it is a log line, shown with -v only
+    out, png = tmp_path / "s.json", tmp_path / "s.png"
+    scen = paths.SCENARIOS / "fig1_blocked.xml"
+    proc = _cli(
+        ["survey", str(scen), "--backend", "ray", "--json", str(out), "--png", str(png)],
+        preexec_fn=_limited_file_size(20_000),
+        extra_env={"MPLCONFIGDIR": str(tmp_path / "matplotlib")},
+    )
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr
+    assert proc.stderr.strip() == f"error: {png}: cannot write: File too large"
 
 
 def _interrupt(argv, ready, cwd, how=None, on_start=None):
