@@ -6,7 +6,7 @@ T_f − T̂_f lies within 3 % of T̂_f and no seed is more than 10 % behind UGV 
 failed UGV Alone counts as ∞). T*_f ≤ T_f within 3 % on the seed means, and T_f beats
 UAV Explore. The slow tests run seeds 0–9 on the shipped scenarios and the suite (about
 an hour on two workers), and eq. 2 by seed on the benchmark (Proposed and UGV Alone, about
-an hour more); the fast one two non-zero seeds on the three environments where Proposed
+an hour and a half more); the fast one two non-zero seeds on the three environments where Proposed
 came closest to UGV Alone in the 10-seed campaign (of the short ones), each seed judged
 alone.
 """
