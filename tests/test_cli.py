@@ -359,36 +359,31 @@ def test_a_full_disk_is_one_error_line_and_leaves_nothing(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["quick.xml"]
 
 
-def test_survey_png_on_a_full_disk_leaves_no_empty_file(tmp_path):
-    # the disk fills after matplotlib's font cache was made (it is the sandbox's, which the
-    # child shares), as on any machine that has drawn a figure before, so that the PNG is
-    # what meets the cap; the test after this one has the child make the cache under it
-    from matplotlib import font_manager
+@pytest.mark.parametrize("font_cache", ["made", "missing"])
+def test_survey_png_on_a_full_disk_is_one_error_line_and_leaves_no_empty_file(
+    font_cache, tmp_path, tmp_path_factory
+):
+    # "made": the disk fills after matplotlib's font cache was made (the sandbox's, which the
+    # child shares), as on any machine that has drawn a figure before. "missing": a config
+    # folder of its own, so the child makes the cache under the cap too, and matplotlib's
+    # warning that it cannot save it is a log line, shown with -v only
+    extra_env = None
+    if font_cache == "made":
+        from matplotlib import font_manager
 
-    font_manager.findfont("DejaVu Sans")
+        font_manager.findfont("DejaVu Sans")
+    else:
+        extra_env = {"MPLCONFIGDIR": str(tmp_path_factory.mktemp("matplotlib"))}
     out, png = tmp_path / "s.json", tmp_path / "s.png"
     scen = paths.SCENARIOS / "fig1_blocked.xml"  # a mission far longer than the wait
     proc = _cli(
         ["survey", str(scen), "--backend", "ray", "--json", str(out), "--png", str(png)],
         preexec_fn=_limited_file_size(20_000),
+        extra_env=extra_env,
     )
     assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr
     assert proc.stderr.strip() == f"error: {png}: cannot write: File too large"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["s.json"]  # the JSON fitted
-
-
-def test_a_full_disk_where_matplotlib_never_ran_is_still_one_error_line(tmp_path):
-    # a config folder of its own, with no font cache: the child makes it under the cap, and
-    # matplotlib's warning that it cannot save it is a log line, shown with -v only
-    out, png = tmp_path / "s.json", tmp_path / "s.png"
-    scen = paths.SCENARIOS / "fig1_blocked.xml"
-    proc = _cli(
-        ["survey", str(scen), "--backend", "ray", "--json", str(out), "--png", str(png)],
-        preexec_fn=_limited_file_size(20_000),
-        extra_env={"MPLCONFIGDIR": str(tmp_path / "matplotlib")},
-    )
-    assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr
-    assert proc.stderr.strip() == f"error: {png}: cannot write: File too large"
 
 
 def _interrupt(argv, ready, cwd, how=None, on_start=None):
