@@ -6,9 +6,9 @@ T_f − T̂_f lies within 3 % of T̂_f and no seed is more than 10 % behind UGV 
 failed UGV Alone counts as ∞). T*_f ≤ T_f within 3 % on the seed means, and T_f beats
 UAV Explore. The slow tests run seeds 0–9 on the shipped scenarios and the suite (about
 an hour on two workers), and eq. 2 by seed on the benchmark (Proposed and UGV Alone, about
-an hour and a half more); the fast one two non-zero seeds on the three environments where Proposed
-came closest to UGV Alone in the 10-seed campaign (of the short ones), each seed judged
-alone.
+an hour and a half more); the fast one two non-zero seeds on the three environments where
+Proposed came closest to UGV Alone in the 10-seed campaign (of the short ones), each seed
+judged alone.
 """
 
 import math
@@ -57,9 +57,9 @@ def assert_eq2(cells: dict) -> None:
 KNOWN_FAILURES: dict[str, str] = {
     "b60_maze": (
         "README, The benchmark, b60_maze: eq. 2 fails on its interval alone (upper end of "
-        "T_f - T̂_f +11.9 s against the 3 % allowance of 7.3 s); seeds 6, 7 and 9 lose "
-        "about 20 s at wall B, sent round its closed north end, unscouted, after the UAV "
-        "saw the south stretch run on"
+        "T_f - T̂_f +11.9 s against the 3 % allowance of 7.3 s); seeds 4, 6, 7 and 9 are "
+        "13-21 s behind UGV Alone, and 6, 7 and 9, as traced, lose it at wall B, sent round "
+        "its closed north end, unscouted, after the UAV saw the south stretch run on"
     ),
 }
 
