@@ -93,32 +93,13 @@ class ParticleParams:
     friction_spread: float = 0.0  # relative std of each particle's tyre grip on mud
     mass_spread: float = 0.0  # relative std of each particle's chassis mass
     nthread: int = 2
-    # where the particles collide with the obstacle heightfield: "everywhere", or "near"
-    # mapped obstacles only (within OBSTACLE_REACH of a particle). Far from them the
-    # heightfield lies flat 2 mm under the floor, and its collision test is most of a
-    # step's collision cost (fig1's belief: 41 against 16 us a step). It is not free of
-    # physics: in hard skid-steer turns a tyre sinks more than 2 mm into the 20 ms floor
-    # and the flat heightfield catches it as a second floor, which "near" leaves out
-    obstacle_contact: str = "everywhere"
 
     def __post_init__(self) -> None:
         if self.integrator not in INTEGRATORS:
             raise ValueError(
                 f"integrator must be one of {', '.join(INTEGRATORS)}, got {self.integrator!r}"
             )
-        if self.obstacle_contact not in OBSTACLE_CONTACTS:
-            raise ValueError(
-                f"obstacle_contact must be one of {', '.join(OBSTACLE_CONTACTS)}, "
-                f"got {self.obstacle_contact!r}"
-            )
 
-
-OBSTACLE_CONTACTS = ("everywhere", "near")
-# m, from a particle's centre to a mapped cell's centre within which it collides with the
-# heightfield under "near": its circumscribed radius, a raised block's half diagonal with
-# its slope (one cell), and 0.3 m of travel in one control period (3 m/s, six times the
-# cruise speed: only a particle thrown by a contact moves faster)
-OBSTACLE_REACH_MARGIN = 0.3
 
 INTEGRATORS = {
     "euler": mujoco.mjtIntegrator.mjINT_EULER,
@@ -169,7 +150,6 @@ class ParticleEngine:
             raise ValueError("the particle timestep must divide the control period")
         self._hfield = self.model.hfield("belief_obstacles")
         self._floor = self.model.geom("floor").id
-        self._hfield_geom = self.model.geom("belief_obstacles").id
         self._base = self.model.body("rosbot/base").id
         self._traction = [self.model.geom(f"rosbot/wheel_{w}_traction").id for w in WHEELS]
         self._grip, self._mass = self._draw_model_uncertainty()
@@ -178,12 +158,8 @@ class ParticleEngine:
         # which at 64 particles on one terrain is about 6 % faster than a copy each
         self._shared: dict[tuple[float, float, float], mujoco.MjModel] = {}
         self._models = [self._model_for(i, 1.0) for i in range(params.n_particles)]
-        self._ct_of = np.ones(params.n_particles)  # the class of the cell each particle is on
-        # each cell's class: its C_t, negative where no mapped obstacle lies within reach
-        # (the heightfield's collision off), so one lookup per period finds a particle's model
-        self._cell_class = np.ones(grid.shape)
-        self._near = np.full(grid.shape, params.obstacle_contact == "everywhere")
-        self._reach_disk = _disk(_obstacle_reach_cells(grid.res))
+        self._ct_of = np.ones(params.n_particles)
+        self._ct_map = np.ones(grid.shape)
         # persistent: each particle keeps its own MjData between control periods instead of
         # reloading its state into a shared one each call; the same steps, bit for bit
         # (tests/sim/test_particles.py), at about 1.5x the speed for 5 substeps a call
@@ -210,12 +186,9 @@ class ParticleEngine:
         """Mapped obstacles (ny, nx) bool and terrain C_t (ny, nx) of the UAV's map."""
         occupied = np.asarray(occupied, dtype=bool)
         self._stall_inside(occupied & ~self._occupied & ~self._stood_on)
-        if self.params.obstacle_contact == "near":
-            _update_near(self._near, occupied, occupied ^ self._occupied, self._reach_disk)
         self._occupied = occupied.copy()
         self._raise_obstacles()
-        ct = np.asarray(ct, dtype=float)
-        self._cell_class = np.where(self._near, ct, -ct)
+        self._ct_map = np.asarray(ct, dtype=float).copy()
         self._ct_of[:] = np.nan  # force the terrain contact to be written again
         self._apply_terrain()
 
@@ -254,18 +227,14 @@ class ParticleEngine:
         start = int(self._hfield.adr[0])
         return slice(start, start + self._hfield_size())
 
-    def _model_for(self, i: int, cell_class: float) -> mujoco.MjModel:
-        """The model particle i steps on over a cell of that class (its C_t, negative where
-        no mapped obstacle is within reach), shared with the particles alike."""
-        key = (float(self._grip[i]), float(self._mass[i]), cell_class)
+    def _model_for(self, i: int, ct: float) -> mujoco.MjModel:
+        """The model particle i steps on over terrain C_t, shared with the particles alike."""
+        key = (float(self._grip[i]), float(self._mass[i]), ct)
         if key not in self._shared:
             model = copy.copy(self.model)
             model.geom_solref[self._traction, 1] *= self._grip[i]  # traction damping b_t
             model.body_mass[self._base] *= self._mass[i]
-            mud.apply(_ground_contact(abs(cell_class)), model, self._floor)
-            if cell_class < 0:
-                hfield = self._hfield_geom
-                model.geom_contype[hfield] = model.geom_conaffinity[hfield] = 0
+            mud.apply(_ground_contact(ct), model, self._floor)
             model.hfield_data[self._hfield_slice()] = self._heights
             self._shared[key] = model
         return self._shared[key]
@@ -274,7 +243,7 @@ class ParticleEngine:
         """Give each particle's floor the contact physics of the terrain under it."""
         g = self.grid
         ct = np.empty(self.n)
-        if not _terrain_under(self._qpos, *g.origin, g.res, self._cell_class, self._ct_of, ct):
+        if not _terrain_under(self._qpos, *g.origin, g.res, self._ct_map, self._ct_of, ct):
             return
         changed = np.flatnonzero(ct != self._ct_of)
         for i in changed:
@@ -400,37 +369,6 @@ def _terrain_under(qpos, x0, y0, res, ct_map, ct_of, ct):  # pragma: no cover - 
         ct[i] = ct_map[iy, ix]
         changed |= ct[i] != ct_of[i]  # a NaN (a forced rewrite) differs too
     return changed
-
-
-def _obstacle_reach_cells(res: float) -> float:
-    """OBSTACLE_REACH_MARGIN and the rest of the reach of ParticleParams.obstacle_contact,
-    in cells: the robot's radius, a block's half diagonal with its slope, the margin, and
-    the half diagonal of the particle's own cell (the lookup knows only its cell)."""
-    reach = rosbot.RADIUS + np.sqrt(2.0) * res + OBSTACLE_REACH_MARGIN
-    return reach / res + np.sqrt(0.5)
-
-
-def _disk(radius: float) -> np.ndarray:
-    """A boolean disk (2r+1, 2r+1) of the cells whose centres lie within ``radius`` cells."""
-    r = int(np.ceil(radius))
-    iy, ix = np.mgrid[-r : r + 1, -r : r + 1]
-    return np.hypot(iy, ix) <= radius
-
-
-def _update_near(near: np.ndarray, occupied: np.ndarray, changed: np.ndarray, disk) -> None:
-    """Rewrite ``near`` (ny, nx), the cells within the disk of an occupied cell, where
-    ``changed`` cells can have moved it: a dilation over their bounding box only, since
-    the belief changes a few cells at a time with every camera frame."""
-    if not changed.any():
-        return
-    r = disk.shape[0] // 2
-    rows, cols = np.flatnonzero(changed.any(axis=1)), np.flatnonzero(changed.any(axis=0))
-    ny, nx = near.shape
-    y0, y1 = max(rows[0] - r, 0), min(rows[-1] + r + 1, ny)  # the cells that can change
-    x0, x1 = max(cols[0] - r, 0), min(cols[-1] + r + 1, nx)
-    sy0, sy1, sx0, sx1 = max(y0 - r, 0), min(y1 + r, ny), max(x0 - r, 0), min(x1 + r, nx)
-    grown = ndimage.binary_dilation(occupied[sy0:sy1, sx0:sx1], structure=disk)
-    near[y0:y1, x0:x1] = grown[y0 - sy0 : y1 - sy0, x0 - sx0 : x1 - sx0]
 
 
 def _ground_contact(ct: float) -> mud.GroundContact:

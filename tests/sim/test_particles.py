@@ -3,24 +3,18 @@
 import mujoco
 import numpy as np
 import pytest
-from scipy import ndimage
 
 from sos_mj.experiments import fidelity
 from sos_mj.mapping.truth import grid_spec_for, rasterise
 from sos_mj.scenario.load import load_scenario
 from sos_mj.sim import paths, rosbot
 from sos_mj.sim.particles import (
-    OBSTACLE_CONTACTS,
-    OBSTACLE_REACH_MARGIN,
     Grid,
     ParticleEngine,
     ParticleParams,
     _all_healthy,
-    _disk,
-    _obstacle_reach_cells,
     _terrain_under,
     _under_footprint,
-    _update_near,
     _vertex_heights,
     _vertex_heights_reference,
 )
@@ -76,10 +70,9 @@ def test_noisy_particle_mean_tracks_the_full_world_within_5_cm_after_5_s(field):
     assert particles.std(axis=0).max() > 0.005  # the noise really spreads them
 
 
-@pytest.mark.parametrize("contact", OBSTACLE_CONTACTS)
-def test_mapped_obstacles_rise_from_the_heightfield_and_stop_particles(contact):
+def test_mapped_obstacles_rise_from_the_heightfield_and_stop_particles():
     scen = load_scenario(paths.SCENARIOS / "fig1_blocked.xml")
-    engine = engine_for(scen, n_particles=8, obstacle_contact=contact)
+    engine = engine_for(scen, n_particles=8)
     truth = rasterise(scen.info, grid_spec_for(scen.info))
     engine.set_belief(truth.occupancy == 1, truth.ct)
     model = engine.batch.get_model(0)
@@ -350,74 +343,3 @@ def test_vertex_heights_are_the_maximum_filter_reference_exactly():
             occupied = rng.random(shape) < density
             fast, slow = _vertex_heights(occupied), _vertex_heights_reference(occupied)
             assert fast.dtype == slow.dtype and fast.tobytes() == slow.tobytes()
-
-
-def _collides_with_heightfield(engine) -> np.ndarray:
-    """Whether each particle's model (n,) bool collides with the obstacle heightfield."""
-    hfield = engine.model.geom("belief_obstacles").id
-    return np.array([m.geom_contype[hfield] != 0 for m in engine._models])
-
-
-def test_near_contact_keeps_the_heightfield_for_every_particle_within_reach_of_a_mapped_cell(
-    field,
-):
-    """A particle within its radius, a block's half diagonal and the margin of a mapped
-    cell's centre collides with the heightfield; one more than a cell beyond does not."""
-    engine = engine_for(field, n_particles=200, obstacle_contact="near")
-    spec = grid_spec_for(field.info)
-    rng = np.random.default_rng(11)
-    occupied = _block_at(spec, (0.0, 0.0), 0.5) | _block_at(spec, (3.0, 2.0), 0.05)
-    engine.set_belief(occupied, np.ones(spec.shape))
-    engine._qpos[:, :2] = rng.uniform(-4.0, 5.0, size=(engine.n, 2))
-    engine._qpos[:100, :2] = rng.uniform(-1.5, 1.5, size=(100, 2))  # about the large block
-    engine._ct_of[:] = np.nan
-    engine._apply_terrain()
-    centres = spec.cell_to_world(np.argwhere(occupied))
-    distance = np.min(np.linalg.norm(engine.positions()[:, None] - centres, axis=2), axis=1)
-    reach = rosbot.RADIUS + np.sqrt(2.0) * spec.res + OBSTACLE_REACH_MARGIN
-    collides = _collides_with_heightfield(engine)
-    assert collides[distance <= reach].all()
-    assert not collides[distance > reach + 1.5 * spec.res].any()
-    assert 20 < collides.sum() < engine.n - 20  # both kinds were drawn
-
-
-def test_the_near_cells_updated_round_a_change_are_those_made_from_scratch():
-    """_update_near over the changed cells' box against a dilation of the whole map, over a
-    sequence of beliefs that gain and lose cells."""
-    rng = np.random.default_rng(5)
-    disk_radius = _obstacle_reach_cells(0.1)
-    shape = (60, 80)
-    near, occupied = np.zeros(shape, bool), np.zeros(shape, bool)
-    disk = _disk(disk_radius)
-    for _ in range(30):
-        new = occupied.copy()
-        y, x = rng.integers(0, shape[0]), rng.integers(0, shape[1])
-        new[y : y + rng.integers(1, 6), x : x + rng.integers(1, 6)] = rng.random() < 0.7
-        _update_near(near, new, new ^ occupied, disk)
-        occupied = new
-        np.testing.assert_array_equal(near, ndimage.binary_dilation(occupied, structure=disk))
-
-
-def test_near_contact_particles_drive_as_everywhere_ones_to_a_hundredth_of_a_mm(field):
-    """Noisy straight driving at a mapped block. Tyres at rest sink about 2 mm into the
-    20 ms floor and graze the flat heightfield 2 mm under it, so leaving it out far from
-    the block is a model change, but one of a contact that carries almost nothing: the
-    particles end within 10 um of each other (measured 0.2 um) after 12 s, and the block
-    still holds every particle that reaches it."""
-    spec = grid_spec_for(field.info)
-    world = World(field, with_uav=False)
-    runs = {}
-    for contact in OBSTACLE_CONTACTS:
-        engine = engine_for(field, n_particles=16, obstacle_contact=contact)
-        engine.set_belief(_block_at(spec, (-2.0, 0.0), 0.3), np.ones(spec.shape))
-        engine.reseed(*world.ugv_state(), world.command)
-        far = []
-        for _ in range(120):  # 12 s east: 3.7 m to the block's face at x = -2.3 m
-            engine.advance(lambda p: (np.full(len(p), 0.5), np.zeros(len(p))))
-            far.append(~_collides_with_heightfield(engine))
-        runs[contact] = engine.positions(), np.array(far)
-    gap = np.linalg.norm(runs["near"][0] - runs["everywhere"][0], axis=1)
-    assert gap.max() < 1e-5
-    assert runs["near"][1][:20].all() and not runs["near"][1][-1].any()  # far, then near
-    assert not runs["everywhere"][1].any()
-    assert np.all(runs["near"][0][:, 0] < -2.3 - 0.09)  # held at the block
