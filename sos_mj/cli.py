@@ -14,7 +14,6 @@ choose_backend()  # before anything imports mujoco
 
 import argparse  # noqa: E402
 import io  # noqa: E402
-import json  # noqa: E402
 import logging  # noqa: E402
 import os  # noqa: E402
 import signal  # noqa: E402
@@ -299,10 +298,11 @@ def _cmd_survey(args: argparse.Namespace) -> int:
         raise UsageError(str(err)) from None
     except RenderUnavailable as err:
         raise UsageError(str(err)) from None
+    from sos_mj import jsontext
     from sos_mj.files import write_bytes_atomic, write_text_atomic
 
     if args.json:
-        write_text_atomic(Path(args.json), json.dumps(report, indent=2) + "\n")
+        write_text_atomic(Path(args.json), jsontext.dumps(report) + "\n")
     if args.png:
         # drawn into memory, then written whole to exactly that name (a full disk leaves no
         # 0-byte file)

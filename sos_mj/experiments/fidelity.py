@@ -13,7 +13,6 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import io
-import json
 import logging
 import tempfile
 import time
@@ -23,6 +22,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from sos_mj import jsontext
 from sos_mj.files import write_text_atomic
 from sos_mj.mapping.truth import grid_spec_for, rasterise
 from sos_mj.scenario.load import Scenario, load_scenario
@@ -390,7 +390,7 @@ def write_report(out: Path) -> Path:
 
     sysid_fit.write_report(series["fits"], out / "sysid")
     figures = draw(doc, series, out)
-    write_text_atomic(out / "fidelity.json", json.dumps(doc, indent=2) + "\n")
+    write_text_atomic(out / "fidelity.json", jsontext.dumps(doc) + "\n")
     write_text_atomic(out / "fidelity.md", _markdown(doc, figures))
     return out / "fidelity.md"
 

@@ -8,12 +8,12 @@ stores the result as JSON.
 
 from __future__ import annotations
 
-import json
 import logging
 import numbers
 from collections.abc import Sequence
 from pathlib import Path
 
+from sos_mj import jsontext
 from sos_mj.files import OutputError, write_text_atomic
 from sos_mj.mission.profiles import DEFAULT_PROFILE, Resolved, resolve
 from sos_mj.mission.runner import MissionConfig, MissionObserver, MissionResult, Strategy, run
@@ -102,7 +102,7 @@ def check_strategy(name: str) -> str:
 def write_json(result: MissionResult, out: str | Path) -> Path:
     out = Path(out)
     try:
-        write_text_atomic(out, json.dumps(result.to_json_dict(), indent=2) + "\n")
+        write_text_atomic(out, jsontext.dumps(result.to_json_dict()) + "\n")
     except OutputError as err:
         raise RunError(str(err)) from None
     return out

@@ -39,7 +39,6 @@ Outputs in DIR: ``calibration.json`` (``{"ct": {"<mud geom name>": {"value": v, 
 from __future__ import annotations
 
 import dataclasses
-import json
 import logging
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -48,6 +47,7 @@ import mujoco
 import numpy as np
 from mujoco import sysid
 
+from sos_mj import jsontext
 from sos_mj.files import check_output_dir, write_text_atomic
 from sos_mj.interop.bag import read_bag, topic_types
 from sos_mj.scenario import compose
@@ -490,7 +490,7 @@ def write_calibration(
     written = [
         write_text_atomic(
             out / "calibration.json",
-            json.dumps(cal.to_json_dict(bag, scenario_path), indent=2) + "\n",
+            jsontext.dumps(cal.to_json_dict(bag, scenario_path)) + "\n",
         ),
         write_text_atomic(
             out / f"{Path(scenario_path).stem}_calibrated.xml",
