@@ -15,7 +15,8 @@ INDENT = "  "
 
 
 def dumps(doc) -> str:
-    """``doc`` (what :func:`json.dumps` takes) as indented JSON text, flat lists inline."""
+    """``doc`` (what :func:`json.dumps` takes) as indented JSON text with its rows (flat
+    lists, and flat objects within a list) on one line each."""
     return _encode(doc, 0)
 
 
