@@ -1,4 +1,5 @@
-"""JSON text: the document json.dumps writes, with flat lists on one line."""
+"""JSON text: the document json.dumps writes, with its rows (flat lists, flat objects in a
+list) on one line each."""
 
 import json
 
