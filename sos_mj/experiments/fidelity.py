@@ -113,15 +113,17 @@ def hold(
     model, data = world.model, world.data
     patch = next((model.geom(p.footprint.name).id for p in scen.info.mud), None)
     floor = model.geom("floor").id
-    wheels = [model.geom(f"rosbot/wheel_{w}_collision").id for w in WHEELS]
+    wheels = np.array([model.geom(f"rosbot/wheel_{w}_collision").id for w in WHEELS])
     touching, z, floor_hits = np.zeros(len(wheels)), [], 0
 
     def watch(w: World) -> None:
         nonlocal floor_hits
-        pairs = {(int(c.geom1), int(c.geom2)) for c in data.contact[: data.ncon]}
-        for i, g in enumerate(wheels):
-            touching[i] += (patch, g) in pairs or (g, patch) in pairs
-            floor_hits += patch is not None and ((floor, g) in pairs or (g, floor) in pairs)
+        # the contacts' geom pairs as arrays: a Python loop over MjContact structs costs
+        # more than the physics step it watches
+        if patch is not None:
+            pairs = data.contact.geom
+            touching[:] += _touches(pairs, wheels, patch)
+            floor_hits += int(_touches(pairs, wheels, floor).sum())
         z.append(data.qpos[2])
 
     for _ in range(int(round(settle / world.control_period))):
@@ -142,6 +144,15 @@ def hold(
         contact_duty=float(touching.min() / len(z)) if patch is not None else float("nan"),
         z_std_mm=float(np.std(z) * 1000),
         floor_contacts=int(floor_hits),
+    )
+
+
+def _touches(pairs: np.ndarray, geoms: np.ndarray, other: int) -> np.ndarray:
+    """(len(geoms),) bool: which of ``geoms`` has a contact with ``other`` among ``pairs``,
+    the (ncon, 2) geom ids of the contacts."""
+    first, second = pairs[:, :1], pairs[:, 1:]
+    return (((first == other) & (second == geoms)) | ((second == other) & (first == geoms))).any(
+        axis=0
     )
 
 
