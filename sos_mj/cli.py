@@ -910,6 +910,24 @@ def _install(signum: int, handler):
         return None
 
 
+def _configure_logging(verbose: bool) -> None:
+    """Our log at INFO with ``-v`` and WARNING without; every library's log (numpy's and
+    matplotlib's warnings, captured from ``warnings`` too) at INFO with ``-v`` and its errors
+    alone without, so that stderr holds the one error line. A library is quieted by where
+    its record comes from, not by its name: one not foreseen here is quiet as well."""
+    others = logging.INFO if verbose else logging.ERROR
+
+    def shown(record: logging.LogRecord) -> bool:
+        ours = record.name == "sos_mj" or record.name.startswith("sos_mj.")
+        return ours or record.levelno >= others
+
+    handler = logging.StreamHandler()
+    handler.setFormatter(logging.Formatter("%(message)s"))
+    handler.addFilter(shown)
+    logging.basicConfig(level=logging.INFO if verbose else logging.WARNING, handlers=[handler])
+    logging.captureWarnings(True)
+
+
 def _main(argv: Sequence[str] | None) -> int:
     # imported here, not at the top: a Ctrl-C while MuJoCo loads is one line too
     from sos_mj.files import OutputError
@@ -918,17 +936,7 @@ def _main(argv: Sequence[str] | None) -> int:
 
     parser = build_parser()
     args = parser.parse_args(argv)
-    logging.basicConfig(
-        level=logging.INFO if args.verbose else logging.WARNING, format="%(message)s"
-    )
-    # library warnings (numpy, matplotlib) go to the log, shown with -v only: stderr holds
-    # the one error line
-    logging.captureWarnings(True)
-    quiet = logging.INFO if args.verbose else logging.ERROR
-    logging.getLogger("py.warnings").setLevel(quiet)
-    # matplotlib logs its own warnings: one that cannot save its font cache (a full disk, on
-    # a machine that never drew a figure) came before the error line
-    logging.getLogger("matplotlib").setLevel(quiet)
+    _configure_logging(args.verbose)
     try:
         return args.func(args)
     except (UsageError, OutputError) as err:

@@ -345,6 +345,52 @@ def _cli(argv, extra_env=None, **kwargs):
     )
 
 
+_LOG_LINES = """
+import logging, warnings
+from sos_mj import cli
+cli._configure_logging({verbose})
+logging.getLogger("sos_mj.mission").info("our info")
+logging.getLogger("sos_mj.mission").warning("our warning")
+logging.getLogger("numba.core").info("a library's info")
+logging.getLogger("mcap").warning("a library's warning")
+warnings.warn("a library's warnings.warn")
+logging.getLogger("scipy").error("a library's error")
+"""
+
+
+@pytest.mark.parametrize(
+    ("verbose", "shown"),
+    [
+        (False, ["our warning", "a library's error"]),
+        (
+            True,
+            [
+                "our info",
+                "our warning",
+                "a library's info",
+                "a library's warning",
+                "UserWarning: a library's warnings.warn",  # after the file and line
+                "a library's error",
+            ],
+        ),
+    ],
+    ids=["quiet", "verbose"],
+)
+def test_without_v_stderr_shows_our_warnings_and_any_librarys_errors_alone(verbose, shown):
+    env = dict(os.environ, PYTHONPATH=str(Path(__file__).resolve().parents[1]))
+    proc = subprocess.run(
+        [sys.executable, "-c", _LOG_LINES.format(verbose=verbose)],
+        capture_output=True,
+        text=True,
+        check=True,
+        env=env,
+        timeout=60,
+    )
+    lines = [line for line in proc.stderr.splitlines() if line.strip()]
+    assert len(lines) == len(shown), proc.stderr
+    assert all(line.endswith(text) for line, text in zip(lines, shown, strict=True)), proc.stderr
+
+
 def test_a_full_disk_is_one_error_line_and_leaves_nothing(tmp_path):
     scen = quick_scenario(tmp_path)
     out = tmp_path / "r.json"
