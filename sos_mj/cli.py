@@ -298,11 +298,10 @@ def _cmd_survey(args: argparse.Namespace) -> int:
         raise UsageError(str(err)) from None
     except RenderUnavailable as err:
         raise UsageError(str(err)) from None
-    from sos_mj import jsontext
-    from sos_mj.files import write_bytes_atomic, write_text_atomic
+    from sos_mj.files import write_bytes_atomic, write_json_atomic
 
     if args.json:
-        write_text_atomic(Path(args.json), jsontext.dumps(report) + "\n")
+        write_json_atomic(Path(args.json), report)
     if args.png:
         # drawn into memory, then written whole to exactly that name (a full disk leaves no
         # 0-byte file)

@@ -18,6 +18,8 @@ import stat
 import tempfile
 from pathlib import Path
 
+from sos_mj import jsontext
+
 
 class OutputError(ValueError):
     """An output that cannot be written; one line for the user, starting with the path."""
@@ -154,3 +156,9 @@ def write_bytes_atomic(path: str | os.PathLike, content: bytes) -> Path:
 def write_text_atomic(path: str | os.PathLike, text: str) -> Path:
     """Write ``text`` (UTF-8) like :func:`write_bytes_atomic`; the parent directory must exist."""
     return write_bytes_atomic(path, text.encode("utf-8"))
+
+
+def write_json_atomic(path: str | os.PathLike, doc) -> Path:
+    """Write ``doc`` as :func:`sos_mj.jsontext.dumps` text and a newline, like
+    :func:`write_text_atomic`: every JSON output of the CLI's."""
+    return write_text_atomic(path, jsontext.dumps(doc) + "\n")

@@ -22,8 +22,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from sos_mj import jsontext
-from sos_mj.files import write_text_atomic
+from sos_mj.files import write_json_atomic, write_text_atomic
 from sos_mj.mapping.truth import grid_spec_for, rasterise
 from sos_mj.scenario.load import Scenario, load_scenario
 from sos_mj.sim import mud, paths, quadrotor, rosbot
@@ -401,7 +400,7 @@ def write_report(out: Path) -> Path:
 
     sysid_fit.write_report(series["fits"], out / "sysid")
     figures = draw(doc, series, out)
-    write_text_atomic(out / "fidelity.json", jsontext.dumps(doc) + "\n")
+    write_json_atomic(out / "fidelity.json", doc)
     write_text_atomic(out / "fidelity.md", _markdown(doc, figures))
     return out / "fidelity.md"
 

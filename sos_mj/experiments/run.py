@@ -13,8 +13,7 @@ import numbers
 from collections.abc import Sequence
 from pathlib import Path
 
-from sos_mj import jsontext
-from sos_mj.files import OutputError, write_text_atomic
+from sos_mj.files import OutputError, write_json_atomic
 from sos_mj.mission.profiles import DEFAULT_PROFILE, Resolved, resolve
 from sos_mj.mission.runner import MissionConfig, MissionObserver, MissionResult, Strategy, run
 from sos_mj.mission.strategies import STRATEGIES
@@ -102,7 +101,7 @@ def check_strategy(name: str) -> str:
 def write_json(result: MissionResult, out: str | Path) -> Path:
     out = Path(out)
     try:
-        write_text_atomic(out, jsontext.dumps(result.to_json_dict()) + "\n")
+        write_json_atomic(out, result.to_json_dict())
     except OutputError as err:
         raise RunError(str(err)) from None
     return out

@@ -47,8 +47,7 @@ import mujoco
 import numpy as np
 from mujoco import sysid
 
-from sos_mj import jsontext
-from sos_mj.files import check_output_dir, write_text_atomic
+from sos_mj.files import check_output_dir, write_json_atomic, write_text_atomic
 from sos_mj.interop.bag import read_bag, topic_types
 from sos_mj.scenario import compose
 from sos_mj.scenario.load import Scenario, load_scenario
@@ -488,10 +487,7 @@ def write_calibration(
     cal = calibrate(bag, scen, settings)
     out.mkdir(exist_ok=True)
     written = [
-        write_text_atomic(
-            out / "calibration.json",
-            jsontext.dumps(cal.to_json_dict(bag, scenario_path)) + "\n",
-        ),
+        write_json_atomic(out / "calibration.json", cal.to_json_dict(bag, scenario_path)),
         write_text_atomic(
             out / f"{Path(scenario_path).stem}_calibrated.xml",
             calibrated_scenario(scen, {p.name: p.value for p in cal.patches}),
