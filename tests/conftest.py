@@ -42,7 +42,29 @@ from sos_mj.scenario.load import load_scenario  # noqa: E402
 HUNG_AFTER_S = 400
 
 
+# The modules that take 30 s or more (summed over their tests, --durations on two workers at
+# stop 53), longest first. They run before all others, so that a two-worker run ends on the
+# many short modules instead of on one long module while the other worker idles: with
+# xdist's default order (modules with the most tests first) these came last, each a worker's
+# whole tail. Order only; what runs is unchanged.
+LONGEST_FIRST = (
+    "tests/mission/test_uav.py",
+    "tests/interop/test_calibrate.py",
+    "tests/mission/test_missions.py",
+    "tests/experiments/test_fidelity.py",
+    "tests/test_cli.py",
+    "tests/mission/test_shipped_bounds.py",
+    "tests/experiments/test_bench.py",
+    "tests/experiments/test_ablation.py",
+    "tests/physics/test_stepping.py",
+    "tests/mission/test_prediction.py",
+    "tests/physics/test_mud.py",
+)
+
+
 def pytest_collection_modifyitems(config, items):
+    rank = {module: i for i, module in enumerate(LONGEST_FIRST)}
+    items.sort(key=lambda item: rank.get(item.nodeid.split("::")[0], len(rank)))  # stable
     for item in items:
         if item.get_closest_marker("slow") is None and item.get_closest_marker("timeout") is None:
             item.add_marker(pytest.mark.timeout(HUNG_AFTER_S))
