@@ -60,6 +60,8 @@ LONGEST_FIRST = (
     "tests/mission/test_prediction.py",
     "tests/physics/test_mud.py",
 )
+_missing = [m for m in LONGEST_FIRST if not (Path(__file__).parents[1] / m).is_file()]
+assert not _missing, f"LONGEST_FIRST names modules that are gone: {_missing}"
 
 
 def pytest_collection_modifyitems(config, items):
