@@ -32,7 +32,6 @@ large_ twins (item 4).
 from __future__ import annotations
 
 import argparse
-import json
 import tempfile
 import time
 from pathlib import Path
@@ -48,7 +47,7 @@ from mujoco import rollout  # noqa: E402
 
 from sos_mj.experiments.generate import generate_scenario  # noqa: E402
 from sos_mj.experiments.run import run_mission  # noqa: E402
-from sos_mj.files import write_text_atomic  # noqa: E402
+from sos_mj.files import write_json_atomic  # noqa: E402
 from sos_mj.mapping.truth import grid_spec_for, rasterise  # noqa: E402
 from sos_mj.planning import mppi  # noqa: E402
 from sos_mj.scenario.load import load_scenario  # noqa: E402
@@ -222,7 +221,7 @@ def main(argv=None) -> dict:
         "large_proposed_ceiling_over_ugv_alone": large_ceiling,
     }
     if args.json:  # whole or not at all: a run cut short leaves the last file as it was
-        write_text_atomic(args.json, json.dumps(figures, indent=2) + "\n")
+        write_json_atomic(args.json, figures)
     if args.markdown:
         print("\n".join(table_rows(figures)))
     return figures
