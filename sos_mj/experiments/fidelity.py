@@ -27,7 +27,7 @@ from sos_mj.mapping.truth import grid_spec_for, rasterise
 from sos_mj.scenario.load import Scenario, load_scenario
 from sos_mj.sim import mud, paths, quadrotor, rosbot
 from sos_mj.sim.particles import ParticleEngine, ParticleParams
-from sos_mj.sim.world import WHEELS, World
+from sos_mj.sim.world import World, wheel_collision_geoms
 
 log = logging.getLogger(__name__)
 
@@ -112,7 +112,7 @@ def hold(
     model, data = world.model, world.data
     patch = next((model.geom(p.footprint.name).id for p in scen.info.mud), None)
     floor = model.geom("floor").id
-    wheels = np.array([model.geom(f"rosbot/wheel_{w}_collision").id for w in WHEELS])
+    wheels = wheel_collision_geoms(model)
     touching, z, floor_hits = np.zeros(len(wheels)), [], 0
 
     def watch(w: World) -> None:

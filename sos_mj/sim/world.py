@@ -28,6 +28,11 @@ CONTROL_PERIOD = 0.1  # s, planning and control rate 10 Hz
 WHEELS = ("fl", "fr", "rl", "rr")  # the ROSbot's driven wheels, in actuator order
 
 
+def wheel_collision_geoms(model: mujoco.MjModel) -> np.ndarray:
+    """(4,) int: the ids of the driven wheels' collision geoms in a world, in ``WHEELS`` order."""
+    return np.array([model.geom(f"rosbot/wheel_{w}_collision").id for w in WHEELS])
+
+
 class SimulationDiverged(RuntimeError):
     """MuJoCo raised a warning or the state is no longer finite."""
 

@@ -2,12 +2,11 @@
 
 import json
 
-import numpy as np
 import pytest
 
 from sos_mj import cli
 from sos_mj.experiments import fidelity
-from sos_mj.sim.world import WHEELS, World
+from sos_mj.sim.world import World, wheel_collision_geoms
 
 
 @pytest.fixture(scope="module")
@@ -67,7 +66,7 @@ def test_the_contact_watch_finds_the_pairs_a_loop_over_the_contacts_finds():
         world.command_ugv(0.5, 0.3)
         world.step()
     model, data = world.model, world.data
-    wheels = np.array([model.geom(f"rosbot/wheel_{w}_collision").id for w in WHEELS])
+    wheels = wheel_collision_geoms(model)
     pairs = {(int(c.geom1), int(c.geom2)) for c in data.contact[: data.ncon]}
     for other in (model.geom("mud_field").id, model.geom("floor").id):
         loop = [(other, g) in pairs or (g, other) in pairs for g in wheels]

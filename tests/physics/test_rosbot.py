@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from sos_mj.sim import paths, rosbot
-from sos_mj.sim.world import WHEELS, World
+from sos_mj.sim.world import WHEELS, World, wheel_collision_geoms
 from tests.physics.helpers import drive, speed_over, yaw_rate_over
 
 OPEN_FIELD = """
@@ -62,7 +62,7 @@ def test_mass_and_dimensions_match_the_readme_spec_table():
 def test_the_driven_wheels_carry_the_whole_weight(field):
     drive(field, 0.0, 0.0, 1.0)
     model, data = field.model, field.data
-    wheels = {model.geom(f"rosbot/wheel_{w}_collision").id for w in WHEELS}
+    wheels = set(wheel_collision_geoms(model).tolist())
     force, on_wheels, total = np.zeros(6), 0.0, 0.0
     for i, c in enumerate(data.contact[: data.ncon]):
         mujoco.mj_contactForce(model, data, i, force)
