@@ -185,22 +185,22 @@ class UavParams:
     # b60_maze's ten seeds stayed within their spread and it cost b30_dead_end some 20 s;
     # 1 m, with the faces, scope, search, particle and handover settings below, raised the
     # benchmark's mean gap closure from 0.56 to 0.61 and holds eq. 2 by seed on the suite
-    # and every shipped scenario (README, Benchmarks, "Tried at stop 46")
+    # and every shipped scenario (benchmarks/notebook.md, "Tried at stop 46")
     unknown_wall: str = "continues"
     unknown_wall_reach: float = 1.0  # m
     # m of floor per m. At 3-5 the carried banks of fork's corridor leave it open, but
-    # b60_maze's routes then cut across the carried lines and lose the gain (README,
-    # Benchmarks, "Tried at stop 44")
+    # b60_maze's routes then cut across the carried lines and lose the gain
+    # (benchmarks/notebook.md, "Tried at stop 44")
     unknown_wall_cost: float = 10.0
     # which mapped runs of wall cells are carried on: any run of WALL_RUN m ("any"), or
     # only a run with floor seen beside it ("seen", a face). With "any", where the round
     # edge of the camera's footprint cut fork's northern bank, the bank's columns were
-    # carried south across the corridor in front of its face and closed it (README,
-    # Benchmarks, "Tried at stop 45"). "junctions": as "seen" for a diagonal run, but a
-    # run along a grid axis needs floor beside one of its last cells only; with "seen",
-    # where fig1_blocked's pocket wall meets the back wall, the back wall's end was not
-    # carried and a route went round it through the unseen gap to the arena's bound that
-    # a block closes (README, Benchmarks, "Tried at stop 46")
+    # carried south across the corridor in front of its face and closed it
+    # (benchmarks/notebook.md, "Tried at stop 45"). "junctions": as "seen" for a diagonal
+    # run, but a run along a grid axis needs floor beside one of its last cells only; with
+    # "seen", where fig1_blocked's pocket wall meets the back wall, the back wall's end was
+    # not carried and a route went round it through the unseen gap to the arena's bound
+    # that a block closes (benchmarks/notebook.md, "Tried at stop 46")
     unknown_wall_faces: str = "junctions"
     # which routes carry the walls on: every route the UAV plans ("all"), or only the routes
     # it checks and hands over, while Δ_X and a fork's weighing price the unknown as floor
@@ -208,9 +208,9 @@ class UavParams:
     # without the walls) on a route that cost it 9 s; sparing only the fork's weighing
     # left fork seed 1 and env12 seed 9 as slow as before. "handover" holds eq. 2 by seed
     # on the suite but not on fork seed 2, and lowers the benchmark's mean gap closure
-    # from 0.64 to 0.59 (README, Benchmarks, "A candidate default"). "fork": every route
-    # but those of a fork's weighing (the branches' ways on and X* beside them), which
-    # asks whether the UGV's own choice at a fork may cost it: a branch that passes a
+    # from 0.64 to 0.59 (benchmarks/notebook.md, "A candidate default"). "fork": every
+    # route but those of a fork's weighing (the branches' ways on and X* beside them),
+    # which asks whether the UGV's own choice at a fork may cost it: a branch that passes a
     # wall's mapped end is no worse for the line carried on past it
     unknown_wall_scope: str = "handover"
     # the UAV has searched V_g back to the last meeting and not seen the UGV: hover there
@@ -231,7 +231,7 @@ class UavParams:
     # On b60_maze seed 4 the first meeting's best route went round the south end of the
     # 5 m of wall A then mapped, its two ends as far from the line to the goal; the
     # meetings after it moved that end south along the wall while the gap is at its north
-    # end (README, Benchmarks, "Tried at stop 46")
+    # end (benchmarks/notebook.md, "Tried at stop 46")
     handover_way: str = "predicted"
 
     def __post_init__(self) -> None:
