@@ -1,4 +1,5 @@
-"""The README's CLI table lists exactly the commands and options the parser has."""
+"""The README agrees with the code: its CLI table, benchmark rows and switch table, and
+every file its links (and the other Markdown files') name exists."""
 
 import argparse
 import re
@@ -69,3 +70,34 @@ def test_the_switch_table_is_the_one_the_code_declares():
     from sos_mj.mission.profiles import switch_table
 
     assert switch_table() in README.read_text(encoding="utf-8")
+
+
+def markdown_files() -> list[Path]:
+    """The project's own Markdown: the README, the notebook, and the models' and
+    scenarios' READMEs."""
+    root = README.parent
+    return [README, *sorted((root / "benchmarks").glob("*.md"))] + sorted(
+        p for folder in ("models", "scenarios") for p in (root / folder).rglob("*.md")
+    )
+
+
+def relative_links(text: str) -> list[str]:
+    """The targets of a Markdown text's links and images that name a path, anchors cut."""
+    targets = re.findall(r"\]\(([^)\s]+)\)", text)
+    return [t.split("#")[0] for t in targets if not re.match(r"[a-z]+:", t) and t[0] != "#"]
+
+
+def test_relative_links_finds_links_and_images_and_skips_urls_and_anchors():
+    text = "![a](renders/a.png) [b](b.md#part) [c](https://x.org/c) [d](#here) `[e](e)`"
+    assert relative_links(text) == ["renders/a.png", "b.md", "e"]
+
+
+def test_every_relative_link_in_the_projects_markdown_names_a_file_that_exists():
+    broken = [
+        f"{md.relative_to(README.parent)}: {target}"
+        for md in markdown_files()
+        for target in relative_links(md.read_text(encoding="utf-8"))
+        if not (md.parent / target).exists()
+    ]
+    assert len(markdown_files()) > 3
+    assert broken == []
