@@ -82,22 +82,48 @@ def markdown_files() -> list[Path]:
 
 
 def relative_links(text: str) -> list[str]:
-    """The targets of a Markdown text's links and images that name a path, anchors cut."""
+    """The targets of a Markdown text's links and images that name a path (an anchor
+    kept: ``notebook.md#tried-at-stop-46``); web addresses and bare anchors left out."""
     targets = re.findall(r"\]\(([^)\s]+)\)", text)
-    return [t.split("#")[0] for t in targets if not re.match(r"[a-z]+:", t) and t[0] != "#"]
+    return [t for t in targets if not re.match(r"[a-z]+:", t) and t[0] != "#"]
+
+
+def heading_anchors(text: str) -> set[str]:
+    """The anchors GitHub gives a Markdown text's headings: lower case, every character but
+    letters, digits, spaces, hyphens and underscores dropped, spaces made hyphens."""
+    headings = re.findall(r"^#+ (.+)$", text, flags=re.MULTILINE)
+    return {re.sub(r"[^\w\- ]", "", h.lower()).replace(" ", "-") for h in headings}
+
+
+def broken(md: Path, target: str) -> bool:
+    """Whether a link in ``md`` names a missing file, or a heading its Markdown lacks."""
+    path, _, anchor = target.partition("#")
+    file = md.parent / path
+    if not file.exists():
+        return True
+    return bool(anchor) and file.suffix == ".md" and anchor not in heading_anchors(file.read_text())
 
 
 def test_relative_links_finds_links_and_images_and_skips_urls_and_anchors():
     text = "![a](renders/a.png) [b](b.md#part) [c](https://x.org/c) [d](#here) `[e](e)`"
-    assert relative_links(text) == ["renders/a.png", "b.md", "e"]
+    assert relative_links(text) == ["renders/a.png", "b.md#part", "e"]
 
 
-def test_every_relative_link_in_the_projects_markdown_names_a_file_that_exists():
-    broken = [
+def test_heading_anchors_are_githubs():
+    text = "# The benchmark notebook\n## Speed (issue #15)\n### Stop 46's default table\nno # here"
+    assert heading_anchors(text) == {
+        "the-benchmark-notebook",
+        "speed-issue-15",
+        "stop-46s-default-table",
+    }
+
+
+def test_every_relative_link_in_the_projects_markdown_names_a_file_and_heading_that_exist():
+    bad = [
         f"{md.relative_to(README.parent)}: {target}"
         for md in markdown_files()
         for target in relative_links(md.read_text(encoding="utf-8"))
-        if not (md.parent / target).exists()
+        if broken(md, target)
     ]
     assert len(markdown_files()) > 3
-    assert broken == []
+    assert bad == []
