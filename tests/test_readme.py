@@ -82,10 +82,11 @@ def markdown_files() -> list[Path]:
 
 
 def relative_links(text: str) -> list[str]:
-    """The targets of a Markdown text's links and images that name a path (an anchor
-    kept: ``notebook.md#tried-at-stop-46``); web addresses and bare anchors left out."""
+    """The targets of a Markdown text's links and images within the project: a path, an
+    anchor kept (``notebook.md#tried-at-stop-46``), or an anchor alone (``#physics``, a
+    heading of the same text); web addresses left out."""
     targets = re.findall(r"\]\(([^)\s]+)\)", text)
-    return [t for t in targets if not re.match(r"[a-z]+:", t) and t[0] != "#"]
+    return [t for t in targets if not re.match(r"[a-z]+:", t)]
 
 
 def heading_anchors(text: str) -> set[str]:
@@ -98,15 +99,21 @@ def heading_anchors(text: str) -> set[str]:
 def broken(md: Path, target: str) -> bool:
     """Whether a link in ``md`` names a missing file, or a heading its Markdown lacks."""
     path, _, anchor = target.partition("#")
-    file = md.parent / path
+    file = md.parent / path if path else md
     if not file.exists():
         return True
     return bool(anchor) and file.suffix == ".md" and anchor not in heading_anchors(file.read_text())
 
 
-def test_relative_links_finds_links_and_images_and_skips_urls_and_anchors():
+def test_relative_links_finds_links_images_and_anchors_and_skips_urls():
     text = "![a](renders/a.png) [b](b.md#part) [c](https://x.org/c) [d](#here) `[e](e)`"
-    assert relative_links(text) == ["renders/a.png", "b.md#part", "e"]
+    assert relative_links(text) == ["renders/a.png", "b.md#part", "#here", "e"]
+
+
+def test_an_anchor_alone_names_a_heading_of_its_own_file(tmp_path):
+    md = tmp_path / "a.md"
+    md.write_text("# Top\n## Part two\n[x](#part-two) [y](#part-three)\n")
+    assert [broken(md, t) for t in relative_links(md.read_text())] == [False, True]
 
 
 def test_heading_anchors_are_githubs():
