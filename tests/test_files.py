@@ -2,8 +2,10 @@
 
 import errno
 import os
+import shutil
 import stat
 import tempfile
+from pathlib import Path
 
 import pytest
 
@@ -78,16 +80,51 @@ def test_a_missing_folder(tmp_path):
         check_output_dir(tmp_path / "f", create=True)
 
 
-@pytest.mark.skipif(os.geteuid() == 0, reason="root writes into read-only folders")
-def test_a_read_only_folder_is_found_before_the_work(tmp_path):
-    ro = tmp_path / "ro"
-    ro.mkdir()
-    ro.chmod(0o555)
+NOBODY = 65534  # the unprivileged user and group of Debian and most Linux systems
+
+
+def _refused_a_read_only_folder(folder: Path) -> int:
+    """0 if ``check_output`` refuses a file in ``folder`` for lack of permission, else 1-3."""
     try:
-        with pytest.raises(OutputError, match="cannot write in"):
-            check_output(ro / "a.json")
+        check_output(folder / "a.json")
+    except OutputError as err:
+        return 0 if "cannot write in" in str(err) and "Permission denied" in str(err) else 1
+    except BaseException:
+        return 2
+    return 3
+
+
+def _as_user_without_root_rights(fn, *args) -> int:
+    """``fn(*args)``'s return code, run in a forked child that is root no longer when the
+    tests run as root (root writes anywhere, so a permission is tested as a user)."""
+    pid = os.fork()
+    if pid == 0:  # the child: nothing here may return into pytest
+        code = 4
+        try:
+            if os.geteuid() == 0:
+                os.setgid(NOBODY)
+                os.setuid(NOBODY)
+            code = fn(*args)
+        finally:
+            os._exit(code)
+    return os.waitstatus_to_exitcode(os.waitpid(pid, 0)[1])
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="needs os.fork")
+def test_a_read_only_folder_is_found_before_the_work():
+    # a folder any user may enter (pytest's tmp_path is root's alone when root runs)
+    top = Path(tempfile.mkdtemp(prefix="sos-mj-ro-"))
+    ro = top / "ro"
+    try:
+        top.chmod(0o755)
+        ro.mkdir()
+        ro.chmod(0o555)
+        assert _as_user_without_root_rights(_refused_a_read_only_folder, ro) == 0
+        assert list(ro.iterdir()) == []
     finally:
-        ro.chmod(0o755)
+        if ro.exists():
+            ro.chmod(0o755)
+        shutil.rmtree(top)
 
 
 def test_a_read_only_file_system_is_found_before_the_work(tmp_path, monkeypatch):
