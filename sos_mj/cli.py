@@ -402,6 +402,13 @@ def _cmd_fidelity(args: argparse.Namespace) -> int:
     return 0
 
 
+# the top-level --help's text, wrapped here so that no line break falls inside a command
+HELP_DESCRIPTION = """\
+A MuJoCo simulator of a UAV-assisted UGV in unknown terrain (Sherman & Bezzo,
+IROS 2024): missions, campaigns, videos and physics reports.
+Start with `sos-mj demo`; `sos-mj COMMAND -h` gives a command's options."""
+
+
 class _Parser(argparse.ArgumentParser):
     """argparse, but a usage error is one line ``error: …`` (exit 2), without the usage dump."""
 
@@ -413,15 +420,23 @@ class _Parser(argparse.ArgumentParser):
 def build_parser() -> argparse.ArgumentParser:
     from sos_mj.sim import paths
 
-    parser = _Parser(prog="sos-mj", description=__doc__.splitlines()[0])
+    parser = _Parser(
+        prog="sos-mj",
+        description=HELP_DESCRIPTION,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     parser.add_argument("-v", "--verbose", action="store_true", help="log progress to stderr")
     sub = parser.add_subparsers(dest="command", required=True)
 
-    p = sub.add_parser("validate", help="check a scenario file and summarise it")
+    def command(name: str, summary: str) -> argparse.ArgumentParser:
+        """A subcommand whose ``-h`` opens with the summary the command list shows."""
+        return sub.add_parser(name, help=summary, description=f"{summary[0].upper()}{summary[1:]}.")
+
+    p = command("validate", "check a scenario file and summarise it")
     p.add_argument("path")
     p.set_defaults(func=_cmd_validate)
 
-    p = sub.add_parser("generate", help="write a random scenario that always has a safe path")
+    p = command("generate", "write a random scenario that always has a safe path")
     p.add_argument(
         "--seed", type=_non_negative_int, required=True, help="the same seed writes the same file"
     )
@@ -460,7 +475,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.set_defaults(func=_cmd_generate)
 
-    p = sub.add_parser("run", help="run one mission and report it")
+    p = command("run", "run one mission and report it")
     p.add_argument("path", help="scenario file")
     p.add_argument("--strategy", required=True, help="a mission strategy, e.g. ugv_alone, ideal")
     p.add_argument("--seed", default="0", help="non-negative integer (default 0)")
@@ -510,9 +525,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.set_defaults(func=_cmd_run)
 
-    p = sub.add_parser(
-        "calibrate", help="fit each mud patch's C_t from a ROS 2 bag's commands and odometry"
-    )
+    p = command("calibrate", "fit each mud patch's C_t from a ROS 2 bag's commands and odometry")
     p.add_argument("bag", help="ROS 2 bag (MCAP) with odometry and velocity commands")
     p.add_argument("--scenario", required=True, help="the scenario file the log was driven on")
     p.add_argument(
@@ -522,7 +535,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.set_defaults(func=_cmd_calibrate)
 
-    p = sub.add_parser("bench", help="run a campaign: every scenario x strategy x seed (Fig. 8)")
+    p = command("bench", "run a campaign: every scenario x strategy x seed (Fig. 8)")
     p.add_argument(
         "suite",
         nargs="?",
@@ -561,7 +574,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.set_defaults(func=_cmd_bench)
 
-    p = sub.add_parser("survey", help="fly the UAV over the arena and score its map")
+    p = command("survey", "fly the UAV over the arena and score its map")
     p.add_argument("path", help="scenario file")
     p.add_argument("--json", help="write the report as JSON here")
     p.add_argument("--png", help="write the map beside the truth as PNG here")
@@ -573,8 +586,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.set_defaults(func=_cmd_survey)
 
-    p = sub.add_parser(
-        "preview", help="render a scenario's world top-down and in perspective, without a mission"
+    p = command(
+        "preview", "render a scenario's world top-down and in perspective, without a mission"
     )
     p.add_argument("path", help="scenario file")
     p.add_argument("--png", required=True, metavar="OUT", help="PNG file to write")
@@ -583,8 +596,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.set_defaults(func=_cmd_preview)
 
-    p = sub.add_parser(
-        "view", help="live view of a scenario's world, or of a running mission, in MuJoCo Studio"
+    p = command(
+        "view", "live view of a scenario's world, or of a running mission, in MuJoCo Studio"
     )
     p.add_argument("path", help="scenario file")
     p.add_argument("--strategy", help="run a mission of this strategy in the view")
@@ -608,9 +621,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.set_defaults(func=_cmd_view)
 
-    p = sub.add_parser(
-        "demo", help="film Proposed beside UGV Alone on a wet dead end (renders/demo.mp4)"
-    )
+    p = command("demo", "film Proposed beside UGV Alone on a wet dead end (renders/demo.mp4)")
     p.add_argument(
         "--out", default=paths.RENDERS / "demo.mp4", help="video path (default renders/demo.mp4)"
     )
@@ -628,9 +639,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_profile(p)
     p.set_defaults(func=_cmd_demo)
 
-    p = sub.add_parser(
-        "fidelity", help="measure the physics (mud, timestep, particles, UAV) into a report"
-    )
+    p = command("fidelity", "measure the physics (mud, timestep, particles, UAV) into a report")
     p.add_argument(
         "--out",
         type=Path,

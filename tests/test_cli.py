@@ -1,5 +1,6 @@
 """`sos-mj validate`: one summary line, or one `error:` line and exit 2."""
 
+import argparse
 import contextlib
 import os
 import signal
@@ -693,3 +694,24 @@ def test_generate_tries_needs_challenge(tmp_path, capsys):
     assert cli.main(["generate", "--seed", "1", "--tries", "3", "-o", str(out)]) == 2
     assert capsys.readouterr().err.strip() == "error: --tries needs --challenge"
     assert not out.exists()
+
+
+def test_each_commands_help_opens_with_the_summary_the_command_list_shows(capsys):
+    parser = cli.build_parser()
+    (sub,) = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    summaries = {a.dest: a.help for a in sub._choices_actions}
+    assert set(summaries) == set(sub.choices)
+    for name, command in sub.choices.items():
+        with pytest.raises(SystemExit):
+            command.parse_args(["-h"])
+        text = capsys.readouterr().out
+        summary = summaries[name]
+        assert f"{summary[0].upper()}{summary[1:]}." in " ".join(text.split()), name
+
+
+def test_the_top_level_help_says_what_the_tool_is_and_where_to_start(capsys):
+    with pytest.raises(SystemExit):
+        cli.build_parser().parse_args(["-h"])
+    text = capsys.readouterr().out
+    assert "UAV-assisted UGV" in text
+    assert "Start with `sos-mj demo`" in text
