@@ -54,6 +54,7 @@ from sos_mj.agents.ugv import (
     segment_distances,
     steer,
 )
+from sos_mj.distinct import distinct_cells
 from sos_mj.mapping.grid import FREE, OCCUPIED, UNKNOWN, OccupancyMap
 from sos_mj.planning import frontier
 from sos_mj.planning.astar import edge_costs, update_edge_costs
@@ -130,7 +131,7 @@ class ParticlePolicy:
         """
         cells = self.spec.world_to_cell(np.asarray(hits_xy, dtype=float).reshape(-1, 2))
         cells = cells[self.spec.in_bounds(cells)]
-        new = np.unique(cells[~self.obstacles[cells[:, 0], cells[:, 1]]], axis=0)
+        new = distinct_cells(cells[~self.obstacles[cells[:, 0], cells[:, 1]]])
         if len(new) == 0:
             return False
         self.obstacles[new[:, 0], new[:, 1]] = True

@@ -28,6 +28,7 @@ import logging
 import numpy as np
 from scipy import ndimage
 
+from sos_mj.distinct import distinct
 from sos_mj.planning.grid import NEIGHBOUR_STEPS, GridSpec, padded_window
 
 log = logging.getLogger(__name__)
@@ -151,7 +152,7 @@ class OccupancyMap:
         tips = origin_xy + dirs[hit] * (ranges[hit] + _HIT_NUDGE * self.spec.res)[:, None]
         hits = self._flat(self.spec.world_to_cell(tips))
         # Beams cross the cell another beam ends in; the hit is the stronger evidence.
-        misses = np.setdiff1d(crossed, hits)
+        misses = np.setdiff1d(crossed, hits, assume_unique=True)  # both sorted, distinct
 
         h, s = self._index(hits), self._index(misses)
         before = self.occupancy[h] == OCCUPIED
@@ -394,7 +395,7 @@ class OccupancyMap:
 
     def _flat(self, cells: np.ndarray) -> np.ndarray:
         """Unique flat indices (k,) of the cells (m, 2) that lie on the grid."""
-        return np.unique(self._ravel(cells[self.spec.in_bounds(cells)]))
+        return distinct(self._ravel(cells[self.spec.in_bounds(cells)]))
 
     def _index(self, flat: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``(iy, ix)`` index arrays of flat indices (k,), for any layer's memory layout."""

@@ -13,6 +13,7 @@ import numba
 import numpy as np
 from scipy.spatial import cKDTree
 
+from sos_mj.distinct import distinct
 from sos_mj.planning.grid import GridSpec
 
 
@@ -216,5 +217,5 @@ def beams_facing_reference(
     sensor, lo, width = sensor[keep], lo[keep], width[keep]
     start = np.repeat(np.cumsum(width) - width, width)
     beam = np.repeat(lo, width) + (np.arange(width.sum()) - start)
-    key = np.unique(np.repeat(sensor, width) * b + np.mod(beam, b))
+    key = distinct(np.repeat(sensor, width) * b + np.mod(beam, b))
     return key // b, key % b

@@ -19,6 +19,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
+from sos_mj.distinct import distinct_cells
 from sos_mj.planning.grid import GridSpec
 
 # Candidate shortcuts evaluated in one vectorised batch; bounds the memory of
@@ -156,7 +157,7 @@ def touched_cells(spec: GridSpec, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     cells = np.concatenate(
         [trav.piece_cells[0][trav.piece_valid[0]], trav.touch_cells[0][trav.touch_valid[0]]]
     )
-    return np.unique(cells, axis=0)
+    return distinct_cells(cells)
 
 
 def path_cost_world(cost: np.ndarray, spec: GridSpec, waypoints_xy: np.ndarray) -> float:
