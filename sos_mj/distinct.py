@@ -33,9 +33,10 @@ def distinct_cells(cells: np.ndarray) -> np.ndarray:
         raise TypeError(f"distinct_cells takes integer cells, not {cells.dtype}")
     if len(cells) == 0:
         return cells.reshape(0, 2).copy()
-    low = cells.min(axis=0)
-    width = int(cells[:, 1].max() - low[1]) + 1
+    rows = cells.astype(np.int64)  # signed: unsigned cells less their minimum stay exact
+    low = rows.min(axis=0)
+    width = int(rows[:, 1].max() - low[1]) + 1
     # one key per row, ordered as the rows are: (row - low) read as the digits of base width
-    keys = (cells[:, 0].astype(np.int64) - low[0]) * width + (cells[:, 1] - low[1])
+    keys = (rows[:, 0] - low[0]) * width + (rows[:, 1] - low[1])
     key = distinct(keys)
     return np.stack([key // width + low[0], key % width + low[1]], axis=-1).astype(cells.dtype)

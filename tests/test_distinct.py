@@ -26,9 +26,16 @@ def test_distinct_is_np_unique(values):
     np.testing.assert_array_equal(got, want)
 
 
-@given(
-    hnp.arrays(np.int64, st.tuples(st.integers(0, 300), st.just(2)), elements=st.integers(-40, 40))
+CELL_ARRAYS = st.sampled_from([np.int16, np.int64, np.intp, np.uint32, np.uint64]).flatmap(
+    lambda dtype: hnp.arrays(
+        dtype,
+        st.tuples(st.integers(0, 300), st.just(2)),
+        elements=st.integers(0 if np.dtype(dtype).kind == "u" else -40, 40),
+    )
 )
+
+
+@given(CELL_ARRAYS)
 def test_distinct_cells_is_np_unique_over_rows(cells):
     got, want = distinct_cells(cells), np.unique(cells, axis=0)
     assert got.dtype == want.dtype and got.shape == want.shape
