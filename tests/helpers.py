@@ -1,5 +1,6 @@
-"""Small scenario files shared by the CLI tests."""
+"""Small scenario files and parser lookups shared by the CLI tests."""
 
+import argparse
 from pathlib import Path
 
 
@@ -11,3 +12,9 @@ def quick_scenario(folder: Path) -> Path:
         '<site name="start" pos="-1 0 0"/><site name="goal" pos="-0.9 0 0"/></worldbody></mujoco>'
     )
     return path
+
+
+def subcommands(parser: argparse.ArgumentParser) -> argparse._SubParsersAction:
+    """The parser's one subcommand action: ``.choices`` maps each command to its parser."""
+    (sub,) = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    return sub

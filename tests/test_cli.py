@@ -1,6 +1,5 @@
 """`sos-mj validate`: one summary line, or one `error:` line and exit 2."""
 
-import argparse
 import contextlib
 import os
 import signal
@@ -14,7 +13,7 @@ import pytest
 
 from sos_mj import cli
 from sos_mj.sim import paths
-from tests.helpers import quick_scenario
+from tests.helpers import quick_scenario, subcommands
 
 BAD = Path(__file__).parent / "data" / "bad"
 
@@ -697,8 +696,7 @@ def test_generate_tries_needs_challenge(tmp_path, capsys):
 
 
 def test_each_commands_help_opens_with_the_summary_the_command_list_shows(capsys):
-    parser = cli.build_parser()
-    (sub,) = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    sub = subcommands(cli.build_parser())
     summaries = {a.dest: a.help for a in sub._choices_actions}
     assert set(summaries) == set(sub.choices)
     for name, command in sub.choices.items():

@@ -6,6 +6,7 @@ import re
 from pathlib import Path
 
 from sos_mj import cli
+from tests.helpers import subcommands
 
 README = Path(__file__).parents[1] / "README.md"
 
@@ -23,9 +24,7 @@ def table_rows() -> dict[str, str]:
 
 
 def commands() -> dict[str, argparse.ArgumentParser]:
-    parser = cli.build_parser()
-    (sub,) = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
-    return dict(sub.choices)
+    return dict(subcommands(cli.build_parser()).choices)
 
 
 def test_the_table_lists_every_command_once():

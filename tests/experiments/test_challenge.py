@@ -124,12 +124,10 @@ def test_judge_measures_real_missions():
 
 
 def test_the_command_line_help_quotes_the_thresholds():
-    import argparse
-
     from sos_mj import cli
+    from tests.helpers import subcommands
 
-    actions = cli.build_parser()._actions
-    (sub,) = [a for a in actions if isinstance(a, argparse._SubParsersAction)]
+    sub = subcommands(cli.build_parser())
     text = " ".join(sub.choices["generate"].format_help().split())
     assert f"{MIN_RATIO:g} x the Ideal" in text
     assert f"(default {challenge.DEFAULT_TRIES})" in text
