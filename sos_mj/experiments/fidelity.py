@@ -27,7 +27,7 @@ from sos_mj.mapping.truth import grid_spec_for, rasterise
 from sos_mj.scenario.load import Scenario, load_scenario
 from sos_mj.sim import mud, paths, quadrotor, rosbot
 from sos_mj.sim.particles import ParticleEngine, ParticleParams
-from sos_mj.sim.world import World, wheel_collision_geoms
+from sos_mj.sim.world import World, touching, wheel_collision_geoms
 
 log = logging.getLogger(__name__)
 
@@ -113,16 +113,13 @@ def hold(
     patch = next((model.geom(p.footprint.name).id for p in scen.info.mud), None)
     floor = model.geom("floor").id
     wheels = wheel_collision_geoms(model)
-    touching, z, floor_hits = np.zeros(len(wheels)), [], 0
+    on_patch, z, floor_hits = np.zeros(len(wheels)), [], 0
 
     def watch(w: World) -> None:
         nonlocal floor_hits
-        # the contacts' geom pairs as arrays: a Python loop over MjContact structs costs
-        # more than the physics step it watches
         if patch is not None:
-            pairs = data.contact.geom
-            touching[:] += _touches(pairs, wheels, patch)
-            floor_hits += int(_touches(pairs, wheels, floor).sum())
+            on_patch[:] += touching(data, wheels, patch)
+            floor_hits += int(touching(data, wheels, floor).sum())
         z.append(data.qpos[2])
 
     for _ in range(int(round(settle / world.control_period))):
@@ -140,18 +137,9 @@ def hold(
     return Steady(
         speed=path / elapsed,
         yaw_rate=float(np.unwrap(yaw0)[-1] - yaw0[0]) / elapsed,
-        contact_duty=float(touching.min() / len(z)) if patch is not None else float("nan"),
+        contact_duty=float(on_patch.min() / len(z)) if patch is not None else float("nan"),
         z_std_mm=float(np.std(z) * 1000),
         floor_contacts=int(floor_hits),
-    )
-
-
-def _touches(pairs: np.ndarray, geoms: np.ndarray, other: int) -> np.ndarray:
-    """(len(geoms),) bool: which of ``geoms`` has a contact with ``other`` among ``pairs``,
-    the (ncon, 2) geom ids of the contacts."""
-    first, second = pairs[:, :1], pairs[:, 1:]
-    return (((first == other) & (second == geoms)) | ((second == other) & (first == geoms))).any(
-        axis=0
     )
 
 

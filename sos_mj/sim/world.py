@@ -33,6 +33,20 @@ def wheel_collision_geoms(model: mujoco.MjModel) -> np.ndarray:
     return np.array([model.geom(f"rosbot/wheel_{w}_collision").id for w in WHEELS])
 
 
+def touching(data: mujoco.MjData, geoms: np.ndarray, other: int) -> np.ndarray:
+    """(len(geoms),) bool: which of ``geoms`` has a contact with geom ``other`` in ``data``.
+
+    Reads the contacts' geom pairs as one array: a Python loop over the ``MjContact``
+    structs costs more than the physics step it watches.
+    """
+    pairs = data.contact.geom  # (ncon, 2)
+    first, second = pairs[:, :1], pairs[:, 1:]
+    geoms = np.asarray(geoms)
+    return (((first == other) & (second == geoms)) | ((second == other) & (first == geoms))).any(
+        axis=0
+    )
+
+
 class SimulationDiverged(RuntimeError):
     """MuJoCo raised a warning or the state is no longer finite."""
 

@@ -6,7 +6,7 @@ import pytest
 
 from sos_mj import cli
 from sos_mj.experiments import fidelity
-from sos_mj.sim.world import World, wheel_collision_geoms
+from sos_mj.sim.world import World, touching, wheel_collision_geoms
 
 
 @pytest.fixture(scope="module")
@@ -59,8 +59,8 @@ def test_an_output_that_is_a_file_is_a_usage_error(tmp_path, capsys):
 
 
 def test_the_contact_watch_finds_the_pairs_a_loop_over_the_contacts_finds():
-    """The hold's array test against the plain loop over MjContact structs, on a robot
-    that has driven onto the mud patch (the wheels touch it, the chassis nothing)."""
+    """The hold's array test (``sim.world.touching``) against the plain loop over MjContact
+    structs, on a robot that has driven onto the mud patch (the wheels touch it)."""
     world = World(fidelity.mud_field(0.5), with_uav=False)
     for _ in range(10):
         world.command_ugv(0.5, 0.3)
@@ -70,5 +70,5 @@ def test_the_contact_watch_finds_the_pairs_a_loop_over_the_contacts_finds():
     pairs = {(int(c.geom1), int(c.geom2)) for c in data.contact[: data.ncon]}
     for other in (model.geom("mud_field").id, model.geom("floor").id):
         loop = [(other, g) in pairs or (g, other) in pairs for g in wheels]
-        assert fidelity._touches(data.contact.geom, wheels, other).tolist() == loop
-    assert all(fidelity._touches(data.contact.geom, wheels, model.geom("mud_field").id))
+        assert touching(data, wheels, other).tolist() == loop
+    assert all(touching(data, wheels, model.geom("mud_field").id))

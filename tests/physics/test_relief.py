@@ -17,7 +17,7 @@ from sos_mj.scenario.format import ScenarioError
 from sos_mj.scenario.generate import MAX_SLOPE_DEG
 from sos_mj.scenario.load import Ground, Scenario, load_scenario
 from sos_mj.sim.quadrotor import Setpoint
-from sos_mj.sim.world import SimulationDiverged, World, wheel_collision_geoms
+from sos_mj.sim.world import SimulationDiverged, World, touching, wheel_collision_geoms
 from tests.physics.helpers import drive, speed_over
 
 RELIEF = 0.05  # m
@@ -117,18 +117,12 @@ def test_ugv_and_uav_start_resting_on_the_terrain(tmp_path):
     x, y, _ = scen.info.start
     world = World(scen)
     assert scen.ground.start > 0.01  # this seed starts well above the floor's lowest point
-    wheels = wheel_collision_geoms(world.model).tolist()
+    wheels = wheel_collision_geoms(world.model)
     floor = world.model.geom("floor").id
     ugv_z0, uav_z0 = world.data.qpos[2], world.uav_position()[2]
     for _ in range(5):  # 0.5 s
         world.step()
-    touching = {
-        int(g)
-        for c in world.data.contact[: world.data.ncon]
-        if floor in (c.geom1, c.geom2)
-        for g in (c.geom1, c.geom2)
-    }
-    assert set(wheels) <= touching, "all four wheels rest on the heightfield"
+    assert touching(world.data, wheels, floor).all(), "all four wheels rest on the heightfield"
     fall_ugv = ugv_z0 - world.data.qpos[2]
     fall_uav = uav_z0 - world.uav_position()[2]
     assert abs(fall_ugv) < 0.01 and abs(fall_uav) < 0.01
