@@ -3,6 +3,7 @@ every file its links (and the other Markdown files') name exists."""
 
 import argparse
 import re
+import shlex
 from pathlib import Path
 
 from sos_mj import cli
@@ -133,3 +134,49 @@ def test_every_relative_link_in_the_projects_markdown_names_a_file_and_heading_t
     ]
     assert len(markdown_files()) > 3
     assert bad == []
+
+
+def shown_commands(text: str) -> list[list[str]]:
+    """The ``sos-mj`` command lines a Markdown text's code blocks show (fenced, or indented
+    four spaces or more), each as the arguments after ``sos-mj``: a line's ``&&``-joined
+    commands apart, environment settings and the venv's path before the name and trailing
+    comments dropped."""
+    shown, fenced = [], False
+    for line in text.splitlines():
+        if line.lstrip().startswith("```"):
+            fenced = not fenced
+            continue
+        if not (fenced or line.startswith("    ")):
+            continue
+        for part in line.split("&&"):
+            match = re.match(r"\s*(?:\w+=\S+\s+)*(?:\S*/)?sos-mj(?:\s|$)(.*)", part)
+            if match:
+                shown.append(shlex.split(match.group(1), comments=True))
+    return shown
+
+
+def test_shown_commands_reads_code_blocks_only():
+    text = (
+        "Run `sos-mj run PATH` or:\n\n    sos-mj demo --first-look   # short\n"
+        "```bash\npython3 -m venv .venv && MUJOCO_GL=egl .venv/bin/sos-mj bench x --seeds 2\n```\n"
+        "  sos-mj view in a list's prose\n"
+    )
+    assert shown_commands(text) == [["demo", "--first-look"], ["bench", "x", "--seeds", "2"]]
+
+
+def test_every_command_the_markdown_shows_parses_and_names_input_files_that_exist():
+    """A reader copies these lines: each must be a command line the CLI accepts (argparse's
+    own check, so a renamed option or command fails here), and each scenario or model
+    path it reads must be in the repository."""
+    root = README.parent
+    shown = [(md, argv) for md in markdown_files() for argv in shown_commands(md.read_text())]
+    assert len(shown) >= 10
+    for md, argv in shown:
+        where = f"{md.relative_to(root)}: sos-mj {' '.join(argv)}"
+        try:
+            cli.build_parser().parse_args(argv)
+        except SystemExit:
+            raise AssertionError(f"{where}: the CLI rejects it") from None
+        inputs = [a for a in argv if a.split("/")[0] in ("scenarios", "models")]
+        missing = [a for a in inputs if not (root / a).exists()]
+        assert missing == [], f"{where}: no such file in the repository"
