@@ -940,11 +940,13 @@ def _main(argv: Sequence[str] | None) -> int:
     # imported here, not at the top: a Ctrl-C while MuJoCo loads is one line too
     from sos_mj.files import OutputError
     from sos_mj.render import video
+    from sos_mj.sim.mujoco_log import route_warnings
     from sos_mj.sim.world import SimulationDiverged
 
     parser = build_parser()
     args = parser.parse_args(argv)
     _configure_logging(args.verbose)
+    route_warnings()
     try:
         return args.func(args)
     except (UsageError, OutputError) as err:

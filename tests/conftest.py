@@ -35,6 +35,11 @@ except ImportError:
 import pytest  # noqa: E402
 
 from sos_mj.scenario.load import load_scenario  # noqa: E402
+from sos_mj.sim.mujoco_log import route_warnings  # noqa: E402
+
+# as the CLI does: the tests that make MuJoCo warn on purpose leave no MUJOCO_LOG.TXT in the
+# checkout and no line on standard output
+route_warnings()
 
 # s: a test of the default run (not marked slow) that takes longer has hung; the slowest
 # takes about 100 s with its module's fixture. It then fails with its stack (pytest-timeout)

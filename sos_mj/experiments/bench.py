@@ -56,6 +56,7 @@ from sos_mj.mission.strategies import STRATEGIES
 from sos_mj.scenario.format import ScenarioError
 from sos_mj.scenario.load import load_scenario, load_scenario_text
 from sos_mj.sim import paths
+from sos_mj.sim.mujoco_log import route_warnings
 
 log = logging.getLogger(__name__)
 
@@ -312,6 +313,7 @@ def error_row(key: tuple[str, str, int], reason: str) -> dict:
 def run_task(task: Task) -> dict:
     """Run one task (in whatever process) and return its results.csv row; a run that fails
     gives an error row with the reason."""
+    route_warnings()  # a worker process, spawned or Ray's, starts with MuJoCo's handler
     try:
         return _run_task(task)
     except Exception as err:  # noqa: BLE001 - any failure of one run is that run's row
