@@ -23,7 +23,7 @@
 mppi_over_world_rollout, proposed_rtf, ugv_alone_rtf, proposed_over_ugv_alone (fig1), and
 large_proposed_rtf, large_ugv_alone_rtf, large_proposed_over_ugv_alone (30 × 20 m);
 raw_rollout_steps_per_s, particle_steps, proposed_ceiling_over_ugv_alone and their
-large_ twins (item 4).
+large_ twins (item 4); code_version, the code measured (``sos_mj.provenance``).
 ``--markdown`` prints the README's benchmark rows made from the figures
 (:func:`table_rows`); ``benchmarks/particles.json`` holds the run the README quotes, and
 ``tests/test_readme.py`` checks that the README's rows are the ones it gives.
@@ -45,6 +45,7 @@ import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 from mujoco import rollout  # noqa: E402
 
+from sos_mj import provenance  # noqa: E402
 from sos_mj.experiments.generate import generate_scenario  # noqa: E402
 from sos_mj.experiments.run import run_mission  # noqa: E402
 from sos_mj.files import write_json_atomic  # noqa: E402
@@ -219,6 +220,7 @@ def main(argv=None) -> dict:
         "proposed_ceiling_over_ugv_alone": ceiling,
         "large_particle_steps": large_steps,
         "large_proposed_ceiling_over_ugv_alone": large_ceiling,
+        "code_version": provenance.code_version(),  # the code measured (sos_mj.provenance)
     }
     if args.json:  # whole or not at all: a run cut short leaves the last file as it was
         write_json_atomic(args.json, figures)

@@ -12,8 +12,9 @@ the output folder
                  finally rewritten sorted by (scenario, strategy, seed), so any
                  backend and any order of completion give the same file up to the
                  wall-time columns; every row carries the suite's content hash
-                 (:func:`suite_version`), and a results.csv of another version (or of
-                 none) is refused rather than mixed;
+                 (:func:`suite_version`) and the code's
+                 (:func:`sos_mj.provenance.code_version`), and a results.csv of another
+                 version of either (or of none) is refused rather than mixed;
 ``summary.md``   per environment: times and failures of each strategy, whether
                  T*_f ≤ T_f ≤ T̂_f holds (T* ideal, T̂ ugv_alone, T_f proposed) and
                  the gap closure G = (T̂ − T_f) / (T̂ − T*);
@@ -47,6 +48,7 @@ from pathlib import Path
 
 import numpy as np
 
+from sos_mj import provenance
 from sos_mj.experiments import plots, stats
 from sos_mj.experiments.run import RunError, check_strategy, resolve_method
 from sos_mj.files import write_text_atomic
@@ -80,6 +82,7 @@ COLUMNS = (
     "replays",  # predictions the UAV made again
     "suite_version",  # the suite's content hash (suite_version): results of one suite only
     "profile",  # the parameter set and any switches flipped (Resolved.label): one per file
+    "code_version",  # the code that made the row (sos_mj.provenance): one per file
 )
 ERROR = "error"  # the outcome of a run that could not be made
 WALL_COLUMNS = ("wall_time_s", "realtime_factor")  # the only columns that vary run to run
@@ -304,6 +307,7 @@ def error_row(key: tuple[str, str, int], reason: str) -> dict:
         "replays": 0,
         "suite_version": "",  # set by the campaign
         "profile": "",  # likewise
+        "code_version": provenance.code_version(),  # the process's that tried it
     }
 
 
@@ -545,6 +549,8 @@ def run_campaign(
     existing = read_rows(results)
     _check_one_suite(results, existing, version)
     _check_one_profile(results, existing, label)
+    code = provenance.code_version()
+    _check_one_code(results, existing, code)
     found = {_row_key(r): r for r in existing if r["outcome"] != ERROR}
     todo = longest_first([t for t in tasks if t.key not in found])
     total = len(tasks) + len(failed)
@@ -560,6 +566,7 @@ def run_campaign(
         with contextlib.closing(stream), _progress(len(todo), options.progress) as bar:
             for row in stream:
                 row["suite_version"], row["profile"] = version, label
+                _warn_of_other_code(row, code)
                 appender.add(row)
                 rows[_row_key(row)] = row
                 bar.set_postfix_str(
@@ -591,6 +598,30 @@ def _check_one_suite(results: Path, rows: Sequence[dict], version: str) -> None:
         raise BenchError(
             f"{results}: holds results of suite version {', '.join(others)}, not this suite's "
             f"{version} (a scenario was edited, added or removed): write to another --out"
+        )
+
+
+def _check_one_code(results: Path, rows: Sequence[dict], code: str) -> None:
+    """BenchError unless every row of ``results`` was made by this code."""
+    others = sorted({r["code_version"] for r in rows} - {code})
+    if others:
+        raise BenchError(
+            f"{results}: holds results of code version {', '.join(others)}, not this code's "
+            f"{code} (the simulator, its models or a library changed): write to another --out"
+        )
+
+
+def _warn_of_other_code(row: dict, code: str) -> None:
+    """A worker that started after the code was edited runs the new code: its row says so."""
+    if row["code_version"] != code:
+        log.warning(
+            "%s %s seed %s was made by code version %s, not this campaign's %s "
+            "(the code changed while it ran)",
+            row["scenario"],
+            row["strategy"],
+            row["seed"],
+            row["code_version"],
+            code,
         )
 
 
@@ -722,7 +753,8 @@ def summary_markdown(rows: Sequence[dict], strategies: Sequence[str]) -> str:
     lines = [
         "# Campaign summary",
         "",
-        f"Suite version {_versions(rows)}, profile {_profiles(rows)}. "
+        f"Suite version {_versions(rows)}, profile {_profiles(rows)}, "
+        f"code version {_codes(rows)}. "
         f"{len(envs)} environments × {len(strategies)} strategies × {len(seeds)} seeds "
         f"({len(rows)} runs). Times are means over the seeds; a failed seed is marked "
         "H (hazard), T (timeout), U (unreachable) or E (error: see below). T* = ideal, "
@@ -796,6 +828,10 @@ def summary_markdown(rows: Sequence[dict], strategies: Sequence[str]) -> str:
             reason = str(r.get("reason", "")).replace("|", "\\|")
             lines.append(f"| {r['scenario']} | {r['strategy']} | {r['seed']} | {reason} |")
     return "\n".join(lines) + "\n"
+
+
+def _codes(rows: Sequence[dict]) -> str:
+    return ", ".join(sorted({str(r.get("code_version") or "none") for r in rows})) or "none"
 
 
 def _profiles(rows: Sequence[dict]) -> str:

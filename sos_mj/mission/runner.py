@@ -37,6 +37,7 @@ from typing import Literal, Protocol
 
 import numpy as np
 
+from sos_mj import provenance
 from sos_mj.agents.messages import Message
 from sos_mj.agents.uav import MissionBrief, UavParams
 from sos_mj.agents.ugv import UgvAgent, UgvCommand, UgvParams, UgvStatus
@@ -239,6 +240,9 @@ class MissionResult:
     # the resolved parameters the mission ran with (resolved_config), enough with the scenario
     # and the seed to run it again
     config: dict = dataclasses.field(default_factory=dict)
+    # the code that made it (sos_mj.provenance): the package's sources, models and libraries
+    code_version: str = ""
+    library_versions: dict = dataclasses.field(default_factory=dict)
 
     @property
     def realtime_factor(self) -> float:
@@ -258,6 +262,8 @@ class MissionResult:
             "dropped_deliveries": self.dropped_deliveries,
             "replays": self.replays,
             "config": self.config,
+            "code_version": self.code_version,
+            "library_versions": self.library_versions,
             "sim_steps": self.sim_steps,
             "wall_time_s": round(self.wall_time_s, 3),
             "realtime_factor": round(self.realtime_factor, 2),
@@ -390,6 +396,8 @@ def run(
         dropped_deliveries=ugv.dropped,
         replays=sum(e.kind == "replay" for e in ctx.events),
         config=resolved_config(config, strategy, profile, switches),
+        code_version=provenance.code_version(),
+        library_versions=provenance.library_versions(),
         sim_steps=ctx.cycle * world.substeps,
         wall_time_s=time.perf_counter() - wall0,
         events=tuple(ctx.events),

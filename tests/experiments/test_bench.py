@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from sos_mj import cli
+from sos_mj import cli, provenance
 from sos_mj.experiments import bench
 from sos_mj.mission.strategies import STRATEGIES
 
@@ -253,7 +253,7 @@ def test_a_last_field_torn_mid_write_is_detected_and_that_run_made_again(
 
 
 @pytest.mark.parametrize(
-    "cut", [5, 4, 2], ids=["before the reason column", "before the counts", "before versions"]
+    "cut", [6, 5, 3], ids=["before the reason column", "before the counts", "before versions"]
 )
 def test_results_of_earlier_versions_are_refused_not_mixed(pool_campaign, suite, tmp_path, cut):
     """They do not say which suite made them."""
@@ -264,11 +264,18 @@ def test_results_of_earlier_versions_are_refused_not_mixed(pool_campaign, suite,
         bench.run_campaign(suite, tmp_path, options)
 
 
-def test_results_that_predate_profiles_are_refused_not_mixed(pool_campaign, suite, tmp_path):
+@pytest.mark.parametrize(
+    "cut, missing",
+    [(2, "profile, code_version"), (1, "code_version")],
+    ids=["before profiles", "before code versions"],
+)
+def test_results_that_predate_profiles_or_code_versions_are_refused_not_mixed(
+    pool_campaign, suite, tmp_path, cut, missing
+):
     lines = pool_campaign.results.read_text().splitlines()
-    (tmp_path / "results.csv").write_text("\n".join(line.rsplit(",", 1)[0] for line in lines))
+    (tmp_path / "results.csv").write_text("\n".join(line.rsplit(",", cut)[0] for line in lines))
     options = bench.CampaignOptions(strategies=STRATS, seeds=1, workers=1, progress=False)
-    with pytest.raises(bench.BenchError, match="predates the columns profile"):
+    with pytest.raises(bench.BenchError, match=f"predates the columns {missing}:"):
         bench.run_campaign(suite, tmp_path, options)
 
 
@@ -292,7 +299,10 @@ def test_every_row_carries_the_suite_version_and_another_suite_is_refused(
     tasks, _ = bench.plan_tasks(files, STRATS, 1)
     version = bench.suite_version(files, tasks)
     assert len(version) == 12 and {r["suite_version"] for r in rows} == {version}
-    assert f"Suite version {version}, profile default." in pool_campaign.summary.read_text()
+    code = provenance.code_version()
+    assert f"Suite version {version}, profile default, code version {code}." in (
+        pool_campaign.summary.read_text()
+    )
     # the same suite with one scenario edited is another version, and its runs do not mix
     edited = tmp_path / "suite"
     shutil.copytree(suite, edited)
@@ -305,6 +315,31 @@ def test_every_row_carries_the_suite_version_and_another_suite_is_refused(
     options = bench.CampaignOptions(strategies=STRATS, seeds=1, workers=1, progress=False)
     with pytest.raises(bench.BenchError, match=f"holds results of suite version {version}"):
         bench.run_campaign(edited, out, options)
+
+
+def test_every_row_carries_its_code_version_and_rows_of_other_code_are_refused(
+    suite, pool_campaign, tmp_path
+):
+    rows = list(csv.DictReader(pool_campaign.results.open()))
+    assert {r["code_version"] for r in rows} == {provenance.code_version()}
+    # the same folder as if an earlier version of the code had made it
+    out = tmp_path / "out"
+    shutil.copytree(pool_campaign.results.parent, out)
+    results = out / "results.csv"
+    results.write_text(results.read_text().replace(provenance.code_version(), "0123456789ab"))
+    options = bench.CampaignOptions(strategies=STRATS, seeds=1, workers=1, progress=False)
+    with pytest.raises(bench.BenchError, match="holds results of code version 0123456789ab, not"):
+        bench.run_campaign(suite, out, options)
+
+
+def test_a_row_made_by_other_code_while_the_campaign_ran_is_kept_with_a_warning(caplog):
+    row = {"scenario": "a", "strategy": "ideal", "seed": 0, "code_version": "0123456789ab"}
+    bench._warn_of_other_code(row, provenance.code_version())
+    assert "made by code version 0123456789ab, not this campaign's" in caplog.text
+    caplog.clear()
+    same = {**row, "code_version": provenance.code_version()}
+    bench._warn_of_other_code(same, provenance.code_version())
+    assert caplog.text == ""
 
 
 def test_a_suite_of_garbage_is_a_summary_of_errors_and_one_error_line(tmp_path, capfd):

@@ -1,0 +1,57 @@
+"""Which code made a result: a content hash of the simulator and the libraries it computes with.
+
+Every mission JSON and every row of a campaign's ``results.csv`` carries
+:func:`code_version`, so that a result can be traced to the code that made it and a
+campaign folder never mixes the rows of two versions (``sos-mj bench`` refuses to resume
+into one made by other code, as it refuses another suite). It hashes the files, not a git
+commit: it holds without git, and an uncommitted edit is another version too.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import importlib.metadata
+from collections.abc import Sequence
+from pathlib import Path
+
+from sos_mj.sim import paths
+
+PACKAGE = Path(__file__).resolve().parent
+# the libraries whose arithmetic is in the results: another release may change a last digit
+LIBRARIES = ("mujoco", "numpy", "scipy", "numba")
+
+
+def library_versions() -> dict[str, str]:
+    """{name: installed version} of :data:`LIBRARIES`."""
+    return dict(_installed())
+
+
+@functools.cache
+def _installed() -> tuple[tuple[str, str], ...]:
+    return tuple((name, importlib.metadata.version(name)) for name in LIBRARIES)
+
+
+@functools.cache
+def code_version() -> str:
+    """12 hex digits of SHA-256 over the package's Python sources, the models' MJCF and
+    :func:`library_versions`: any edit to them, or another library release, gives another
+    version. Computed once per process, from the files as they are when first asked (the
+    code a process runs is the code it imported)."""
+    files = [(PACKAGE.parent, p) for p in sorted(PACKAGE.rglob("*.py"))] + [
+        (paths.MODELS.parent, p) for p in sorted(paths.MODELS.rglob("*.xml"))
+    ]
+    return content_hash(files, library_versions())
+
+
+def content_hash(files: Sequence[tuple[Path, Path]], libraries: dict[str, str]) -> str:
+    """12 hex digits of SHA-256 over (base, file) pairs, each file by its path below its base
+    and its bytes, and over the {name: version} of ``libraries``."""
+    digest = hashlib.sha256()
+    for base, path in sorted(files, key=lambda pair: pair[1].relative_to(pair[0]).as_posix()):
+        name = path.relative_to(base).as_posix().encode()
+        for part in (name, path.read_bytes()):
+            digest.update(len(part).to_bytes(8, "little") + part)
+    for name, version in sorted(libraries.items()):
+        digest.update(f"{name}=={version}\n".encode())
+    return digest.hexdigest()[:12]
