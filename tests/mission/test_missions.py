@@ -21,7 +21,7 @@ JSON_KEYS = {
     "scenario", "strategy", "seed", "outcome", "mission_time_s", "path_length_m",
     "hazard_entries", "reroutes", "sim_steps", "wall_time_s", "realtime_factor", "events",
     "radio_loss", "uav_fail_at", "radio", "dropped_deliveries", "replays", "config",
-    "ugv_trajectory",
+    "ugv_trajectory", "code_version", "library_versions",
 }  # fmt: skip
 
 OPEN_FIELD = """<mujoco model="open_field"><worldbody>
