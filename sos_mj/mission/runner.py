@@ -305,6 +305,8 @@ def run(
     ``config`` and the strategy came from (:mod:`sos_mj.mission.profiles`), for
     the JSON's ``config``.
     """
+    # before the clock starts: a process's first call reads and hashes the package's files
+    code, libraries = provenance.code_version(), provenance.library_versions()
     wall0 = time.perf_counter()
     config = config or MissionConfig()
     if observer is None:  # an observer must watch the mission itself
@@ -396,8 +398,8 @@ def run(
         dropped_deliveries=ugv.dropped,
         replays=sum(e.kind == "replay" for e in ctx.events),
         config=resolved_config(config, strategy, profile, switches),
-        code_version=provenance.code_version(),
-        library_versions=provenance.library_versions(),
+        code_version=code,
+        library_versions=libraries,
         sim_steps=ctx.cycle * world.substeps,
         wall_time_s=time.perf_counter() - wall0,
         events=tuple(ctx.events),
