@@ -1,7 +1,8 @@
 """Which code made a result: a content hash of the simulator and the libraries it computes with.
 
-Every mission JSON and every row of a campaign's ``results.csv`` carries
-:func:`code_version`, so that a result can be traced to the code that made it and a
+Every JSON the project writes (a mission's, the survey's, the fidelity report's, a
+calibration's, the particle benchmark's) and every row of a campaign's ``results.csv``
+carries :func:`code_version`, so that a result can be traced to the code that made it and a
 campaign folder never mixes the rows of two versions (``sos-mj bench`` refuses to resume
 into one made by other code, as it refuses another suite). It hashes the files, not a git
 commit: it holds without git, and an uncommitted edit is another version too.
@@ -20,6 +21,11 @@ from sos_mj.sim import paths
 PACKAGE = Path(__file__).resolve().parent
 # the libraries whose arithmetic is in the results: another release may change a last digit
 LIBRARIES = ("mujoco", "numpy", "scipy", "numba")
+
+
+def stamp() -> dict:
+    """The fields every JSON output carries: ``code_version`` and ``library_versions``."""
+    return {"code_version": code_version(), "library_versions": library_versions()}
 
 
 def library_versions() -> dict[str, str]:

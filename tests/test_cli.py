@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from sos_mj import cli
+from sos_mj import cli, provenance
 from sos_mj.sim import paths
 from tests.helpers import quick_scenario, subcommands
 
@@ -242,6 +242,7 @@ def test_survey_writes_json_and_png(tmp_path, capsys):
     )
     report = json.loads(out.read_text())
     assert report["scenario"] == "fig10_hazard" and report["coverage"] >= 0.9
+    assert report["code_version"] == provenance.code_version()
     assert report["classes"]["water"]["recall"] >= 0.95
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 

@@ -22,6 +22,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from sos_mj import provenance
 from sos_mj.files import write_json_atomic, write_text_atomic
 from sos_mj.mapping.truth import grid_spec_for, rasterise
 from sos_mj.scenario.load import Scenario, load_scenario
@@ -374,6 +375,7 @@ def measure() -> tuple[dict, dict]:
             "height_error_max_m": float(np.abs(step[:, 2] - 1.5).max()),
         },
         "calibration": _calibration_doc(fits),
+        **provenance.stamp(),
         "wall_time_s": 0.0,
     }
     doc["wall_time_s"] = time.perf_counter() - started

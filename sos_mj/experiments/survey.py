@@ -40,6 +40,7 @@ from typing import Literal
 
 import numpy as np
 
+from sos_mj import provenance
 from sos_mj.mapping.compare import compare
 from sos_mj.mapping.grid import OccupancyMap, Terrain
 from sos_mj.mapping.truth import arena_mask, cell_centres, grid_spec_for, rasterise, terrain_truth
@@ -283,6 +284,7 @@ def run_survey(
         "all_cells": compare(estimate, truth, arena).as_dict(),
         "frames": frames,
         "sim_time": world.time,
+        **provenance.stamp(),
     }
     log.info("survey of %s: coverage %.3f from %d frames", info.name, score.coverage, frames)
     return report, estimate, truth

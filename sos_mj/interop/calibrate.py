@@ -47,6 +47,7 @@ import mujoco
 import numpy as np
 from mujoco import sysid
 
+from sos_mj import provenance
 from sos_mj.files import check_output_dir, write_json_atomic, write_text_atomic
 from sos_mj.interop.bag import read_bag, topic_types
 from sos_mj.scenario import compose
@@ -146,6 +147,7 @@ class Calibration:
             "scenario": str(scenario_path),
             "rms_residual": round(self.rms_residual, 5),
             "seconds": round(self.seconds, 2),
+            **provenance.stamp(),
         }
 
 

@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from sos_mj import cli
+from sos_mj import cli, provenance
 from sos_mj.experiments import fidelity
 from sos_mj.sim.world import World, touching, wheel_collision_geoms
 
@@ -18,6 +18,8 @@ def report(tmp_path_factory):
 
 def test_the_json_has_the_contract_keys_with_measured_values(report):
     _, doc = report
+    assert doc["code_version"] == provenance.code_version()
+    assert doc["library_versions"] == provenance.library_versions()
     assert [row["ct"] for row in doc["mud"]] == [0.2, 0.3, 0.5, 0.8, 1.0]
     for row in doc["mud"]:
         assert {"ct", "speed_ratio", "yaw_rate_ratio", "contact_duty", "z_std_mm"} <= set(row)

@@ -9,7 +9,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from sos_mj import cli
+from sos_mj import cli, provenance
 from sos_mj.interop import messages as msg
 from sos_mj.interop.bag import BagWriter, read_bag
 from sos_mj.interop.calibrate import calibrate
@@ -75,6 +75,7 @@ def test_cli_recovers_each_ct_within_5_percent(recorded, calibrated):
     out, report, printed = calibrated
     assert "not crossed in the log (kept as in the scenario): mud_off" in printed
     assert set(report["ct"]) == set(truth) and report["unobserved"] == ["mud_off"]
+    assert report["code_version"] == provenance.code_version()
     for name, ct in truth.items():
         fit = report["ct"][name]
         assert fit["value"] == pytest.approx(ct, rel=0.05), name
