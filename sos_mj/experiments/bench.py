@@ -547,10 +547,8 @@ def run_campaign(
     wanted = {t.key for t in tasks} | {_row_key(r) for r in failed}
     # error rows are made again: the file may have been fixed, the failure passing
     existing = read_rows(results)
-    _check_one_suite(results, existing, version)
-    _check_one_profile(results, existing, label)
     code = provenance.code_version()
-    _check_one_code(results, existing, code)
+    _refuse_a_mix(results, existing, version, label, code)
     found = {_row_key(r): r for r in existing if r["outcome"] != ERROR}
     todo = longest_first([t for t in tasks if t.key not in found])
     total = len(tasks) + len(failed)
@@ -591,23 +589,30 @@ def run_campaign(
     )
 
 
-def _check_one_suite(results: Path, rows: Sequence[dict], version: str) -> None:
-    """BenchError unless every row of ``results`` was made on this version of the suite."""
-    others = sorted({r["suite_version"] for r in rows} - {version})
-    if others:
-        raise BenchError(
-            f"{results}: holds results of suite version {', '.join(others)}, not this suite's "
-            f"{version} (a scenario was edited, added or removed): write to another --out"
-        )
+def _refuse_a_mix(results: Path, rows: Sequence[dict], version: str, label: str, code: str) -> None:
+    """BenchError unless the rows already in ``results`` are of this suite version, profile
+    and code version."""
+    _check_one(
+        results, rows, "suite_version", version, "suite version", "this suite's ",
+        " (a scenario was edited, added or removed)",
+    )  # fmt: skip
+    _check_one(results, rows, "profile", label, "profile")
+    _check_one(
+        results, rows, "code_version", code, "code version", "this code's ",
+        " (the simulator, its models or a library changed)",
+    )  # fmt: skip
 
 
-def _check_one_code(results: Path, rows: Sequence[dict], code: str) -> None:
-    """BenchError unless every row of ``results`` was made by this code."""
-    others = sorted({r["code_version"] for r in rows} - {code})
+def _check_one(
+    results: Path, rows: Sequence[dict], column: str, value: str, name: str, whose="", why=""
+) -> None:
+    """BenchError unless every row of ``results`` holds ``value`` in ``column``: a file holds
+    the runs of one suite, one profile and one code version, never a mix."""
+    others = sorted({r[column] for r in rows} - {value})
     if others:
         raise BenchError(
-            f"{results}: holds results of code version {', '.join(others)}, not this code's "
-            f"{code} (the simulator, its models or a library changed): write to another --out"
+            f"{results}: holds results of {name} {', '.join(others)}, not {whose}{value}{why}: "
+            "write to another --out"
         )
 
 
@@ -622,16 +627,6 @@ def _warn_of_other_code(row: dict, code: str) -> None:
             row["seed"],
             row["code_version"],
             code,
-        )
-
-
-def _check_one_profile(results: Path, rows: Sequence[dict], label: str) -> None:
-    """BenchError unless every row of ``results`` was made under this profile."""
-    others = sorted({r["profile"] for r in rows} - {label})
-    if others:
-        raise BenchError(
-            f"{results}: holds results of profile {', '.join(others)}, not {label}: "
-            "write to another --out"
         )
 
 
