@@ -13,7 +13,7 @@ from __future__ import annotations
 import functools
 import hashlib
 import importlib.metadata
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from pathlib import Path
 
 from sos_mj.sim import paths
@@ -44,20 +44,26 @@ def code_version() -> str:
     :func:`library_versions`: any edit to them, or another library release, gives another
     version. Computed once per process, from the files as they are when first asked (the
     code a process runs is the code it imported)."""
-    files = [(PACKAGE.parent, p) for p in sorted(PACKAGE.rglob("*.py"))] + [
-        (paths.MODELS.parent, p) for p in sorted(paths.MODELS.rglob("*.xml"))
+    files = [(PACKAGE.parent, p) for p in PACKAGE.rglob("*.py")] + [
+        (paths.MODELS.parent, p) for p in paths.MODELS.rglob("*.xml")
     ]
     return content_hash(files, library_versions())
 
 
 def content_hash(files: Sequence[tuple[Path, Path]], libraries: dict[str, str]) -> str:
-    """12 hex digits of SHA-256 over (base, file) pairs, each file by its path below its base
-    and its bytes, and over the {name: version} of ``libraries``."""
-    digest = hashlib.sha256()
-    for base, path in sorted(files, key=lambda pair: pair[1].relative_to(pair[0]).as_posix()):
-        name = path.relative_to(base).as_posix().encode()
-        for part in (name, path.read_bytes()):
-            digest.update(len(part).to_bytes(8, "little") + part)
-    for name, version in sorted(libraries.items()):
-        digest.update(f"{name}=={version}\n".encode())
-    return digest.hexdigest()[:12]
+    """:func:`digest` of (base, file) pairs, each file by its path below its base and its
+    bytes, in the order of those paths, then of the {name: version} of ``libraries``."""
+    named = sorted((path.relative_to(base).as_posix(), path) for base, path in files)
+    records = [(name.encode(), path.read_bytes()) for name, path in named]
+    records += [(name.encode(), version.encode()) for name, version in sorted(libraries.items())]
+    return digest(records)
+
+
+def digest(records: Iterable[Sequence[bytes]]) -> str:
+    """12 hex digits of SHA-256 over ``records``, each part framed by its length, so no two
+    different sequences of parts hash alike."""
+    sha = hashlib.sha256()
+    for record in records:
+        for part in record:
+            sha.update(len(part).to_bytes(8, "little") + part)
+    return sha.hexdigest()[:12]

@@ -35,7 +35,6 @@ from __future__ import annotations
 import contextlib
 import csv
 import dataclasses
-import hashlib
 import io
 import logging
 import math
@@ -224,13 +223,11 @@ def suite_version(files: Sequence[Path], tasks: Sequence[Task]) -> str:
     """The suite's content hash (12 hex digits of SHA-256) over its scenario files and the
     files they include or use as assets, each with its name: any edit, addition or removal
     gives another version."""
-    digest = hashlib.sha256()
     extra = {(t.file_name, name, content) for t in tasks for name, content in t.include + t.assets}
     entries = [(path.name, "", path.read_bytes()) for path in files] + sorted(extra)
-    for file_name, name, content in sorted(entries):
-        for part in (file_name.encode(), name.encode(), content):
-            digest.update(len(part).to_bytes(8, "little") + part)
-    return digest.hexdigest()[:12]
+    return provenance.digest(
+        (file_name.encode(), name.encode(), content) for file_name, name, content in sorted(entries)
+    )
 
 
 def plan_tasks(
@@ -748,8 +745,8 @@ def summary_markdown(rows: Sequence[dict], strategies: Sequence[str]) -> str:
     lines = [
         "# Campaign summary",
         "",
-        f"Suite version {_versions(rows)}, profile {_profiles(rows)}, "
-        f"code version {_codes(rows)}. "
+        f"Suite version {_values(rows, 'suite_version')}, profile {_values(rows, 'profile')}, "
+        f"code version {_values(rows, 'code_version')}. "
         f"{len(envs)} environments × {len(strategies)} strategies × {len(seeds)} seeds "
         f"({len(rows)} runs). Times are means over the seeds; a failed seed is marked "
         "H (hazard), T (timeout), U (unreachable) or E (error: see below). T* = ideal, "
@@ -825,16 +822,9 @@ def summary_markdown(rows: Sequence[dict], strategies: Sequence[str]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _codes(rows: Sequence[dict]) -> str:
-    return ", ".join(sorted({str(r.get("code_version") or "none") for r in rows})) or "none"
-
-
-def _profiles(rows: Sequence[dict]) -> str:
-    return ", ".join(sorted({str(r.get("profile") or "none") for r in rows})) or "none"
-
-
-def _versions(rows: Sequence[dict]) -> str:
-    return ", ".join(sorted({str(r.get("suite_version") or "none") for r in rows})) or "none"
+def _values(rows: Sequence[dict], column: str) -> str:
+    """The distinct values of ``column`` over the rows ("none" for an empty one), sorted."""
+    return ", ".join(sorted({str(r.get(column) or "none") for r in rows})) or "none"
 
 
 def _count_lines(rows: Sequence[dict], strategies: Sequence[str]) -> list[str]:

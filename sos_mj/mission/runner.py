@@ -306,7 +306,7 @@ def run(
     the JSON's ``config``.
     """
     # before the clock starts: a process's first call reads and hashes the package's files
-    code, libraries = provenance.code_version(), provenance.library_versions()
+    stamp = provenance.stamp()
     wall0 = time.perf_counter()
     config = config or MissionConfig()
     if observer is None:  # an observer must watch the mission itself
@@ -398,8 +398,7 @@ def run(
         dropped_deliveries=ugv.dropped,
         replays=sum(e.kind == "replay" for e in ctx.events),
         config=resolved_config(config, strategy, profile, switches),
-        code_version=code,
-        library_versions=libraries,
+        **stamp,
         sim_steps=ctx.cycle * world.substeps,
         wall_time_s=time.perf_counter() - wall0,
         events=tuple(ctx.events),
